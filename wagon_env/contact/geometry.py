@@ -423,15 +423,19 @@ def nominal_height(left: SideSetup, right: SideSetup) -> float:
 
 
 def contact_points(side: SideSetup, h0: float, dy: float, droll: float, htab: np.ndarray,
-                   e_star: float) -> np.ndarray:
-    """Exact (untabulated) contact points of one wheel: array (N_POINTS, N_FIELDS)."""
+                   e_star: float, k_split: int | None = None) -> np.ndarray:
+    """Exact (untabulated) contact points of one wheel: array (N_POINTS, N_FIELDS).
+
+    ``k_split``: tread/flange split index from :func:`split_index` (computed when omitted;
+    pass it when calling in a loop, its search costs thousands of gap profiles).
+    """
     wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w, ry0, rdy, rz, rang, rcurv, ryl = _side_args(side)
     out = np.zeros((N_POINTS, N_FIELDS))
     gaps = np.empty(wy.size)
     ys = np.empty(wy.size)
     _contact_points(float(dy), float(droll), wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w, h0,
-                    ry0, rdy, rz, rang, rcurv, ryl, htab, e_star, split_index(side, h0), gaps,
-                    ys, out)
+                    ry0, rdy, rz, rang, rcurv, ryl, htab, e_star,
+                    split_index(side, h0) if k_split is None else k_split, gaps, ys, out)
     return out
 
 
@@ -522,11 +526,13 @@ def rigid_pair(left: SideSetup, right: SideSetup, h0: float, ys: np.ndarray,
     res = np.full((ys.size, N_RIGID), np.nan)
     res[:, R_Y] = ys
     res[:, R_ROLL] = phis
+    k_left = split_index(left, h0)
+    k_right = split_index(right, h0)
     for i, (y, phi) in enumerate(zip(ys, phis)):
         if not np.isfinite(phi):
             continue
-        pl = _global_first(contact_points(left, h0, y, phi, htab, e_star))
-        pr = _global_first(contact_points(right, h0, -y, -phi, htab, e_star))
+        pl = _global_first(contact_points(left, h0, y, phi, htab, e_star, k_left))
+        pr = _global_first(contact_points(right, h0, -y, -phi, htab, e_star, k_right))
         res[i, R_LIFT] = -pl[0, G_GAP]
         res[i, R_RL], res[i, R_RR] = pl[0, G_RADIUS], pr[0, G_RADIUS]
         res[i, R_GL], res[i, R_GR] = pl[0, G_ANGLE], pr[0, G_ANGLE]
