@@ -12,7 +12,7 @@ from .creep import creep_forces
 from .geometry import G_ACOEF, G_BCOEF, N_FIELDS, N_POINTS, wheel_contact_geometry
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _loop_geometry(geo, n, out):
     acc = 0.0
     for i in range(n):
@@ -24,7 +24,7 @@ def _loop_geometry(geo, n, out):
     return acc
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _loop_creep(creep, n, out3):
     acc = 0.0
     for i in range(n):
@@ -38,7 +38,7 @@ def _loop_creep(creep, n, out3):
     return acc
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _loop_both(geo, creep, n, out, out3):
     acc = 0.0
     for i in range(n):

@@ -59,7 +59,7 @@ DEFAULT_NX = 20  # FASTSIM elements per strip
 DEFAULT_NY = 20  # FASTSIM strips
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def fastsim_normalised(ab, xi_n, eta_n, phi_n, nx, ny):
     """FASTSIM in normalised form: (Fx/(mu N), Fy/(mu N), Mz/(mu N sqrt(ab)))."""
     kx = 0.375 * xi_n
@@ -100,7 +100,7 @@ def fastsim_normalised(ab, xi_n, eta_n, phi_n, nx, ny):
     return fx, fy, mz
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _fastsim_si(a, b, normal_force, xi, eta, phi, mu, G, c11, c22, c23, nx, ny):
     if normal_force <= 0.0 or a <= 0.0 or b <= 0.0 or mu <= 0.0:
         return 0.0, 0.0, 0.0
@@ -189,7 +189,7 @@ def build_creep_table(nu: float = 0.28, kalker_reduction: float = 1.0, grid: dic
     return np.concatenate([head, kc.ravel(), forces.ravel()])
 
 
-@njit(parallel=True, cache=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def _fill_table_rows(xrows, xs, ps, abs_, nx, ny, out):
     for i in prange(xrows.shape[0]):
         for j in range(xs.shape[0]):
@@ -202,14 +202,14 @@ def _fill_table_rows(xrows, xs, ps, abs_, nx, ny, out):
                     out[i, j, k, m, 2] = mz
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def spin_scale(ab):
     """Table spin axis is phi_t = phi_n sqrt(1 + (b/a)^2): for slender a/b << 1 the spin term
     of the longitudinal traction grows like (b/a) phi_n; this keeps the axis O(1)-scaled."""
     return np.sqrt(1.0 + 1.0 / (ab * ab))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def kalker_from_table(creep, ab):
     """(C11, C22, C23) at a/b from the table's Kalker grid (reduction NOT applied)."""
     n = int(creep[C_NKC])
@@ -226,7 +226,7 @@ def kalker_from_table(creep, ab):
             (1.0 - t) * creep[o + 2] + t * creep[o + 5])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def _grid_pos(x, c, umax, n, half):
     """Cell index from the mapped coordinate u = x/(c+|x|); weight linear in x itself."""
     u = x / (c + abs(x))
@@ -254,7 +254,7 @@ def _grid_pos(x, c, umax, n, half):
     return i, t
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def creep_table_normalised(creep, ab, xi_n, eta_n, phi_n, out3):
     """Normalised (Fx/muN, Fy/muN, Mz/(muN sqrt(ab))) from the table, 4-D multilinear."""
     n = int(creep[C_NXI])
@@ -324,7 +324,7 @@ def creep_table_normalised(creep, ab, xi_n, eta_n, phi_n, out3):
     out3[2] = sy * f2
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def creep_forces(creep, a, b, normal_force, xi, eta, phi, mu, G, out3):
     """Creep forces ON THE WHEEL (Fx, Fy, Mz) [N, N, Nm] into ``out3``, from the table.
 
@@ -334,7 +334,7 @@ def creep_forces(creep, a, b, normal_force, xi, eta, phi, mu, G, out3):
     creep_forces_k(creep, a, b, normal_force, xi, eta, phi, mu, G, creep[C_REDUCTION], out3)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def creep_forces_k(creep, a, b, normal_force, xi, eta, phi, mu, G, reduction, out3):
     """As :func:`creep_forces` with an explicit Kalker reduction factor."""
     if normal_force <= 0.0 or a <= 0.0 or b <= 0.0 or mu <= 0.0:

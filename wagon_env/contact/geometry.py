@@ -69,7 +69,7 @@ STATUS_OK = 0
 STATUS_CLAMPED = 1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _interp_uniform(x0, dx, vals, x):
     n = vals.shape[0]
     u = (x - x0) / dx
@@ -82,7 +82,7 @@ def _interp_uniform(x0, dx, vals, x):
     return vals[i] * (1.0 - t) + vals[i + 1] * t
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _gap_profile(dy, phi, wy, wz, r_nom, b_w, h0, ry0, rdy, rz, gaps, ys):
     """Vertical gap at every wheel point; +inf where no rail lies below."""
     c = np.cos(phi)
@@ -101,7 +101,7 @@ def _gap_profile(dy, phi, wy, wz, r_nom, b_w, h0, ry0, rdy, rz, gaps, ys):
             gaps[k] = Z - _interp_uniform(ry0, rdy, rz, Y)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _refine(gaps, k):
     """Sub-grid offset (in grid steps) and gap of the parabola through k-1, k, k+1."""
     n = gaps.shape[0]
@@ -121,7 +121,7 @@ def _refine(gaps, k):
     return t, g1 - 0.25 * (g0 - g2) * t
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _fill_point(row, gaps, ys, k, phi, wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w,
                 ry0, rdy, rang, rcurv, ryl, htab, e_star):
     t, g = _refine(gaps, k)
@@ -154,7 +154,7 @@ def _fill_point(row, gaps, ys, k, phi, wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w
     row[G_VALID] = 1.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _contact_points(dy, phi, wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w, h0,
                     ry0, rdy, rz, rang, rcurv, ryl, htab, e_star, k_split, gaps, ys, out):
     """Fill ``out`` (N_POINTS, N_FIELDS) for one (dy, phi); returns the number of points.
@@ -189,7 +189,7 @@ def _contact_points(dy, phi, wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w, h0,
     return count
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def _side_table(dys, rolls, wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w, h0,
                 ry0, rdy, rz, rang, rcurv, ryl, htab, e_star, k_split, table):
     for i in prange(dys.shape[0]):
@@ -203,7 +203,7 @@ def _side_table(dys, rolls, wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w, h0,
             table[i, j] = out
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _min_gap(dy, phi, wy, wz, r_nom, b_w, h0, ry0, rdy, rz, gaps, ys):
     _gap_profile(dy, phi, wy, wz, r_nom, b_w, h0, ry0, rdy, rz, gaps, ys)
     k0 = 0
@@ -213,14 +213,14 @@ def _min_gap(dy, phi, wy, wz, r_nom, b_w, h0, ry0, rdy, rz, gaps, ys):
     return _refine(gaps, k0)[1]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _pair_gap_diff(y, phi, wyl, wzl, rnl, bl, wyr, wzr, rnr, br, h0, ryl0, rdyl, rzl,
                    ryr0, rdyr, rzr, gl, yl, gr, yr):
     return (_min_gap(y, phi, wyl, wzl, rnl, bl, h0, ryl0, rdyl, rzl, gl, yl)
             - _min_gap(-y, -phi, wyr, wzr, rnr, br, h0, ryr0, rdyr, rzr, gr, yr))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _rigid_roll(ys_grid, wyl, wzl, rnl, bl, wyr, wzr, rnr, br, h0, ryl0, rdyl, rzl,
                 ryr0, rdyr, rzr, phi_max):
     """Roll phi0(y) at which both wheels touch: root of gL(y, phi) - gR(-y, -phi) (Illinois)."""
@@ -256,7 +256,7 @@ def _rigid_roll(ys_grid, wyl, wzl, rnl, bl, wyr, wzr, rnr, br, h0, ryl0, rdyl, r
 
 
 # --- run-time lookup -------------------------------------------------------------------------
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def wheel_contact_geometry(geo, side, dy, droll, out):
     """Contact geometry of one wheel, bilinear in (dy, droll); fills ``out[N_POINTS, N_FIELDS]``.
 

@@ -60,7 +60,7 @@ def build_hertz_table(n: int = _N_TAB, q_max: float = Q_MAX) -> np.ndarray:
     return np.concatenate([[0.0, lnq[1] - lnq[0], float(n)], f_long, ratio, kk])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def hertz_coefficients(tab, A, B, e_star):
     """(a_coef, b_coef, K_H): a = a_coef N^(1/3), b = b_coef N^(1/3), N = K_H delta^1.5.
 

@@ -18,7 +18,7 @@ from wagon_env.sim.kernel import N_SBUF, integrate, rhs
 from wagon_env.track.track import N_OUT as N_TK
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def measure_one(x, t, s, P, mem, geo, creep, track, cmd, row):
     """Output row at state ``x`` (what ``Simulator.measure`` returns), written into ``row``.
 
@@ -33,7 +33,7 @@ def measure_one(x, t, s, P, mem, geo, creep, track, cmd, row):
         np.zeros((N_POINTS, N_FIELDS)), np.zeros((3, N_TK)), np.zeros(3), np.zeros(N_SBUF))
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def step_batch(x, clock, n_steps, dt, P, mem, geo, creep, track, cmd, active, rows, status):
     """Advance every active wagon ``i`` by ``n_steps`` RK4 steps of ``dt``, then measure it.
 

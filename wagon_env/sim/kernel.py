@@ -148,7 +148,7 @@ N_SBUF = HQ_SIZE + HO_SIZE + 12 + HW_SIZE
 OK, NONFINITE, RUNAWAY = 0, 1, 2
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _freeze_horizontal(hq, hp, mem_h, hd):
     """Static solve: friction parts zero at the current deflections, sliders unloaded."""
     _deflections(hq, hp, hd)
@@ -158,7 +158,7 @@ def _freeze_horizontal(hq, hp, mem_h, hd):
     mem_h[HM_THETA_R] = hd[7]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def _apparent(g, V, kappa, cant):
     """Lateral and vertical apparent acceleration in the curving, banked track frame.
 
@@ -171,7 +171,7 @@ def _apparent(g, V, kappa, cant):
     return g * sn - V * V * kappa * c, -g * c - V * V * kappa * sn
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rhs(x, t, s, P, mem, geo, creep, track, cmd, xdot, rec, record, update, gbuf, tbuf, fbuf,
         sbuf):
     """Time derivative ``xdot`` of the state ``x`` at time ``t`` and distance ``s``.
@@ -544,7 +544,7 @@ def rhs(x, t, s, P, mem, geo, creep, track, cmd, xdot, rec, record, update, gbuf
     return status
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def _damper(x, xdot, P, cmd, j, stroke, srate, pp, pa):
     """Force of supplementary damper ``j`` (on carbody +, on wheelset -) and its state rate.
 
@@ -577,7 +577,7 @@ def rhs_buffers() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     return (np.zeros((N_POINTS, N_FIELDS)), np.zeros((3, N_TK)), np.zeros(3), np.zeros(N_SBUF))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def integrate(x, clock, n_steps, dt, P, mem, geo, creep, track, cmd, rec, rec_every, rec_count):
     """Advance ``x`` by ``n_steps`` RK4 steps of ``dt``; record every ``rec_every``-th step.
 

@@ -56,7 +56,7 @@ NO_KNEE = 1.0e30
 MIN_SCALE = 1.0e-9
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def friction_branch(delta: float, d1: float, u1: float, dirn: float, g: float,
                     ua: float) -> float:
     """Normalised friction force on the branch through (d1, u1), Eq. 11-12.
@@ -78,14 +78,14 @@ def friction_branch(delta: float, d1: float, u1: float, dirn: float, g: float,
     return target - w1 * math.exp(-arg)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def _norm_gradient(params: np.ndarray, scale: float) -> float:
     if params[CP_KF_SCALED] != 0.0:
         return params[CP_KF]
     return params[CP_KF] / scale
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def elastic_force(delta: float, params: np.ndarray, scale: float) -> float:
     """Elastic part Fe = F0 + Ke delta (Eq. 10), two-stage beyond the knee [N]."""
     ke = params[CP_KE]
@@ -100,7 +100,7 @@ def elastic_force(delta: float, params: np.ndarray, scale: float) -> float:
     return f
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def friction_force(delta: float, params: np.ndarray, mem: np.ndarray, scale: float) -> float:
     """Friction part Ff (Eq. 11-12) for the stored memory [N]; pure in delta."""
     s = max(scale, MIN_SCALE)
@@ -109,13 +109,13 @@ def friction_force(delta: float, params: np.ndarray, mem: np.ndarray, scale: flo
     return s * u
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def coupling_force(delta: float, params: np.ndarray, mem: np.ndarray, scale: float) -> float:
     """Total coupling force F = Fe + Ff (Eq. 9) [N]; pure function of delta given mem."""
     return elastic_force(delta, params, scale) + friction_force(delta, params, mem, scale)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def coupling_update(delta_new: float, params: np.ndarray, mem: np.ndarray,
                     scale: float) -> None:
     """Move the memory after an accepted step (reversal detection, Eq. 11-12 switching)."""
@@ -131,7 +131,7 @@ def coupling_update(delta_new: float, params: np.ndarray, mem: np.ndarray,
     mem[CM_DPREV] = delta_new
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def coupling_init(mem: np.ndarray, delta0: float, u0: float) -> None:
     """Start at rest at delta0 with normalised friction force u0 (usually 0, 0)."""
     mem[CM_D1] = delta0
@@ -140,7 +140,7 @@ def coupling_init(mem: np.ndarray, delta0: float, u0: float) -> None:
     mem[CM_DPREV] = delta0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def coupling_stiffness(delta: float, params: np.ndarray, mem: np.ndarray, scale: float) -> float:
     """Tangent stiffness dF/ddelta at delta for the stored memory [N/m]."""
     s = max(scale, MIN_SCALE)
@@ -163,7 +163,7 @@ def coupling_stiffness(delta: float, params: np.ndarray, mem: np.ndarray, scale:
     return (ke2 if delta > params[CP_DKNEE] else ke) + kfr
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _run_loop(x: np.ndarray, params: np.ndarray, mem: np.ndarray, scale: np.ndarray,
               out: np.ndarray) -> None:
     for i in range(x.shape[0]):

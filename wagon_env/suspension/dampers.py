@@ -39,13 +39,13 @@ DA_CMAX = 3  # semi-active maximum coefficient [Ns/m]
 DA_SIZE = 4
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def passive_force(x: float, x_d: float, p: np.ndarray) -> float:
     """Force of the passive damper with series stiffness, F = k_s (x - x_d) [N]."""
     return p[DP_KS] * (x - x_d)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def damper_velocity(f: float, p: np.ndarray) -> float:
     """Piston velocity for a damper force f (inverse of the bilinear blow-off law) [m/s]."""
     c = p[DP_C]
@@ -58,13 +58,13 @@ def damper_velocity(f: float, p: np.ndarray) -> float:
     return v if f > 0.0 else -v
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def passive_rate(x: float, x_d: float, p: np.ndarray) -> float:
     """Rate of the internal state x_d: c x_d' = k_s (x - x_d) (with blow-off) [m/s]."""
     return damper_velocity(p[DP_KS] * (x - x_d), p)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def passive_force_rigid(v: float, p: np.ndarray) -> float:
     """Force of the passive damper without series stiffness (k_s -> inf), c(v) v [N]."""
     c = p[DP_C]
@@ -76,7 +76,7 @@ def passive_force_rigid(v: float, p: np.ndarray) -> float:
     return f2 if v > 0.0 else -f2
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def active_rate(f_state: float, f_cmd: float, p: np.ndarray) -> float:
     """Rate of the actuator force state: (clip(F_cmd, +-F_max) - F)/tau [N/s]."""
     fmax = p[DA_FMAX]
@@ -84,26 +84,26 @@ def active_rate(f_state: float, f_cmd: float, p: np.ndarray) -> float:
     return (target - f_state) / p[DA_TAU]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def active_force(f_state: float, p: np.ndarray) -> float:
     """Actuator force (the lagged state, within the force limit) [N]."""
     fmax = p[DA_FMAX]
     return min(max(f_state, -fmax), fmax)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def semi_active_coefficient(c_cmd: float, p: np.ndarray) -> float:
     """Commanded coefficient clipped to [c_min, c_max] [Ns/m]."""
     return min(max(c_cmd, p[DA_CMIN]), p[DA_CMAX])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def semi_active_force(v: float, c_cmd: float, p: np.ndarray) -> float:
     """Semi-active damper force c v with c in [c_min, c_max]: always dissipative [N]."""
     return semi_active_coefficient(c_cmd, p) * v
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def action_to_coefficient(a: float, p: np.ndarray) -> float:
     """Map an action in [-1, 1] linearly onto [c_min, c_max]."""
     a = min(max(a, -1.0), 1.0)
@@ -111,7 +111,7 @@ def action_to_coefficient(a: float, p: np.ndarray) -> float:
 
 
 # --- damper kinematics -------------------------------------------------------------------------
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def yaw_damper_stroke(x_c: float, psi_c: float, x_ws: float, psi_ws: float, b_l: float,
                       lever: float) -> float:
     """Stroke of the yaw-damper linkage joining the two axleboxes of a wheelset [m].
@@ -126,7 +126,7 @@ def yaw_damper_stroke(x_c: float, psi_c: float, x_ws: float, psi_ws: float, b_l:
     return lever * 0.5 * (dx_right - dx_left)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def yaw_damper_moment(force: float, b_l: float, lever: float) -> float:
     """Yaw moment on the wheelset from the yaw-damper force (virtual work) [Nm].
 
@@ -135,7 +135,7 @@ def yaw_damper_moment(force: float, b_l: float, lever: float) -> float:
     return -force * lever * b_l
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def lateral_damper_stroke(y_c_at_ws: float, y_ws: float) -> float:
     """Stroke of the lateral axlebox damper: axlebox minus carbody lateral displacement [m]."""
     return y_ws - y_c_at_ws

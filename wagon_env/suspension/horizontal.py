@@ -106,7 +106,7 @@ HO_SIZE = 18
 HW_SIZE = 16  # scratch: 8 deflections, 8 load scales
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def _deflections(q: np.ndarray, p: np.ndarray, d: np.ndarray) -> None:
     """Element deflections (body minus carbody), Eq. 36-47, into d[0:8]."""
     a_al = p[HP_A_AL]
@@ -125,7 +125,7 @@ def _deflections(q: np.ndarray, p: np.ndarray, d: np.ndarray) -> None:
     d[7] = pr - psiw
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def _scales(p: np.ndarray, mem: np.ndarray, loads: np.ndarray, d: np.ndarray,
             sc: np.ndarray) -> None:
     """Load scales of the six coupling elements and the yaw-coupling loads, into sc[0:8]."""
@@ -152,14 +152,14 @@ def _scales(p: np.ndarray, mem: np.ndarray, loads: np.ndarray, d: np.ndarray,
         sc[6 + side] = fzy
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def horizontal_wheelset_forces(q: np.ndarray, p: np.ndarray, mem: np.ndarray,
                                loads: np.ndarray, out: np.ndarray) -> None:
     """Generalised suspension forces of one wheelset (pure in q for given mem), see module doc."""
     horizontal_wheelset_forces_work(q, p, mem, loads, out, np.empty(HW_SIZE))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def horizontal_wheelset_forces_work(q: np.ndarray, p: np.ndarray, mem: np.ndarray,
                                     loads: np.ndarray, out: np.ndarray, work: np.ndarray) -> None:
     """As :func:`horizontal_wheelset_forces` with a caller-provided scratch array (HW_SIZE),
@@ -215,14 +215,14 @@ def horizontal_wheelset_forces_work(q: np.ndarray, p: np.ndarray, mem: np.ndarra
     out[HO_MYAW_R] = mr
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def horizontal_wheelset_update(q: np.ndarray, p: np.ndarray, mem: np.ndarray,
                                loads: np.ndarray) -> None:
     """Move all element memories after an accepted step (reversals, slider angles)."""
     horizontal_wheelset_update_work(q, p, mem, loads, np.empty(HW_SIZE))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def horizontal_wheelset_update_work(q: np.ndarray, p: np.ndarray, mem: np.ndarray,
                                     loads: np.ndarray, work: np.ndarray) -> None:
     """As :func:`horizontal_wheelset_update` with a caller-provided scratch array."""
@@ -244,7 +244,7 @@ def horizontal_wheelset_update_work(q: np.ndarray, p: np.ndarray, mem: np.ndarra
         d[7], mem[HM_THETA_R], kpsi, yaw_breakout_moment(p[HP_MU_LSA], p[HP_R_LSA], sc[7]))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def init_horizontal_memory(mem: np.ndarray) -> None:
     """Reset a wheelset memory to rest at zero deflection."""
     mem[:] = 0.0
@@ -260,7 +260,7 @@ def new_horizontal_memory(n: int | None = None) -> np.ndarray:
     return mem
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _relax_leaf_spring(q: np.ndarray, p: np.ndarray, mem: np.ndarray, loads: np.ndarray,
                        out: np.ndarray, side: int) -> None:
     """Quasi-static leaf-spring yaw: solve Mz_ls(psi_ls) = 0 by bisection (massless spring)."""
@@ -282,7 +282,7 @@ def _relax_leaf_spring(q: np.ndarray, p: np.ndarray, mem: np.ndarray, loads: np.
     q[iq] = 0.5 * (lo + hi)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def quasi_static_carbody_yaw(psi_c: np.ndarray, a_ca: float, p: np.ndarray,
                              loads: np.ndarray, mem: np.ndarray, res: np.ndarray) -> None:
     """Wheelset fixed, carbody yaw history psi_c imposed (Fig. 28), massless leaf springs.

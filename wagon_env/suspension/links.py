@@ -31,7 +31,7 @@ LG_COS_A0 = 3  # cos(alpha0) [-]
 LG_SIZE = 4
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def link_forces(fz: float, fx: float, x: float, geo: np.ndarray) -> tuple[float, float]:
     """Forces F1, F2 along the front/rear double links, Eq. 56-64 [N] (fz clipped at 0)."""
     a = geo[LG_A]
@@ -45,7 +45,7 @@ def link_forces(fz: float, fx: float, x: float, geo: np.ndarray) -> tuple[float,
     return math.sqrt(fx1 * fx1 + fz1 * fz1), math.sqrt(fx2 * fx2 + fz2 * fz2)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def lateral_scales(fz: float, fx: float, x: float, geo: np.ndarray) -> tuple[float, float]:
     """Load scales of the front/rear lateral elements: F_i cos(alpha0); sum = Fz at Fx = 0."""
     f1, f2 = link_forces(fz, fx, x, geo)
@@ -53,7 +53,7 @@ def lateral_scales(fz: float, fx: float, x: float, geo: np.ndarray) -> tuple[flo
     return f1 * c, f2 * c
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def longitudinal_scale(fz: float, fz0: float, variable: float) -> float:
     """Load scale of the longitudinal element, Eq. 55: Fx = Fz Fx0(delta)/Fz0.
 
