@@ -67,8 +67,9 @@ def test_fastsim_saturates_at_mu_n_and_opposes_creepage():
 
 
 def test_table_matches_fastsim_everywhere(creep_table):
-    """Within 1 % of mu N almost everywhere; the worst (1.1 %) sits at FASTSIM's sharp
-    spin-saturation kink (documented)."""
+    """Within 1 % of mu N over the whole range (issue acceptance), corners exact: random
+    points over the table box and the physical range, and dense spin sweeps across FASTSIM's
+    sharp spin-saturation kink (|phi_t| ~ 1 for large a/b), the hardest place for the grid."""
     rng = np.random.default_rng(7)
     R, RP = creep_table[C_RXI], creep_table[C_RPHI]
     out = np.zeros(3)
@@ -79,6 +80,9 @@ def test_table_matches_fastsim_everywhere(creep_table):
             for x, y, p, q in u]
     z = rng.standard_normal((1500, 3)) * (2.0, 2.0, 3.0)
     pts += [(x, y, p, ab) for (x, y, p), ab in zip(z, np.exp(rng.uniform(-2.3, 2.3, 1500)))]
+    pts += [(xi, eta, pt, ab) for ab in (0.3, 2.0, 9.0, 10.0)
+            for xi, eta in ((0.0, 0.0), (0.037, -0.01), (0.2, 0.1), (-1.0, 0.2))
+            for pt in np.linspace(-3.0, 3.0, 301)]
     errs = []
     for xi, eta, pt, ab in pts:
         ph = pt / spin_scale(ab)
@@ -86,9 +90,8 @@ def test_table_matches_fastsim_everywhere(creep_table):
         ref = fastsim_normalised(ab, xi, eta, ph, DEFAULT_NX, DEFAULT_NY)
         errs.append(np.max(np.abs(out - np.array(ref))))
     errs = np.array(errs)
-    assert errs[:81].max() < 1e-6  # corners are nodes
-    assert errs.max() < 0.012
-    assert np.mean(errs < 0.01) > 0.995
+    assert errs[:81].max() < 1e-6  # corners are nodes (float32 storage: ~1e-7)
+    assert errs.max() < 0.01
 
 
 def test_table_forces_si_and_saturation_outside(creep_table):

@@ -53,7 +53,7 @@ C_OFF_F = 16
 C_RXI = 17  # range R of xi_n, eta_n
 C_RPHI = 18
 C_SIZE = 24
-CREEP_VERSION = 1.0
+CREEP_VERSION = 2.0  # 2: forces stored as float32 pairs packed in the float64 array
 
 DEFAULT_NX = 20  # FASTSIM elements per strip
 DEFAULT_NY = 20  # FASTSIM strips
@@ -129,8 +129,8 @@ fastsim_kernel = _fastsim_si  # numba: (a, b, N, xi, eta, phi, mu, G, C11, C22, 
 
 
 # --- table -----------------------------------------------------------------------------------
-def table_grid(n_xi: int = 41, r_xi: float = 10.0, c_xi: float = 3.0, n_phi: int = 101,
-               r_phi: float = 20.0, c_phi: float = 3.0, n_ab: int = 15, ab_min: float = 0.1,
+def table_grid(n_xi: int = 35, r_xi: float = 10.0, c_xi: float = 3.0, n_phi: int = 241,
+               r_phi: float = 20.0, c_phi: float = 2.0, n_ab: int = 23, ab_min: float = 0.1,
                ab_max: float = 10.0) -> dict:
     """Grid description (all that defines a table besides nu and the FASTSIM resolution).
 
@@ -186,7 +186,13 @@ def build_creep_table(nu: float = 0.28, kalker_reduction: float = 1.0, grid: dic
     head[C_OFF_F] = C_SIZE + kc.size
     head[C_RXI] = g["r_xi"]
     head[C_RPHI] = g["r_phi"]
-    return np.concatenate([head, kc.ravel(), forces.ravel()])
+    # the normalised forces (|f| <= ~1.5) are stored in float32 (relative rounding 6e-8, far
+    # below the 1 % interpolation target), packed two per float64 slot: half the memory,
+    # twice the nodes on the spin axis within the 100 MB budget
+    packed = forces.astype(np.float32).ravel()
+    if packed.size % 2:
+        packed = np.concatenate([packed, np.zeros(1, dtype=np.float32)])
+    return np.concatenate([head, kc.ravel(), packed.view(np.float64)])
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
@@ -298,7 +304,8 @@ def creep_table_normalised(creep, ab, xi_n, eta_n, phi_n, out3):
     s_ab = nab * s3
     s_ph = nph * s_ab
     s_eta = n * s_ph
-    base = int(creep[C_OFF_F]) + i * s_eta + j * s_ph + k * s_ab + la * s3
+    ft = creep[int(creep[C_OFF_F]):].view(np.float32)  # float32 forces, see build_creep_table
+    base = i * s_eta + j * s_ph + k * s_ab + la * s3
     f0 = 0.0
     f1 = 0.0
     f2 = 0.0
@@ -311,9 +318,9 @@ def creep_table_normalised(creep, ab, xi_n, eta_n, phi_n, out3):
                 for dl in range(2):
                     wl = wk * (tl if dl else 1.0 - tl)
                     o = base + di * s_eta + dj * s_ph + dk * s_ab + dl * s3
-                    f0 += wl * creep[o]
-                    f1 += wl * creep[o + 1]
-                    f2 += wl * creep[o + 2]
+                    f0 += wl * ft[o]
+                    f1 += wl * ft[o + 1]
+                    f2 += wl * ft[o + 2]
     if w < 1.0:
         h = np.sqrt(xi_n * xi_n + eta_n * eta_n)  # scaled creepage, direction unchanged
         f0 = w * f0 - (1.0 - w) * xi_n / h

@@ -26,7 +26,7 @@ from .hertz import E_STEEL, NU_STEEL, build_hertz_table, e_star_of
 from .kalker import reference_dir
 from .profiles import Profile, make_profile
 
-CODE_VERSION = "contact-geo3-creep1"
+CODE_VERSION = "contact-geo3-creep2"
 
 DEFAULT_GRID = {"dy_max": 0.025, "dy_step": 5.0e-5, "roll_max": 0.015, "roll_step": 1.0e-3}
 
