@@ -10,6 +10,8 @@ idx  signal                                   scale (obs = raw/scale)
 ===  =======================================  ======================
 0-1  carbody floor lateral acc. above ws 0,1  1.5 m/s^2
 2    carbody yaw rate                         0.015 rad/s
+11+j lateral damper stroke rate, box j        0.1 m/s
+15+w yaw damper stroke rate, ws w             0.03 m/s
 ===  =======================================  ======================
 
 Sign conventions (``wagon_env/suspension/dampers.py``, ``sim/kernel.py``): action u gives
@@ -20,6 +22,7 @@ A force opposing the carbody motion is therefore F = -c v_carbody.
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -27,6 +30,8 @@ import numpy as np
 #: observation scales of the signals used here (see the table above)
 ACC_SCALE = 1.5  # m/s^2
 YAW_RATE_SCALE = 0.015  # rad/s
+LAT_RATE_SCALE = 0.1  # m/s, lateral damper stroke rates (obs 11-14)
+YAW_RATE_SCALE_STROKE = 0.03  # m/s, yaw damper stroke rates (obs 15-16)
 #: actuator force limits of configs/suspension.yaml (lateral, yaw)
 F_MAX_LATERAL = 1.0e4  # N
 F_MAX_YAW = 1.5e4  # N
@@ -120,10 +125,62 @@ class SkyhookPolicy:
         return (action[0] if single else action), (v[0] if single else v)
 
 
+class ViscousPolicy:
+    """Viscous dampers realised by the actuators: F_j = c_j v_j from the measured stroke
+    rates (obs 11-16), through the actuator lag and force limit of the env.
+
+    The force acts along the stroke coordinate (+ on the carbody, - on the wheelset), so
+    F = +c v opposes the stroke rate exactly like the passive damper ``c(v) v`` of
+    ``suspension/dampers.py`` (Kbps test values: c_lateral 30 kN s/m per axlebox, c_yaw
+    100 kN s/m per yaw linkage, ``configs/suspension.yaml``). Stateless.
+    """
+
+    def __init__(self, c_lateral: float = 30.0e3, c_yaw: float = 100.0e3,
+                 f_max_lateral: float = F_MAX_LATERAL, f_max_yaw: float = F_MAX_YAW) -> None:
+        if c_lateral < 0.0 or c_yaw < 0.0:
+            raise ValueError(f"damping coefficients must be >= 0, got c_lateral = {c_lateral}"
+                             f" N s/m, c_yaw = {c_yaw} N s/m")
+        self.c_lateral = float(c_lateral)  # N s/m, per axlebox damper
+        self.c_yaw = float(c_yaw)  # N s/m, per yaw damper (stroke = lever x yaw angle)
+        self.gain = np.array([c_lateral * LAT_RATE_SCALE / f_max_lateral] * 4
+                             + [c_yaw * YAW_RATE_SCALE_STROKE / f_max_yaw] * 2)
+
+    def predict(self, obs: np.ndarray, state: State = None,
+                episode_start: np.ndarray | None = None, deterministic: bool = True
+                ) -> tuple[np.ndarray, State]:
+        arr, single = _batch(obs)
+        action = np.clip(arr[:, 11:17] * self.gain, -1.0, 1.0).astype(np.float32)
+        return (action[0] if single else action), state
+
+
+def best_viscous_setting(path: str | Path | None = None) -> dict[str, float]:
+    """The best passive setting of the sweep (``python -m agents.passive_sweep``), read from
+    ``configs/agents/viscous_best.yml``."""
+    import yaml
+
+    from wagon_env.config import CONFIG_ROOT
+
+    p = Path(path) if path is not None else CONFIG_ROOT / "agents" / "viscous_best.yml"
+    if not p.exists():
+        raise FileNotFoundError(f"{p}: run 'python -m agents.passive_sweep' first")
+    data = yaml.safe_load(p.read_text())
+    return {"c_lateral": float(data["c_lateral"]), "c_yaw": float(data["c_yaw"])}
+
+
+CONTROLLERS = ("passive", "kbps", "viscous", "viscous-best", "skyhook")
+
+
 def make_controller(name: str, control_period: float = 0.01) -> Any:
-    """Controller by name: ``passive`` or ``skyhook``."""
-    if name == "passive":
+    """Controller by name (``CONTROLLERS``): ``passive`` (zero action), ``kbps`` (zero action
+    on the env's ``active+passive`` mode: the test's passive dampers alone, see
+    ``agents.evaluate.policy_env_overrides``), ``viscous`` (Kbps values through the
+    actuators), ``viscous-best`` (best setting of the sweep) or ``skyhook``."""
+    if name in ("passive", "kbps"):
         return PassivePolicy()
+    if name == "viscous":
+        return ViscousPolicy()
+    if name == "viscous-best":
+        return ViscousPolicy(**best_viscous_setting())
     if name == "skyhook":
         return SkyhookPolicy(control_period=control_period)
-    raise ValueError(f"unknown controller {name!r}: passive | skyhook")
+    raise ValueError(f"unknown controller {name!r}: one of {', '.join(CONTROLLERS)}")

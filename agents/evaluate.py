@@ -6,11 +6,23 @@
 A scenario name ``<preset>_kx<i>ky<j>_<low|high>`` runs the env preset with the Table 3
 suspension cases kx<i>/ky<j> and the low- (``s1002_50e3_1in30_1435``, lambda_e ~ 0.12) or
 high-conicity (``s1002_bv50i30w_1431``, ~ 0.42) contact combination. Each (policy, scenario)
-runs ``--episodes`` episodes with seeds ``--seed``, ``--seed`` + 1, ...; the metrics are
-pooled over all samples (one per control step) of those episodes.
+runs ``--episodes`` episodes with env seeds ``--seed``, ``--seed`` + 1, ... on the held-out
+irregularity realisations ``HELD_OUT_SEED + seed + i`` (training presets draw their track
+seeds below 500000); the metrics are pooled over all samples (one per control step).
 
-Writes ``<out>/evaluation.csv`` and ``evaluation.md`` (atomically) and one bar chart
-``evaluation_<metric>.png`` per metric (default ``--out docs/results``).
+Policies: ``passive`` (no supplementary dampers), ``kbps`` (the test's passive viscous
+dampers), ``viscous`` / ``viscous-best`` (viscous damping through the actuators, Kbps values
+/ best of ``python -m agents.passive_sweep``), ``skyhook``, ``reference`` (the committed
+trained policy ``agents/reference/model.zip``) or a path to a model zip.
+
+The critical speed of each (policy, scenario) comes from a speed ramp with the controller in
+the loop (:func:`critical_speed`, thesis ch. 5): ideal tangent track, one lateral kick at
+160 km/h, then down in ``--ramp-step`` km/h steps held ``--ramp-hold`` s each; the lowest
+speed at which the leading-wheelset oscillation survives (amplitude above 0.5 mm).
+
+Writes ``<out>/evaluation.csv`` and ``evaluation.md`` (atomically), one bar chart
+``evaluation_<metric>.png`` per metric and ``bifurcation_<scenario>.png`` (ramp amplitude
+against speed, every policy) (default ``--out docs/results``).
 """
 
 from __future__ import annotations
@@ -34,13 +46,18 @@ METRICS: tuple[tuple[str, str], ...] = (
     ("max_Y_over_Q", "-"),              # max Y/Q, Y outward positive
     ("rms_actuator_force", "N"),        # rms over the six actuators
     ("mean_actuator_power", "W"),       # mean of sum over dampers of |F_act v|
-    ("critical_speed", "m/s"),          # not computed with a controller yet: NaN
+    ("critical_speed", "m/s"),          # speed ramp with the controller (critical_speed)
 )
 COLUMNS = ("policy", "scenario", *(m for m, _ in METRICS))
 CONTACT = {"low": "s1002_50e3_1in30_1435", "high": "s1002_bv50i30w_1431"}
 DEFAULT_SCENARIOS = ("laden_120_kx3ky3_low", "empty_100_kx3ky3_low")
 _SCENARIO = re.compile(r"(?P<preset>.+)_kx(?P<kx>[1-5])ky(?P<ky>[1-5])_(?P<con>low|high)")
 _OUTWARD = np.array([1.0, -1.0, 1.0, -1.0])
+#: first irregularity seed of the evaluation; training presets draw theirs below 500000
+HELD_OUT_SEED = 900_000
+REFERENCE_MODEL = Path(__file__).resolve().parent / "reference" / "model.zip"
+#: oscillation amplitude of the leading wheelset that counts as surviving on a ramp [m]
+SURVIVAL_AMPLITUDE = 5.0e-4
 
 
 def parse_scenario(name: str) -> tuple[str, dict[str, Any]]:
@@ -54,14 +71,34 @@ def parse_scenario(name: str) -> tuple[str, dict[str, Any]]:
 
 
 def make_policy(spec: str, control_period: float = 0.01) -> Any:
-    """``passive``, ``skyhook`` or a path to a trained model zip."""
+    """A controller name (``agents.controllers.CONTROLLERS``), ``reference`` or a model zip."""
     from agents.controllers import make_controller
 
+    if spec == "reference":
+        spec = str(REFERENCE_MODEL)
     if spec.endswith(".zip"):
         from agents.train import load_policy
 
         return load_policy(spec)
     return make_controller(spec, control_period=control_period)
+
+
+def policy_name(spec: str) -> str:
+    """Row label: the controller name, ``reference``, or the model file's stem."""
+    if spec.endswith(".zip"):
+        return "reference" if Path(spec).resolve() == REFERENCE_MODEL else Path(spec).stem
+    return spec
+
+
+def policy_env_overrides(spec: str) -> dict[str, Any]:
+    """Env keyword arguments a policy needs: ``kbps`` runs on the ``active+passive`` mode."""
+    return {"damper_mode": "active+passive"} if spec == "kbps" else {}
+
+
+def _merge(a: Mapping[str, Any], b: Mapping[str, Any]) -> dict[str, Any]:
+    from wagon_env.config import deep_merge
+
+    return deep_merge(dict(a), dict(b))
 
 
 def run_episode(env: Any, policy: Any, seed: int, options: Mapping[str, Any] | None = None
@@ -128,10 +165,79 @@ def metrics(episodes: Sequence[Mapping[str, Any]]) -> dict[str, float]:
     }
 
 
+def ramp_speeds(v_start_kmh: float = 160.0, v_stop_kmh: float = 50.0,
+                step_kmh: float = 10.0) -> np.ndarray:
+    """Down-ramp speeds [m/s] from ``v_start`` to ``v_stop`` km/h."""
+    if not (0.0 < v_stop_kmh < v_start_kmh and step_kmh > 0.0):
+        raise ValueError(f"ramp {v_start_kmh} -> {v_stop_kmh} km/h in {step_kmh} km/h steps: "
+                         "need 0 < stop < start and a positive step")
+    n = int(math.floor((v_start_kmh - v_stop_kmh) / step_kmh + 1e-9)) + 1
+    return (v_start_kmh - step_kmh * np.arange(n)) / 3.6
+
+
+def critical_speed(policy: Any, preset: str, options: Mapping[str, Any] | None = None, *,
+                   env_kwargs: Mapping[str, Any] | None = None, step_kmh: float = 10.0,
+                   hold: float = 6.0, v_start_kmh: float = 160.0, v_stop_kmh: float = 50.0,
+                   kick: float = 0.006, seed: int = 0) -> dict[str, Any]:
+    """Speed ramp with the controller in the loop (thesis ch. 5 method, coarse).
+
+    Ideal tangent track with one lateral kick (``kick`` m) at the start, ``v_start`` first,
+    then each lower speed for ``hold`` s from the last state. Per speed: amplitude (half peak
+    to peak) of the leading wheelset's lateral displacement over the last third of the hold.
+    The critical speed is the lowest speed whose oscillation survives
+    (``SURVIVAL_AMPLITUDE``); NaN if none survives. A derailment stop counts as surviving
+    and the ramp restarts from rest (with the kick) at the next speed.
+    """
+    import gymnasium
+
+    import wagon_env  # noqa: F401
+    from wagon_env.sim import outputs as O
+
+    speeds = ramp_speeds(v_start_kmh, v_stop_kmh, step_kmh)
+    over = {"randomise": {"track": ["tangent"], "speed": float(speeds[0])},
+            "episode": {"duration": 3600.0, "distance": None},
+            "disturbance": {"kind": "kick", "amplitude": [kick, kick], "random_sign": False,
+                            "position": [15.0, 15.0]}}
+    env = gymnasium.make("wagon_env/WagonDamping-v0", preset=preset,
+                         **_merge(env_kwargs or {}, over))
+    base = env.unwrapped
+    opts = {k: v for k, v in dict(options or {}).items() if k != "track_seed"}
+    n_hold = max(3, int(round(hold / base.control_period)))
+    amps, stopped = [], []
+    obs, fresh, state = None, True, None
+    for v in speeds:
+        if fresh:
+            obs, _ = env.reset(seed=seed, options={**opts, "speed": float(v)})
+            state, fresh = None, False
+        else:
+            base.set_speed(float(v))
+        ys, stop = [], ""
+        for k in range(n_hold):
+            action, state = policy.predict(obs, state=state, episode_start=np.array([k == 0]),
+                                           deterministic=True)
+            obs, _, terminated, truncated, info = env.step(action)
+            ys.append(float(base.sim.measure()[O.O_WS_Y]))
+            if terminated or truncated:
+                stop = info["termination_reason"] or info["failure"] or "truncated"
+                fresh = True
+                break
+        tail = np.array(ys[-max(2, n_hold // 3):])
+        amps.append(float("inf") if stop else 0.5 * float(tail.max() - tail.min()))
+        stopped.append(stop)
+    env.close()
+    amps_arr = np.array(amps)
+    alive = amps_arr > SURVIVAL_AMPLITUDE
+    v_crit = float(speeds[alive].min()) if alive.any() else float("nan")
+    return {"speed": speeds, "amplitude": amps_arr, "stopped": stopped,
+            "critical_speed": v_crit}
+
+
 def evaluate(policies: Sequence[str], scenarios: Sequence[str], *, episodes: int = 2,
-             seed: int = 0, env_kwargs: Mapping[str, Any] | None = None
-             ) -> list[dict[str, Any]]:
-    """One result row (``COLUMNS``) per (policy, scenario)."""
+             seed: int = 0, env_kwargs: Mapping[str, Any] | None = None,
+             ramp: Mapping[str, Any] | None = None) -> list[dict[str, Any]]:
+    """One result row (``COLUMNS``) per (policy, scenario); ``ramp``: keyword arguments of
+    :func:`critical_speed` (``None``: no ramp, critical speed NaN). Rows carry the ramp
+    arrays under ``"ramp"``."""
     import gymnasium
 
     import wagon_env  # noqa: F401  (registers the env ids)
@@ -139,18 +245,23 @@ def evaluate(policies: Sequence[str], scenarios: Sequence[str], *, episodes: int
     rows = []
     for scenario in scenarios:
         preset, options = parse_scenario(scenario)
-        env = gymnasium.make("wagon_env/WagonDamping-v0", preset=preset,
-                             **dict(env_kwargs or {}))
-        period = env.unwrapped.control_period
         for spec in policies:
-            policy = make_policy(spec, control_period=period)
-            eps = [run_episode(env, policy, seed + i, options) for i in range(episodes)]
-            name = Path(spec).stem if spec.endswith(".zip") else spec
-            rows.append({"policy": name, "scenario": scenario, **metrics(eps),
-                         "mean_return": float(np.mean([e["rewards"].sum() for e in eps])),
-                         "terminations": ";".join(e["termination_reason"] or "-"
-                                                  for e in eps)})
-        env.close()
+            kw = _merge(env_kwargs or {}, policy_env_overrides(spec))
+            env = gymnasium.make("wagon_env/WagonDamping-v0", preset=preset, **kw)
+            policy = make_policy(spec, control_period=env.unwrapped.control_period)
+            eps = [run_episode(env, policy, seed + i,
+                               {**options, "track_seed": HELD_OUT_SEED + seed + i})
+                   for i in range(episodes)]
+            env.close()
+            row = {"policy": policy_name(spec), "scenario": scenario, **metrics(eps),
+                   "mean_return": float(np.mean([e["rewards"].sum() for e in eps])),
+                   "terminations": ";".join(e["termination_reason"] or "-" for e in eps)}
+            if ramp is not None:
+                res = critical_speed(policy, preset, options, env_kwargs=kw, seed=seed,
+                                     **dict(ramp))
+                row["critical_speed"] = res["critical_speed"]
+                row["ramp"] = res
+            rows.append(row)
     return rows
 
 
@@ -176,8 +287,10 @@ def write_results(rows: Sequence[Mapping[str, Any]], out: str | Path) -> list[Pa
     paths = [atomic_write_text(out / "evaluation.csv", csv)]
     head = [f"{m} [{u}]" for m, u in METRICS]
     md = ["# Evaluation", "",
-          "Pooled over fixed-seed episodes per scenario (`agents/evaluate.py`). "
-          "critical_speed: NaN, the speed ramp with a controller is not implemented yet.", "",
+          "Pooled over fixed-seed episodes per scenario on held-out irregularity seeds "
+          "(`agents/evaluate.py`). critical_speed: lowest speed of the down-ramp with the "
+          "controller in the loop at which an oscillation survives (NaN: none survives, or "
+          "no ramp run).", "",
           "| policy | scenario | " + " | ".join(head) + " | return | end |",
           "|" + "---|" * (len(COLUMNS) + 2)]
     for r in rows:
@@ -199,13 +312,35 @@ def write_results(rows: Sequence[Mapping[str, Any]], out: str | Path) -> list[Pa
         fig.tight_layout()
         paths.append(atomic_savefig(fig, out / f"evaluation_{metric}.png", dpi=80))
         plt.close(fig)
+    for scenario in scenarios:
+        ramps = [r for r in rows if r["scenario"] == scenario and "ramp" in r]
+        if not ramps:
+            continue
+        fig, ax = plt.subplots(figsize=(6.4, 3.6))
+        for r in ramps:
+            res = r["ramp"]
+            amp = np.where(np.isfinite(res["amplitude"]), res["amplitude"], np.nan)
+            ax.plot(res["speed"] * 3.6, amp * 1e3, "o-", ms=3, label=r["policy"])
+            bad = ~np.isfinite(res["amplitude"])
+            if bad.any():
+                ax.plot(res["speed"][bad] * 3.6, np.full(bad.sum(), 8.0), "x", color="k")
+        ax.axhline(SURVIVAL_AMPLITUDE * 1e3, color="0.6", lw=0.8, ls="--")
+        ax.set_xlabel("speed [km/h] (down-ramp, each speed from the last state)")
+        ax.set_ylabel("leading wheelset lat. amplitude [mm]")
+        ax.set_title(f"{scenario}: speed ramp, passive vs active (x: derailment stop)",
+                     fontsize=9)
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        paths.append(atomic_savefig(fig, out / f"bifurcation_{scenario}.png", dpi=80))
+        plt.close(fig)
     return paths
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Arguments of ``wagon-env evaluate``."""
     parser.add_argument("--policies", nargs="+", default=["passive", "skyhook"],
-                        help="passive | skyhook | path/to/model.zip")
+                        help="passive | kbps | viscous | viscous-best | skyhook | reference | "
+                        "path/to/model.zip")
     parser.add_argument("--model", action="append", default=[],
                         help="trained model zip to add to the policies (repeatable)")
     parser.add_argument("--scenarios", nargs="+", default=list(DEFAULT_SCENARIOS))
@@ -214,13 +349,29 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--duration", type=float, default=None,
                         help="episode length override [s]")
     parser.add_argument("--out", default="docs/results")
+    parser.add_argument("--no-ramp", action="store_true",
+                        help="skip the critical-speed ramps (critical_speed = NaN)")
+    parser.add_argument("--ramp-step", type=float, default=10.0, help="ramp step [km/h]")
+    parser.add_argument("--ramp-hold", type=float, default=6.0,
+                        help="time at each ramp speed [s]")
 
 
 def run(args: argparse.Namespace) -> int:
     """``wagon-env evaluate``."""
+    from agents.controllers import CONTROLLERS
+
+    for spec in [*args.policies, *args.model]:
+        if spec not in (*CONTROLLERS, "reference") and not spec.endswith(".zip"):
+            raise SystemExit(f"--policies: {spec!r} is not one of {', '.join(CONTROLLERS)}, "
+                             "reference or a model .zip")
+        if spec.endswith(".zip") and not Path(spec).exists():
+            raise SystemExit(f"--policies: model {spec!r} does not exist")
+    for name in args.scenarios:
+        parse_scenario(name)  # fail before any run
     kw = {} if args.duration is None else {"episode": {"duration": args.duration}}
+    ramp = None if args.no_ramp else {"step_kmh": args.ramp_step, "hold": args.ramp_hold}
     rows = evaluate([*args.policies, *args.model], args.scenarios, episodes=args.episodes,
-                    seed=args.seed, env_kwargs=kw)
+                    seed=args.seed, env_kwargs=kw, ramp=ramp)
     for p in write_results(rows, args.out)[:2]:
         print(f"wrote {p}")
     return 0

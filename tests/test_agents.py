@@ -11,7 +11,13 @@ import pytest
 
 import wagon_env  # noqa: F401  (registers the env ids)
 from agents import evaluate as ev
-from agents.controllers import LinearFeedbackPolicy, PassivePolicy, SkyhookPolicy
+from agents.controllers import (
+    LinearFeedbackPolicy,
+    PassivePolicy,
+    SkyhookPolicy,
+    ViscousPolicy,
+    make_controller,
+)
 
 SHORT = {"episode": {"duration": 0.5}}  # s of simulated running: 50 control steps
 
@@ -65,6 +71,67 @@ def test_linear_feedback_policy() -> None:
         LinearFeedbackPolicy(np.zeros((5, 30)))
 
 
+def test_viscous_policy_opposes_the_stroke_rate_like_a_damper() -> None:
+    pol = ViscousPolicy(c_lateral=30.0e3, c_yaw=100.0e3)
+    obs = np.zeros((1, 30), dtype=np.float32)
+    obs[0, 11] = 0.5   # lateral stroke rate box 0: +0.05 m/s
+    obs[0, 16] = -1.0  # yaw stroke rate ws 1: -0.03 m/s
+    act, _ = pol.predict(obs)
+    # F = +c v along the stroke (on the carbody): the passive damper's sign convention
+    np.testing.assert_allclose(act[0, 0], 30.0e3 * 0.05 / 1.0e4, rtol=1e-6)
+    np.testing.assert_allclose(act[0, 5], -100.0e3 * 0.03 / 1.5e4, rtol=1e-6)
+    assert np.all(act[0, [1, 2, 3, 4]] == 0.0)
+    obs[0, 11] = 5.0  # 0.5 m/s: saturates at F_max
+    assert pol.predict(obs)[0][0, 0] == 1.0
+    with pytest.raises(ValueError, match="c_lateral"):
+        ViscousPolicy(c_lateral=-1.0)
+    # in the loop it absorbs power: mean F v > 0 over an episode
+    env = gymnasium.make("wagon_env/WagonDamping-v0", preset="test_100", **SHORT)
+    out = ev.run_episode(env, pol, seed=1)
+    from wagon_env.sim import outputs as O
+
+    assert out["F"].shape[1] == 6 and np.abs(out["F"]).max() > 0.0
+    row = env.unwrapped.sim.measure()
+    assert np.isfinite(row[O.O_DAMP_V:O.O_DAMP_V + 6]).all()
+    with pytest.raises(ValueError, match="unknown controller"):
+        make_controller("lqr-typo")
+
+
+def test_training_seeds_are_disjoint_from_the_evaluation_seeds() -> None:
+    from wagon_env.envs.presets import load_preset
+
+    for preset in ("train_laden", "train_random"):
+        lo, hi = load_preset(preset)["randomise"]["track_seed"]
+        assert hi < ev.HELD_OUT_SEED, preset
+
+
+def test_env_set_speed_keeps_the_state_and_updates_the_speed_signal() -> None:
+    env = gymnasium.make("wagon_env/WagonDamping-v0", preset="laden_120", **SHORT)
+    obs0, _ = env.reset(seed=0)
+    env.step(np.zeros(6, dtype=np.float32))
+    x = env.unwrapped.sim.x.copy()
+    env.unwrapped.set_speed(100.0 / 3.6)
+    assert np.array_equal(env.unwrapped.sim.x, x)
+    obs, _, _, _, info = env.step(np.zeros(6, dtype=np.float32))
+    assert info["speed"] == pytest.approx(100.0 / 3.6)
+    assert obs[23] == pytest.approx(1.0)  # speed / (100 km/h)
+    assert obs0[23] == pytest.approx(1.2)
+    with pytest.raises(ValueError, match="speed"):
+        env.unwrapped.set_speed(-1.0)
+
+
+def test_critical_speed_ramp_with_the_controller_in_the_loop() -> None:
+    ramp = ev.critical_speed(PassivePolicy(), "laden_120", step_kmh=40.0, hold=3.0,
+                             v_start_kmh=160.0, v_stop_kmh=80.0)
+    np.testing.assert_allclose(ramp["speed"] * 3.6, [160.0, 120.0, 80.0])
+    amp = ramp["amplitude"]
+    assert amp[0] > 2.0e-3  # the laden wagon hunts at 160 km/h after the kick
+    assert amp[2] < amp[0]  # ... and the oscillation shrinks on the way down
+    assert ramp["critical_speed"] in ramp["speed"][amp > ev.SURVIVAL_AMPLITUDE]
+    with pytest.raises(ValueError, match="ramp"):
+        ev.ramp_speeds(50.0, 160.0)
+
+
 def test_parse_scenario() -> None:
     preset, opts = ev.parse_scenario("laden_120_kx3ky2_high")
     assert preset == "laden_120"
@@ -76,7 +143,7 @@ def test_parse_scenario() -> None:
 
 def test_evaluation_writes_csv(tmp_path) -> None:
     rc = ev.main(["--policies", "passive", "skyhook", "--scenarios", "test_100_kx3ky3_low",
-                  "--episodes", "1", "--duration", "0.5", "--out", str(tmp_path)])
+                  "--episodes", "1", "--duration", "0.5", "--out", str(tmp_path), "--no-ramp"])
     assert rc == 0
     with open(tmp_path / "evaluation.csv", newline="") as f:
         rows = list(csv.DictReader(f))

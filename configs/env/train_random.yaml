@@ -12,7 +12,7 @@ randomise:
   contact_combination: [s1002_50e3_1in30_1435, s1002_bv50i30w_1431]  # low (lambda_e ~ 0.12) and high (~0.42) conicity, thesis sec. 5
   mu: [0.3, 0.45]              # -, dry-to-damp rail (thesis uses 0.4, 0.3 variant)
   track: [qn1, qn2]            # EN 14363 track quality levels (thesis sec. 4.1, 5.6)
-  track_seed: [0, 999999]      # irregularity realisation
+  track_seed: [0, 499999]      # irregularity realisations for training (evaluation: >= 900000, held out)
 disturbance:
   amplitude: [0.0, 0.008]      # m, from none to full flange clearance
   position: [15.0, 60.0]       # m

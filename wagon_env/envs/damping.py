@@ -28,6 +28,7 @@ from wagon_env.envs import observations as obs_mod
 from wagon_env.envs.episode import EpisodeFactory
 from wagon_env.envs.presets import load_preset
 from wagon_env.envs.rewards import NONE, NUMERICAL, REASONS, TERMS, RewardModel
+from wagon_env.sim import pindex as p
 
 INFO_TERMS = tuple(f"reward_{t}" for t in TERMS)
 DIAGNOSTICS = ("y_over_q_max", "sum_y_max", "q_min_ratio", "ws_y_max", "cb_acc_y_max")
@@ -177,6 +178,16 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
         if self.render_mode == "human":
             self.render()
         return obs.copy(), reward, terminated, truncated, info
+
+    def set_speed(self, speed: float) -> None:
+        """Change the running speed mid-episode [m/s], keeping the state (the speed-ramp
+        method of thesis ch. 5 with a controller in the loop). The episode's step budget is
+        kept; the distance-based checks and the speed observation follow the new speed."""
+        if self.sim is None:
+            raise RuntimeError("call reset() before set_speed()")
+        self.sim.speed = float(speed)  # validates the range
+        self._P[0, p.SPEED] = self.sim.speed
+        self._ds[0] = self.sim.speed * self.control_period
 
     def render(self) -> np.ndarray | None:
         if self.render_mode is None:
