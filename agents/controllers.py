@@ -167,14 +167,16 @@ def best_viscous_setting(path: str | Path | None = None) -> dict[str, float]:
     return {"c_lateral": float(data["c_lateral"]), "c_yaw": float(data["c_yaw"])}
 
 
-CONTROLLERS = ("passive", "kbps", "viscous", "viscous-best", "skyhook")
+CONTROLLERS = ("passive", "kbps", "viscous", "viscous-best", "skyhook", "lqr")
 
 
 def make_controller(name: str, control_period: float = 0.01) -> Any:
     """Controller by name (``CONTROLLERS``): ``passive`` (zero action), ``kbps`` (zero action
     on the env's ``active+passive`` mode: the test's passive dampers alone, see
     ``agents.evaluate.policy_env_overrides``), ``viscous`` (Kbps values through the
-    actuators), ``viscous-best`` (best setting of the sweep) or ``skyhook``."""
+    actuators), ``viscous-best`` (best setting of the sweep), ``skyhook`` or ``lqr``
+    (full-state LQR designed for the laden wagon at 120 km/h, ``agents/lqr.py``; needs the
+    env's ``full`` observation)."""
     if name in ("passive", "kbps"):
         return PassivePolicy()
     if name == "viscous":
@@ -183,4 +185,8 @@ def make_controller(name: str, control_period: float = 0.01) -> Any:
         return ViscousPolicy(**best_viscous_setting())
     if name == "skyhook":
         return SkyhookPolicy(control_period=control_period)
+    if name == "lqr":
+        from agents.lqr import LQRPolicy
+
+        return LQRPolicy()
     raise ValueError(f"unknown controller {name!r}: one of {', '.join(CONTROLLERS)}")

@@ -12,7 +12,8 @@ seeds below 500000); the metrics are pooled over all samples (one per control st
 
 Policies: ``passive`` (no supplementary dampers), ``kbps`` (the test's passive viscous
 dampers), ``viscous`` / ``viscous-best`` (viscous damping through the actuators, Kbps values
-/ best of ``python -m agents.passive_sweep``), ``skyhook``, ``reference`` (the committed
+/ best of ``python -m agents.passive_sweep``), ``skyhook``, ``lqr`` (full-state LQR on the
+linearised model, ``agents/lqr.py``), ``reference`` (the committed
 trained policy ``agents/reference/model.zip``) or a path to a model zip.
 
 The critical speed of each (policy, scenario) comes from a speed ramp with the controller in
@@ -60,14 +61,38 @@ REFERENCE_MODEL = Path(__file__).resolve().parent / "reference" / "model.zip"
 SURVIVAL_AMPLITUDE = 5.0e-4
 
 
+#: load names -> the env preset whose load case they run (speed from the name)
+LOAD_PRESETS = {"laden": "laden_120", "empty": "empty_100", "test": "test_100"}
+_LOAD_SPEED = re.compile(r"(?P<load>laden|empty|test)_(?P<kmh>\d+)")
+
+
 def parse_scenario(name: str) -> tuple[str, dict[str, Any]]:
-    """(preset, reset options) of a scenario name ``<preset>_kx<i>ky<j>_<low|high>``."""
+    """(preset, reset options) of a scenario name ``<preset>_kx<i>ky<j>_<low|high>``.
+
+    ``<preset>`` is an env preset (``configs/env``) or ``<laden|empty|test>_<km/h>``: the
+    preset of that load case (``LOAD_PRESETS``) run at that speed."""
     m = _SCENARIO.fullmatch(name)
     if m is None:
         raise ValueError(f"scenario {name!r}: expected <preset>_kx<1-5>ky<1-5>_<low|high>")
-    return m["preset"], {"suspension_longitudinal": f"kx{m['kx']}",
-                         "suspension_lateral": f"ky{m['ky']}",
-                         "contact_combination": CONTACT[m["con"]]}
+    options: dict[str, Any] = {"suspension_longitudinal": f"kx{m['kx']}",
+                               "suspension_lateral": f"ky{m['ky']}",
+                               "contact_combination": CONTACT[m["con"]]}
+    preset = m["preset"]
+    from wagon_env.config import config_path
+
+    try:
+        config_path(preset, folder="env")
+    except (FileNotFoundError, ValueError):
+        ls = _LOAD_SPEED.fullmatch(preset)
+        if ls is None:
+            raise ValueError(f"scenario {name!r}: {preset!r} is neither an env preset nor "
+                             "<laden|empty|test>_<km/h>") from None
+        kmh = float(ls["kmh"])
+        if not 10.0 <= kmh <= 250.0:
+            raise ValueError(f"scenario {name!r}: speed {kmh:g} km/h outside 10-250 km/h")
+        preset = LOAD_PRESETS[ls["load"]]
+        options["speed"] = kmh / 3.6
+    return preset, options
 
 
 def make_policy(spec: str, control_period: float = 0.01) -> Any:
@@ -91,8 +116,13 @@ def policy_name(spec: str) -> str:
 
 
 def policy_env_overrides(spec: str) -> dict[str, Any]:
-    """Env keyword arguments a policy needs: ``kbps`` runs on the ``active+passive`` mode."""
-    return {"damper_mode": "active+passive"} if spec == "kbps" else {}
+    """Env keyword arguments a policy needs: ``kbps`` runs on the ``active+passive`` mode,
+    ``lqr`` reads the ``full`` (state) observation."""
+    if spec == "kbps":
+        return {"damper_mode": "active+passive"}
+    if spec == "lqr":
+        return {"observation": "full"}
+    return {}
 
 
 def _merge(a: Mapping[str, Any], b: Mapping[str, Any]) -> dict[str, Any]:
@@ -339,8 +369,8 @@ def write_results(rows: Sequence[Mapping[str, Any]], out: str | Path) -> list[Pa
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Arguments of ``wagon-env evaluate``."""
     parser.add_argument("--policies", nargs="+", default=["passive", "skyhook"],
-                        help="passive | kbps | viscous | viscous-best | skyhook | reference | "
-                        "path/to/model.zip")
+                        help="passive | kbps | viscous | viscous-best | skyhook | lqr | "
+                        "reference | path/to/model.zip")
     parser.add_argument("--model", action="append", default=[],
                         help="trained model zip to add to the policies (repeatable)")
     parser.add_argument("--scenarios", nargs="+", default=list(DEFAULT_SCENARIOS))

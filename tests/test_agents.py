@@ -139,6 +139,10 @@ def test_parse_scenario() -> None:
                     "contact_combination": "s1002_bv50i30w_1431"}
     with pytest.raises(ValueError):
         ev.parse_scenario("laden_120_low")
+    preset, opts = ev.parse_scenario("empty_140_kx1ky5_low")  # load + speed, no such preset
+    assert preset == "empty_100" and opts["speed"] == pytest.approx(140.0 / 3.6)
+    with pytest.raises(ValueError, match="neither an env preset"):
+        ev.parse_scenario("freight_120_kx3ky3_low")
 
 
 def test_evaluation_writes_csv(tmp_path) -> None:
@@ -207,3 +211,26 @@ def test_off_policy_configs_train(tmp_path, algo: str) -> None:
     assert type(pol.model).__name__ == algo.upper()
     act, _ = pol.predict(np.zeros(30, dtype=np.float32))
     assert act.shape == (6,) and np.all(np.abs(act) <= 1.0)
+
+
+def test_lqr_designed_on_the_linearised_model() -> None:
+    from agents.lqr import LQRPolicy, linearise
+
+    A, B, x0, scale = linearise("kbps_laden", 120.0 / 3.6)
+    from wagon_env.sim import layout as L
+
+    assert A.shape == (L.N_STATE, L.N_STATE) and B.shape == (L.N_STATE, 6)
+    # inputs act on the actuator force states only, through the lag 1/tau
+    nz = np.nonzero(np.abs(B).max(axis=1))[0]
+    assert set(nz) == set(range(L.D0, L.D0 + 6))
+    # position rows of A are the velocity identity
+    np.testing.assert_allclose(A[:L.N_POS, L.V0:L.V0 + L.N_POS], np.eye(L.N_POS), atol=1e-6)
+    pol = LQRPolicy(r=0.1)
+    assert pol.gain.shape == (6, L.N_STATE) and np.isfinite(pol.gain).all()
+    assert pol.closed_loop_growth <= pol.open_loop_growth + 1e-6
+    with pytest.raises(ValueError, match="full-state"):
+        pol.predict(np.zeros(30))
+    env = gymnasium.make("wagon_env/WagonDamping-v0", preset="laden_120", observation="full",
+                         **SHORT)
+    out = ev.run_episode(env, pol, seed=0)
+    assert len(out["rewards"]) == 50 and np.abs(out["F"]).max() > 0.0

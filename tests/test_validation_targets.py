@@ -51,7 +51,7 @@ def test_thesis_like_empty_results_meet_the_empty_targets() -> None:
     t = _by_key(V.evaluate(_thesis_like_empty(), conicity=_uic519_like))
     for key in ("empty_vcrit", "empty_cb_freq", "empty_cb_amp", "empty_flange", "klingel"):
         assert t[key].met is True, (key, t[key].simulated)
-    assert t["empty_vcrit"].simulated == "74 km/h"
+    assert t["empty_vcrit"].simulated.startswith("74 km/h")
     assert t["yaw_eigenfrequency"].met is True
     # with the nominal 0.12 at every amplitude, 2.28 Hz at 80 km/h exceeds f_free (2.09 Hz)
     assert _by_key(V.evaluate(_thesis_like_empty()))["klingel"].met is False
@@ -62,7 +62,7 @@ def test_wrong_results_fail_with_the_number_and_a_reason() -> None:
     r["empty_down"] = _ramp("empty_down", np.arange(160, 49, -2),
                             np.where(np.arange(160, 49, -2) >= 92, 7.6, 0.0), 1.6)
     t = _by_key(V.evaluate(r, hints={"*": "because"}))
-    assert t["empty_vcrit"].met is False and t["empty_vcrit"].simulated == "92 km/h"
+    assert t["empty_vcrit"].met is False and t["empty_vcrit"].simulated.startswith("92 km/h")
     assert t["empty_vcrit"].why == "because"
     assert t["empty_cb_freq"].met is False and "1.60" in t["empty_cb_freq"].simulated
     assert t["empty_cb_amp"].met is False
@@ -141,7 +141,7 @@ def test_validate_command_end_to_end_reduced(tmp_path, monkeypatch) -> None:
     args = parser.parse_args(["--out", str(tmp_path), "--quick", "--no-progress"])
     assert cli_validate.run(args) == 0
     text = (tmp_path / "VALIDATION.md").read_text()
-    assert "| 1 | empty 6.5 t (Fig. 25) | non-linear critical speed |" in text
+    assert "| 1 | empty 6.5 t (Fig. 25) | non-linear critical speed (" in text
     for png in ("fig25_empty.png", "fig49_forces.png", "fig37_ontrack.png", "fig27_klingel.png"):
         assert (tmp_path / "validation" / png).stat().st_size > 10_000
     assert sorted(p.name for p in (tmp_path / "validation" / "cache").glob("*.csv")) == sorted(
@@ -168,6 +168,42 @@ def test_dynamic_hints_explain_dead_ramps_and_unconverged_dt() -> None:
     hints = cli_validate.dynamic_hints({"empty_down": dead}, [
         {"speed_kmh": 160, "signal": "Q11r", "rms_dt": 2.0, "rms_dt2": 1.0, "rel_change": 1.0}])
     assert "no oscillation survives" in hints["empty_vcrit"]
-    assert "not converged" in hints["dt_rms"] and "+100 %" in hints["dt_rms"]
+    assert "not converged" in hints["dt_rms"] and "+100.0 %" in hints["dt_rms"]
     t = _by_key(V.evaluate({"empty_down": dead}, hints=hints))
     assert t["empty_vcrit"].met is False and "survives" in t["empty_vcrit"].why
+
+
+def test_empty_targets_use_the_carbody_branch_ramp_too() -> None:
+    """From 160 km/h the empty wagon may stay flange-to-flange and then come to rest; the
+    140 km/h down-ramp finds the carbody-hunting branch: the targets take both ramps."""
+    v = np.arange(160, 49, -2)
+    flange_only = _ramp("empty_down", v, np.where(v >= 126, 7.0, 0.0),
+                        np.where(v >= 126, 5.0, math.nan))
+    vb = np.arange(140, 49, -2)
+    cb = _ramp("empty_cb_down", vb, np.where(vb >= 76, 4.5, 0.0),
+               np.where(vb >= 76, 2.2, math.nan))
+    alone = _by_key(V.evaluate({"empty_down": flange_only}))
+    assert alone["empty_vcrit"].met is False
+    both = _by_key(V.evaluate({"empty_down": flange_only, "empty_cb_down": cb}))
+    assert both["empty_vcrit"].met is True
+    assert both["empty_vcrit"].simulated.startswith("76 km/h")
+    assert both["empty_cb_freq"].met is True and both["empty_cb_amp"].met is True
+    hints = cli_validate.dynamic_hints({"empty_down": flange_only}, [])
+    assert "empty_down: flange 126-160 km/h (7.0-7.0 mm, 5.0-5.0 Hz)" in hints["empty_vcrit"]
+
+
+def test_step_size_criterion_judges_filtered_forces_not_raw_ones() -> None:
+    rows = [{"speed_kmh": 80, "signal": "Q11r (raw)", "rms_dt": 1.03, "rms_dt2": 1.0,
+             "rel_change": 0.03, "criterion": False},
+            {"speed_kmh": 80, "signal": "Q11r (20 Hz low-pass)", "rms_dt": 1.001,
+             "rms_dt2": 1.0, "rel_change": 0.001, "criterion": True}]
+    t = _by_key(V.evaluate({}, dt_rms=rows))
+    assert t["dt_rms"].met is True and "3.0 %" in t["dt_rms"].simulated
+    rows[1]["rel_change"] = 0.02
+    t = _by_key(V.evaluate({}, dt_rms=rows))
+    assert t["dt_rms"].met is False and "low-pass" in t["dt_rms"].simulated
+    fs = 2000.0
+    tt = np.arange(0, 2.0, 1 / fs)
+    x = np.sin(2 * np.pi * 2.0 * tt) + np.sin(2 * np.pi * 400.0 * tt)
+    y = V.lowpass(x, fs)
+    assert np.std(y[500:-500] - np.sin(2 * np.pi * 2.0 * tt[500:-500])) < 0.01

@@ -23,7 +23,8 @@ from wagon_env.analysis.limit_cycle import KMH, ConvergenceCriterion
 
 # (file, ramps, title) of the limit-cycle figures, thesis numbering
 FIGURES: list[tuple[str, list[str], str]] = [
-    ("fig25_empty.png", ["empty_down", "empty_up"], "empty 6.5 t, kx3/ky3 (thesis Fig. 25)"),
+    ("fig25_empty.png", ["empty_down", "empty_cb_down", "empty_up"],
+     "empty 6.5 t, kx3/ky3 (thesis Fig. 25): down-ramps from 160 and 140 km/h, up-ramp"),
     ("fig30_load.png", ["empty_down", "empty_up", "laden_down", "laden_up"],
      "6.5 t vs 22.5 t, nominal conicity (Fig. 30)"),
     ("fig29_model.png", ["laden_down", "laden_previous_down"],
@@ -37,7 +38,8 @@ FIGURES: list[tuple[str, list[str], str]] = [
                                                     "(Fig. 36)"),
     ("fig38_39_wear_laden.png", ["laden_new_down", "laden_down", "laden_worn_down"],
      "laden: new kx4/ky1, intermediate kx3/ky3, worn kx1/ky5 (Fig. 38)"),
-    ("fig38_39_wear_empty.png", ["empty_new_down", "empty_down", "empty_worn_down"],
+    ("fig38_39_wear_empty.png", ["empty_new_down", "empty_new_cb_down", "empty_down",
+                                 "empty_cb_down", "empty_worn_down", "empty_worn_cb_down"],
      "empty: new, intermediate, worn (Fig. 39)"),
     ("fig40_vertical.png", ["laden_down", "laden_v6_down"],
      "laden: 14 % vs 6 % vertical friction (Fig. 40)"),
@@ -45,7 +47,8 @@ FIGURES: list[tuple[str, list[str], str]] = [
      "laden: mass-centre height 1.4 / 1.8 / 2.2 m (Fig. 42)"),
     ("fig43_variable.png", ["laden_down", "laden_variable_down"],
      "laden: constant vs variable characteristics (Fig. 43)"),
-    ("fig44_45_play.png", ["laden_down", "laden_play_down", "empty_down", "empty_play_down"],
+    ("fig44_45_play.png", ["laden_down", "laden_play_down", "empty_cb_down",
+                           "empty_play_cb_down"],
      "rigid connection vs 0.4 mm bearing play (Fig. 44-45)"),
     ("fig_dt.png", ["empty_down", "empty_halfdt_down"], "empty: dt vs dt/2 (step-size study)"),
 ]
@@ -54,9 +57,11 @@ FIGURES: list[tuple[str, list[str], str]] = [
 HINTS = {
     "empty_flange": "no flange-bounded 4.5-6 Hz motion: depends on the contact geometry "
                     "(amplitude-dependent conicity, flange) of the contact module",
-    "curve_radial": "the kernel puts wheelset and carbody yaw in different track frames "
-                    "without the heading difference a·κ, so radial alignment needs no "
-                    "longitudinal suspension deflection (see docs/model/analysis.md)",
+    "curve_radial": "the leading wheelset also stays radial with mu 0.3: the longitudinal "
+                    "creep forces available at mu 0.3 still exceed the break-out of the "
+                    "estimated kx3 longitudinal friction elements (Table 3 values lost, "
+                    "fd estimated); the thesis' loss of steering needs a larger break-out "
+                    "force or less creep force (Kalker reduction) than estimated here",
     "curve_q_outer": "quasi-static load transfer: mass-centre height, cant, contact angles",
     "ontrack_freq": "carbody modes (lower sway) of the 18 t test wagon on QN2",
 }
@@ -153,7 +158,8 @@ def run(args: argparse.Namespace) -> int:
                if r.case.name.startswith("kx5")), None)
     plot_curve_longitudinal(fig50, vdir / "fig50_longitudinal.png", k2_line=k2,
                             title="kx5/ky1, leading wheelset (thesis Fig. 50)")
-    _plot_klingel(ramps.get("empty_down"), vdir / "fig27_klingel.png")
+    _plot_klingel(ramps.get("empty_cb_down", ramps.get("empty_down")),
+                  vdir / "fig27_klingel.png")
     _plot_ontrack(ontrack_res, ontrack, vdir / "fig37_ontrack.png")
 
     # ------------------------------------------------------------ report
@@ -186,14 +192,62 @@ def dynamic_hints(ramps: dict, dt_rows: list) -> dict[str, str]:
             if load == "empty" and key in ("v6_direction", "height_freq", "previous_model"):
                 continue
             out.setdefault(key, text)
-    if dt_rows and max(abs(r["rel_change"]) for r in dt_rows) >= 0.01:
-        worst = max(dt_rows, key=lambda r: abs(r["rel_change"]))
+    crit_rows = [r for r in dt_rows if r.get("criterion", True)]
+    if crit_rows and max(abs(r["rel_change"]) for r in crit_rows) >= 0.01:
+        worst = max(crit_rows, key=lambda r: abs(r["rel_change"]))
         text = (f"the integration is not converged at this dt: {worst['signal']} at "
-                f"{worst['speed_kmh']:g} km/h changes {worst['rel_change'] * 100:+.0f} % with "
-                "dt/2 (kernel/contact issue)")
+                f"{worst['speed_kmh']:g} km/h changes {worst['rel_change'] * 100:+.1f} % with "
+                "dt/2")
         out["dt_rms"] = text
         out["dt_vcrit"] = text
+    # every other target not met: what its ramps did (facts, so the reader sees why)
+    for key, names in TARGET_RAMPS.items():
+        facts = [ramp_facts(ramps[n]) for n in names if n in ramps]
+        if facts:
+            out.setdefault(key, "ramps: " + "; ".join(facts))
     return out
+
+
+#: the ramps a target is decided on (for the "why" of targets not met)
+TARGET_RAMPS = {
+    "empty_vcrit": ["empty_down", "empty_cb_down"],
+    "empty_cb_freq": ["empty_down", "empty_cb_down"],
+    "empty_cb_amp": ["empty_down", "empty_cb_down"],
+    "load_vcrit": ["empty_down", "empty_cb_down", "laden_down"],
+    "hc_gone_above_124": ["laden_hc_down", "laden_hc_up"],
+    "hc_flange_onset": ["laden_up320", "laden_hc_up320"],
+    "height_freq": ["laden_down", "laden_h18_down", "laden_h22_down"],
+    "flex_laden": ["laden_down", "laden_rigid_down"],
+    "flex_empty": ["empty_down", "empty_cb_down", "empty_rigid_down", "empty_rigid_cb_down"],
+    "previous_model": ["laden_down", "laden_previous_down"],
+    "wear_laden": ["laden_new_down", "laden_down", "laden_worn_down"],
+    "wear_empty": ["empty_new_down", "empty_new_cb_down", "empty_down", "empty_cb_down",
+                   "empty_worn_down", "empty_worn_cb_down"],
+    "laden_play_down": ["laden_down", "laden_play_down"],
+    "empty_play_down": ["empty_down", "empty_cb_down", "empty_play_down",
+                        "empty_play_cb_down"],
+    "laden_variable_down": ["laden_down", "laden_variable_down"],
+}
+
+
+def ramp_facts(r: Any) -> str:
+    """One-line summary of a ramp: attractor bands with amplitude and frequency, v_crit."""
+    parts = []
+    for cls in ("carbody", "flange", "other", "failed"):
+        m = r.where(cls)
+        if m.any():
+            v = r.speed[m] / KMH
+            txt = f"{cls} {v.min():.0f}-{v.max():.0f} km/h"
+            if cls != "failed":
+                a = r.ws_amp[m] * 1e3
+                f = r.freq[m]
+                txt += f" ({a.min():.1f}-{a.max():.1f} mm"
+                if np.isfinite(f).any():
+                    txt += f", {np.nanmin(f):.1f}-{np.nanmax(f):.1f} Hz"
+                txt += ")"
+            parts.append(txt)
+    body = ", ".join(parts) if parts else "no oscillation survives the kick (decays at every speed)"
+    return f"{r.name}: {body}"
 
 
 def _targets_csv(targets: list) -> str:
@@ -308,12 +362,16 @@ def report(targets: list, ramps: dict, curves: dict, ontrack: dict, dt_rows: lis
     L += ["## Step-size convergence", "",
           "Halving dt (DESIGN.md: critical speed change < 1 km/h, RMS change < 1 %). Critical "
           "speed: empty down-ramp with dt and dt/2 (the ramp step limits the resolution). RMS "
-          "about the mean over the kick response at fixed speed:", "",
+          "about the mean over the kick response at fixed speed, every step recorded; wheel-rail "
+          "forces low-pass filtered at 20 Hz as EN 14363 evaluates them (the raw rows, marked "
+          "*, are dominated by the 300-500 Hz wheel-on-rail vertical mode and are not a "
+          "criterion):", "",
           "| speed [km/h] | signal | RMS dt | RMS dt/2 | change |", "|---|---|---|---|---|"]
     for r in dt_rows:
-        L.append(f"| {r['speed_kmh']:g} | {r['signal']} | {r['rms_dt']:.4g} | "
+        star = "" if r.get("criterion", True) else " *"
+        L.append(f"| {r['speed_kmh']:g} | {r['signal']}{star} | {r['rms_dt']:.4g} | "
                  f"{r['rms_dt2']:.4g} | {r['rel_change'] * 100:+.3f} % |")
-    L += ["", "## Regenerate", "", "```", "wagon-env validate --out docs --step 2 --reuse",
+    L += ["", "## Regenerate", "", "```", "wagon-env validate --out docs --step 1 --reuse",
           "```", "Cached ramps: `docs/validation/cache/*.csv` (key = case + model sources).", ""]
     return "\n".join(L)
 

@@ -76,6 +76,28 @@ RAMPS: list[RampSpec] = [
 ]
 
 
+def branch_twin(name: str) -> str:
+    """Name of the 140 km/h twin of an empty down-ramp (``empty_down`` -> ``empty_cb_down``)."""
+    return name[:-len("_down")] + "_cb_down"
+
+
+# Every empty down-ramp has a twin started at 140 km/h, where the kick from rest settles on
+# the carbody-hunting branch: from 160 km/h the empty wagon runs flange to flange down to
+# ~125 km/h, and the collapse of that branch passes below the unstable cycle that bounds
+# the carbody-hunting basin, so the 160 km/h ramp alone never sees carbody hunting
+# (docs/model/analysis.md). A critical speed is the lowest over a ramp and its twin.
+RAMPS += [RampSpec(branch_twin(s.name), s.config, dict(s.overrides), vmax=140.0)
+          for s in list(RAMPS) if s.name.startswith("empty") and s.name.endswith("_down")
+          and s.name != "empty_halfdt_down"]
+
+
+def branch_critical_speed(R: Mapping[str, RampResult], name: str) -> float:
+    """Lowest critical speed of ramp ``name`` and its 140 km/h twin (NaN if neither)."""
+    vals = [R[n].critical_speed for n in (name, branch_twin(name)) if n in R]
+    vals = [v for v in vals if math.isfinite(v)]
+    return min(vals) if vals else math.nan
+
+
 def ramp_cases(step_kmh: float = 2.0, convergence: ConvergenceCriterion | None = None,
                dt: float | None = None, only: Sequence[str] | None = None) -> list[RampCase]:
     """The validation ramps as :class:`RampCase` (``dt`` = reference step for the study)."""
@@ -185,24 +207,27 @@ def evaluate(ramps: Mapping[str, RampResult], curves: Mapping[str, Any] | None =
             why = hints.get(key, hints.get("*", ""))
         T.append(Target(key, group, text, thesis, sim, met, why, fig))
 
-    # ---------------- empty wagon (Fig. 25)
+    # ---------------- empty wagon (Fig. 25): both down-ramps (160 and 140 km/h starts)
     if "empty_down" in R:
-        ed = R["empty_down"]
-        vc = ed.critical_speed
-        add("empty_vcrit", "empty 6.5 t (Fig. 25)", "non-linear critical speed",
-            "73 km/h (± 8)", _kmh(vc), bool(math.isfinite(vc) and abs(vc / KMH - 73) <= 8),
-            fig="fig25_empty.png")
-        m = _sel(ed, "carbody", 80, 160)
-        f = ed.freq[m]
+        eds = [R[n] for n in ("empty_down", "empty_cb_down") if n in R]
+        crit = [r.critical_speed for r in eds if math.isfinite(r.critical_speed)]
+        vc = min(crit) if crit else math.nan
+        add("empty_vcrit", "empty 6.5 t (Fig. 25)", "non-linear critical speed (lowest speed "
+            "with a surviving oscillation on the down-ramps from 160 and 140 km/h)",
+            "73 km/h (± 8)", _kmh(vc) + " (" + " / ".join(
+                f"{r.name} {_kmh(r.critical_speed)}" for r in eds) + ")",
+            bool(math.isfinite(vc) and abs(vc / KMH - 73) <= 8), fig="fig25_empty.png")
+        sel = [(r, _sel(r, "carbody", 80, 160)) for r in eds]
+        f = np.concatenate([r.freq[m] for r, m in sel])
+        a = np.concatenate([r.ws_amp[m] for r, m in sel]) * 1e3
         add("empty_cb_freq", "empty 6.5 t (Fig. 25)",
             "carbody-hunting frequency over 80-160 km/h", "2.28-2.63 Hz (band 2.0-2.9)",
-            _range(f, "{:.2f}") + " Hz" if m.any() else "no carbody hunting",
-            bool(m.any() and np.all((f >= 2.0) & (f <= 2.9))), fig="fig25_empty.png")
-        a = ed.ws_amp[m] * 1e3
+            _range(f, "{:.2f}") + " Hz" if f.size else "no carbody hunting",
+            bool(f.size and np.all((f >= 2.0) & (f <= 2.9))), fig="fig25_empty.png")
         add("empty_cb_amp", "empty 6.5 t (Fig. 25)",
             "leading-wheelset amplitude of the carbody-hunting attractor",
-            "3.8-6.2 mm (band 3-7)", _range(a, "{:.1f}") + " mm" if m.any() else "-",
-            bool(m.any() and np.all((a >= 3.0) & (a <= 7.0))), fig="fig25_empty.png")
+            "3.8-6.2 mm (band 3-7)", _range(a, "{:.1f}") + " mm" if a.size else "-",
+            bool(a.size and np.all((a >= 3.0) & (a <= 7.0))), fig="fig25_empty.png")
         found = []
         for name in ("empty_down", "empty_up"):
             if name in R:
@@ -296,7 +321,8 @@ def evaluate(ramps: Mapping[str, RampResult], curves: Mapping[str, Any] | None =
                 bool(math.isfinite(eq) and ei > 0 and eq / ei < 0.5), why,
                 "fig50_longitudinal.png")
     # ---------------- linear estimates
-    lin = linear_checks(R.get("empty_down"), conicity)
+    # carbody-hunting points: the 140 km/h branch ramp when present
+    lin = linear_checks(R.get("empty_cb_down", R.get("empty_down")), conicity)
     for t in lin:
         add(*t)
     # ---------------- parameter effects (directions)
@@ -310,9 +336,16 @@ def evaluate(ramps: Mapping[str, RampResult], curves: Mapping[str, Any] | None =
             "< 1 km/h", f"{_kmh(v1)} (dt) vs {_kmh(v2)} (dt/2)",
             bool(both_nan or (math.isfinite(d) and d < 1.0)), fig="fig_dt.png")
     if dt_rms:
-        worst = max(abs(r["rel_change"]) for r in dt_rms)
-        add("dt_rms", "step size", "halving dt changes RMS outputs < 1 %", "< 1 %",
-            f"largest {worst * 100:.2f} %", bool(worst < 0.01))
+        crit = [r for r in dt_rms if r.get("criterion", True)]
+        top = max(crit, key=lambda r: abs(r["rel_change"]))
+        worst = abs(top["rel_change"])
+        raw = [abs(r["rel_change"]) for r in dt_rms if not r.get("criterion", True)]
+        note = (f"; unfiltered forces (300-500 Hz wheel-on-rail mode, not a criterion) up to "
+                f"{max(raw) * 100:.1f} %" if raw else "")
+        add("dt_rms", "step size", "halving dt changes RMS outputs < 1 % (forces 20 Hz "
+            "low-pass, EN 14363)", "< 1 %",
+            f"largest {worst * 100:.2f} % ({top['signal']}, {top['speed_kmh']:g} km/h){note}",
+            bool(worst < 0.01))
     return T
 
 
@@ -378,7 +411,7 @@ def _effects(R: Mapping[str, RampResult], add: Callable[..., None]) -> None:
     g = "parameter effects"
 
     def vc(n: str) -> float:
-        return R[n].critical_speed if n in R else math.nan
+        return branch_critical_speed(R, n) if n in R else math.nan
 
     if "empty_down" in R and "laden_down" in R:
         e, l_ = vc("empty_down"), vc("laden_down")
@@ -470,27 +503,52 @@ def run_ontrack(speed: float = 100 * KMH, config: str = "kbps_test", track: str 
 
 DT_SIGNALS = (("ws_y", 0, "leading wheelset lateral"), ("cb_acc_y", 0, "carbody lat. acc."),
               ("Y", 1, "Y11r"), ("Q", 1, "Q11r"))
+#: EN 14363 processing of the wheel-rail forces: 20 Hz low-pass before any statistic
+FORCE_LOWPASS_HZ = 20.0
+
+
+def lowpass(x: np.ndarray, fs: float, fc: float = FORCE_LOWPASS_HZ) -> np.ndarray:
+    """Zero-phase 4th-order Butterworth low-pass (EN 14363 force processing)."""
+    from scipy.signal import butter, sosfiltfilt
+
+    return sosfiltfilt(butter(4, fc, fs=fs, output="sos"), x)
 
 
 def dt_rms_rows(config: str = "kbps_empty", speeds_kmh: Sequence[float] = (80, 120, 160),
                 duration: float = 8.0, dt: float | None = None) -> list[dict[str, Any]]:
     """Step-size study: RMS (about the mean) of a few outputs over ``duration`` s on the kick
-    track with dt and dt/2, relative change per output and speed (DESIGN.md: < 1 %)."""
+    track with dt and dt/2, relative change per output and speed (DESIGN.md: < 1 %).
+
+    Every RK4 step is recorded (no aliasing by the output interval). The wheel-rail forces
+    are judged as EN 14363 evaluates them, after a 20 Hz low-pass: their unfiltered RMS is
+    dominated by the 300-500 Hz wheel-on-rail vertical mode (Hertz stiffness against the
+    175 kg rail mass), which no running-behaviour statistic uses; those raw rows are listed
+    too, marked ``criterion = False``.
+    """
     from wagon_env.sim.simulator import Simulator
     from wagon_env.vehicle.params import load_config
 
     base = dt or float(load_config(config)["simulation"]["dt"])
     rows = []
     for v in speeds_kmh:
-        rms = {}
+        rms: dict[float, dict[str, float]] = {}
         for h in (base, 0.5 * base):
             sim = Simulator(config, speed=v * KMH, track="tangent_kick",
-                            overrides={"simulation.dt": h})
+                            overrides={"simulation.dt": h, "simulation.output_interval": h})
             sim.reset()
             res = sim.run(duration)
-            rms[h] = {name: float(np.std(res[f][:, k])) for f, k, name in DT_SIGNALS}
-        for _, _, name in DT_SIGNALS:
+            vals = {}
+            for f, k, name in DT_SIGNALS:
+                sig = np.asarray(res[f][:, k], dtype=float)
+                if f in ("Y", "Q"):
+                    vals[f"{name} (raw)"] = float(np.std(sig))
+                    sig = lowpass(sig, 1.0 / h)
+                    name = f"{name} (20 Hz low-pass)"
+                vals[name] = float(np.std(sig))
+            rms[h] = vals
+        for name in rms[base]:
             a, b = rms[base][name], rms[0.5 * base][name]
             rows.append({"speed_kmh": v, "signal": name, "rms_dt": a, "rms_dt2": b,
-                         "rel_change": (a - b) / b if b else 0.0})
+                         "rel_change": (a - b) / b if b else 0.0,
+                         "criterion": not name.endswith("(raw)")})
     return rows
