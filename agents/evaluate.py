@@ -89,7 +89,8 @@ def parse_scenario(name: str) -> tuple[str, dict[str, Any]]:
                              "<laden|empty|test>_<km/h>") from None
         kmh = float(ls["kmh"])
         if not 10.0 <= kmh <= 250.0:
-            raise ValueError(f"scenario {name!r}: speed {kmh:g} km/h outside 10-250 km/h")
+            raise ValueError(f"scenario {name!r}: speed {kmh:g} km/h outside 10-250 km/h"
+                             ) from None
         preset = LOAD_PRESETS[ls["load"]]
         options["speed"] = kmh / 3.6
     return preset, options
