@@ -197,7 +197,48 @@ def train(algo: str = "ppo", *, preset: str = "train_random", out: str | Path = 
     venv.close()
     if eval_env is not None:
         eval_env.close()
+    training_curve(out)
     return model_path
+
+
+def training_curve(run_dir: str | Path, png: str | Path | None = None) -> Path | None:
+    """PNG of a run's learning curve: training episode returns (``monitor.csv``, rolling
+    mean) and the deterministic evaluation returns (``eval/evaluations.npz``) against env
+    steps. Written atomically to ``run_dir/training_curve.png`` unless ``png`` is given;
+    None when the run has no monitor file."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from wagon_env.io import atomic_savefig
+
+    run_dir = Path(run_dir)
+    mon = run_dir / "monitor.csv"
+    if not mon.exists():
+        return None
+    data = np.genfromtxt(mon, delimiter=",", skip_header=2, usecols=(0, 1),
+                         dtype=float).reshape(-1, 2)
+    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    if data.size:
+        steps = np.cumsum(data[:, 1])
+        k = max(1, min(100, data.shape[0] // 20))
+        roll = np.convolve(data[:, 0], np.ones(k) / k, mode="valid")
+        ax.plot(steps, data[:, 0], ".", ms=1, color="0.75", label="training episodes")
+        ax.plot(steps[k - 1:], roll, color="C0", label=f"training, mean of {k}")
+    ev = run_dir / "eval" / "evaluations.npz"
+    if ev.exists():
+        with np.load(ev) as d:
+            ax.errorbar(d["timesteps"], d["results"].mean(axis=1), yerr=d["results"].std(axis=1),
+                        fmt="o-", ms=3, color="C3", label="evaluation (deterministic)")
+    ax.set_xlabel("env steps (10 ms each)")
+    ax.set_ylabel("episode return")
+    ax.set_title(f"learning curve: {run_dir.name}", fontsize=9)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    path = atomic_savefig(fig, Path(png) if png else run_dir / "training_curve.png", dpi=90)
+    plt.close(fig)
+    return path
 
 
 def load_policy(model_path: str | Path, algo: str | None = None, device: str = "cpu") -> Any:

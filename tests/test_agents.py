@@ -175,7 +175,7 @@ def test_ppo_smoke_train_save_load(tmp_path) -> None:
     assert rc == 0
     for name in ("model.zip", "vecnormalize.pkl", "monitor.csv", "eval/evaluations.npz",
                  "checkpoints/rl_model_512_steps.zip",
-                 "checkpoints/rl_model_vecnormalize_512_steps.pkl"):
+                 "checkpoints/rl_model_vecnormalize_512_steps.pkl", "training_curve.png"):
         assert (out / name).exists(), name
     with open(out / "vecnormalize.pkl", "rb") as f:
         vn = pickle.load(f)
