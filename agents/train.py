@@ -217,8 +217,8 @@ def training_curve(run_dir: str | Path, png: str | Path | None = None) -> Path |
     mon = run_dir / "monitor.csv"
     if not mon.exists():
         return None
-    data = np.genfromtxt(mon, delimiter=",", skip_header=2, usecols=(0, 1),
-                         dtype=float).reshape(-1, 2)
+    rows = [ln.split(",")[:2] for ln in mon.read_text().splitlines()[2:] if ln.strip()]
+    data = np.array(rows, dtype=float).reshape(-1, 2)
     fig, ax = plt.subplots(figsize=(6.4, 3.6))
     if data.size:
         steps = np.cumsum(data[:, 1])

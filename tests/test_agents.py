@@ -168,9 +168,9 @@ def test_ppo_smoke_train_save_load(tmp_path) -> None:
 
     out = tmp_path / "ppo"
     rc = main(["--algo", "ppo", "--preset", "test_100", "--env-kwargs",
-               '{"episode": {"duration": 0.5}}', "--n-envs", "2", "--timesteps", "1024",
+               '{"episode": {"duration": 0.5}}', "--n-envs", "2", "--timesteps", "2048",
                "--hyperparams", '{"n_steps": 128, "batch_size": 64, "n_epochs": 2}',
-               "--eval-freq", "512", "--eval-episodes", "1", "--checkpoint-freq", "512",
+               "--eval-freq", "1024", "--eval-episodes", "1", "--checkpoint-freq", "512",
                "--seed", "1", "--out", str(out), "--no-progress"])
     assert rc == 0
     for name in ("model.zip", "vecnormalize.pkl", "monitor.csv", "eval/evaluations.npz",

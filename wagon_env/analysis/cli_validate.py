@@ -63,6 +63,17 @@ HINTS = {
                     "fd estimated); the thesis' loss of steering needs a larger break-out "
                     "force or less creep force (Kalker reduction) than estimated here",
     "curve_q_outer": "quasi-static load transfer: mass-centre height, cant, contact angles",
+    "hc_gone_above_124": "the measured worn BV50i30w rail of the thesis is not available; the "
+                         "constructed head matches lambda_e = 0.41 at 3 mm only: its "
+                         "lambda_e(amplitude) is 0.46 / 0.30 / 0.41 / 0.52 at 1 / 2 / 3 / 4 mm "
+                         "and 1.25 at 5 mm (flange root), so the amplitude dependence that "
+                         "shapes the thesis' resonance attractor is not reproduced; with it "
+                         "the laden wagon returns to rest after the kick at every speed",
+    "hc_flange_onset": "neither the nominal nor the high-conicity laden wagon reaches "
+                       "flange-to-flange motion on the up-ramp to 318 km/h (thesis: above "
+                       "300 and 240 km/h), so the direction cannot be shown; the constructed "
+                       "worn head differs from the measured rail in lambda_e(amplitude) (see "
+                       "the high-conicity target)",
     "ontrack_freq": "carbody modes (lower sway) of the 18 t test wagon on QN2",
 }
 
@@ -128,7 +139,8 @@ def run(args: argparse.Namespace) -> int:
     hints = dict(HINTS)
     if prov:
         hints["*"] = "provisional stand-ins in main (" + ", ".join(prov) + ")"
-    hints.update(dynamic_hints(ramps, dt_rows))
+    for key, text in dynamic_hints(ramps, dt_rows).items():  # model reason first, then facts
+        hints[key] = f"{hints[key]}. {text}" if key in hints and key != "*" else text
     targets = V.evaluate(ramps, curves, ontrack, dt_rows, hints,
                          conicity=V.conicity_function("kbps_empty"))
     if prov:
