@@ -111,3 +111,15 @@ def test_bad_speed_and_config_values_are_rejected_before_running() -> None:
         Simulator("kbps_laden", overrides={"contact.mu": 2.0})
     with pytest.raises(ValueError, match=r"carbody\.low_height"):
         Simulator("kbps_laden", overrides={"carbody.low_height": 1.5})
+
+
+def test_step_size_convergence_halving_dt_changes_rms_outputs_below_one_percent() -> None:
+    """dt = 0.5 ms is converged: halving it moves the RMS of the wheelset displacement, the
+    carbody acceleration and the 20 Hz low-pass wheel-rail forces (EN 14363) by < 1 %."""
+    from wagon_env.analysis.validation import dt_rms_rows
+
+    rows = dt_rms_rows("kbps_empty", speeds_kmh=(120.0,), duration=3.0)
+    crit = [r for r in rows if r["criterion"]]
+    assert len(crit) == 4 and all(r["rms_dt"] > 0.0 for r in crit)
+    for r in crit:
+        assert abs(r["rel_change"]) < 0.01, r
