@@ -69,6 +69,20 @@ HINTS = {
                          "and 1.25 at 5 mm (flange root), so the amplitude dependence that "
                          "shapes the thesis' resonance attractor is not reproduced; with it "
                          "the laden wagon returns to rest after the kick at every speed",
+    "height_freq": "with h = 1.8 m the kicked laden wagon returns to rest (6 mm -> 0 within "
+                   "7 s after kicks at 160, 130 and 115 km/h, hand runs): here the higher "
+                   "mass centre stabilises the laden carbody hunting instead of lowering its "
+                   "frequency; the mechanism (lower-sway tuning against the wheelset "
+                   "motion) is not identified",
+    "previous_model": "with the previous model (a_al = 0, no leaf-spring yaw friction) the "
+                      "kicked laden wagon returns to rest (5-6 mm -> 0 within 7 s at 160, "
+                      "130 and 115 km/h, hand runs), so there is no attractor to compare",
+    "laden_play_down": "both keep a 5.8-6.3 mm carbody-hunting cycle down to a fold where "
+                       "it vanishes abruptly; the fold speed is sensitive to small "
+                       "damping changes (here 15 km/h), the amplitudes and frequencies "
+                       "above it agree",
+    "laden_variable_down": "as for the bearing play: same 5.8-6.2 mm, 1.7-2.0 Hz cycle, "
+                           "the abrupt fold moves from 108 to 92 km/h",
     "hc_flange_onset": "neither the nominal nor the high-conicity laden wagon reaches "
                        "flange-to-flange motion on the up-ramp to 318 km/h (thesis: above "
                        "300 and 240 km/h), so the direction cannot be shown; the constructed "
