@@ -1,7 +1,7 @@
 # Best viscous damper setting of 'python -m agents.passive_sweep' on laden_120_kx3ky3_low
 # (score = mean of rms carbody lat. acc. and max leading-wheelset amplitude, each
 # relative to the wagon without supplementary dampers; lower is better).
-c_lateral: 30000.0
-c_yaw: 0.0
-score: 0.9803
+c_lateral: 120000.0
+c_yaw: 100000.0
+score: 0.992
 # c_lateral: N s/m per axlebox damper; c_yaw: N s/m per yaw damper
