@@ -22,8 +22,9 @@ the loop (:func:`critical_speed`, thesis ch. 5): ideal tangent track, one latera
 speed at which the leading-wheelset oscillation survives (amplitude above 0.5 mm).
 
 Writes ``<out>/evaluation.csv`` and ``evaluation.md`` (atomically), one bar chart
-``evaluation_<metric>.png`` per metric and ``bifurcation_<scenario>.png`` (ramp amplitude
-against speed, every policy) (default ``--out docs/results``).
+``evaluation_<metric>.png`` per metric, ``bifurcation_<scenario>.png`` (ramp amplitude
+against speed, every policy) and the ramp data ``ramps.csv`` (default ``--out
+docs/results``), with a progress bar over the (scenario, policy) rows.
 """
 
 from __future__ import annotations
@@ -51,7 +52,13 @@ METRICS: tuple[tuple[str, str], ...] = (
 )
 COLUMNS = ("policy", "scenario", *(m for m, _ in METRICS))
 CONTACT = {"low": "s1002_50e3_1in30_1435", "high": "s1002_bv50i30w_1431"}
-DEFAULT_SCENARIOS = ("laden_120_kx3ky3_low", "empty_100_kx3ky3_low")
+#: the committed evaluation (docs/results): the issue-7 target scenario first, then speed,
+#: wear (new kx4/ky1, worn kx1/ky5), conicity and load variations
+DEFAULT_SCENARIOS = ("laden_120_kx3ky3_low", "laden_80_kx3ky3_low", "laden_160_kx3ky3_low",
+                     "laden_120_kx4ky1_low", "laden_120_kx1ky5_low", "laden_120_kx3ky3_high",
+                     "empty_100_kx3ky3_low", "empty_140_kx3ky3_low")
+DEFAULT_POLICIES = ("passive", "kbps", "viscous", "viscous-best", "skyhook", "lqr",
+                    "reference")
 _SCENARIO = re.compile(r"(?P<preset>.+)_kx(?P<kx>[1-5])ky(?P<ky>[1-5])_(?P<con>low|high)")
 _OUTWARD = np.array([1.0, -1.0, 1.0, -1.0])
 #: first irregularity seed of the evaluation; training presets draw theirs below 500000
@@ -265,18 +272,23 @@ def critical_speed(policy: Any, preset: str, options: Mapping[str, Any] | None =
 
 def evaluate(policies: Sequence[str], scenarios: Sequence[str], *, episodes: int = 2,
              seed: int = 0, env_kwargs: Mapping[str, Any] | None = None,
-             ramp: Mapping[str, Any] | None = None) -> list[dict[str, Any]]:
+             ramp: Mapping[str, Any] | None = None, progress: bool = False
+             ) -> list[dict[str, Any]]:
     """One result row (``COLUMNS``) per (policy, scenario); ``ramp``: keyword arguments of
     :func:`critical_speed` (``None``: no ramp, critical speed NaN). Rows carry the ramp
     arrays under ``"ramp"``."""
     import gymnasium
+    from tqdm import tqdm
 
     import wagon_env  # noqa: F401  (registers the env ids)
 
     rows = []
+    bar = tqdm(total=len(scenarios) * len(policies), desc="evaluate", unit="row",
+               disable=not progress)
     for scenario in scenarios:
         preset, options = parse_scenario(scenario)
         for spec in policies:
+            bar.set_postfix_str(f"{scenario} {policy_name(spec)}")
             kw = _merge(env_kwargs or {}, policy_env_overrides(spec))
             env = gymnasium.make("wagon_env/WagonDamping-v0", preset=preset, **kw)
             policy = make_policy(spec, control_period=env.unwrapped.control_period)
@@ -293,6 +305,8 @@ def evaluate(policies: Sequence[str], scenarios: Sequence[str], *, episodes: int
                 row["critical_speed"] = res["critical_speed"]
                 row["ramp"] = res
             rows.append(row)
+            bar.update(1)
+    bar.close()
     return rows
 
 
@@ -328,18 +342,28 @@ def write_results(rows: Sequence[Mapping[str, Any]], out: str | Path) -> list[Pa
         md.append("| " + " | ".join(_fmt(r[c]) for c in COLUMNS) + f" | "
                   f"{_fmt(r.get('mean_return', float('nan')))} | {r.get('terminations', '')} |")
     paths.append(atomic_write_text(out / "evaluation.md", "\n".join(md) + "\n"))
+    ramp_lines = ["policy,scenario,speed,amplitude,stopped"]
+    for r in rows:
+        res = r.get("ramp")
+        if res is None:
+            continue
+        for v, a, stop in zip(res["speed"], res["amplitude"], res["stopped"]):
+            ramp_lines.append(f"{r['policy']},{r['scenario']},{v:.6g},{a:.6g},{stop or '-'}")
+    if len(ramp_lines) > 1:
+        paths.append(atomic_write_text(out / "ramps.csv", "\n".join(ramp_lines) + "\n"))
     scenarios = list(dict.fromkeys(r["scenario"] for r in rows))
     policies = list(dict.fromkeys(r["policy"] for r in rows))
     width = 0.8 / max(len(policies), 1)
     for metric, unit in METRICS:
-        fig, ax = plt.subplots(figsize=(6.4, 3.6))
+        fig, ax = plt.subplots(figsize=(max(6.4, 1.1 * len(scenarios) + 1.5), 4.2))
         for k, pol in enumerate(policies):
             vals = [next((r[metric] for r in rows if r["policy"] == pol
                           and r["scenario"] == s), np.nan) for s in scenarios]
             ax.bar(np.arange(len(scenarios)) + k * width, vals, width, label=pol)
-        ax.set_xticks(np.arange(len(scenarios)) + 0.4 - width / 2, scenarios, fontsize=7)
+        ax.set_xticks(np.arange(len(scenarios)) + 0.4 - width / 2, scenarios, fontsize=7,
+                      rotation=25, ha="right")
         ax.set_ylabel(f"{metric} [{unit}]")
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=7, ncol=2)
         fig.tight_layout()
         paths.append(atomic_savefig(fig, out / f"evaluation_{metric}.png", dpi=80))
         plt.close(fig)
@@ -369,17 +393,18 @@ def write_results(rows: Sequence[Mapping[str, Any]], out: str | Path) -> list[Pa
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Arguments of ``wagon-env evaluate``."""
-    parser.add_argument("--policies", nargs="+", default=["passive", "skyhook"],
+    parser.add_argument("--policies", nargs="+", default=list(DEFAULT_POLICIES),
                         help="passive | kbps | viscous | viscous-best | skyhook | lqr | "
                         "reference | path/to/model.zip")
     parser.add_argument("--model", action="append", default=[],
                         help="trained model zip to add to the policies (repeatable)")
     parser.add_argument("--scenarios", nargs="+", default=list(DEFAULT_SCENARIOS))
-    parser.add_argument("--episodes", type=int, default=2)
+    parser.add_argument("--episodes", type=int, default=3)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--duration", type=float, default=None,
                         help="episode length override [s]")
     parser.add_argument("--out", default="docs/results")
+    parser.add_argument("--no-progress", action="store_true")
     parser.add_argument("--no-ramp", action="store_true",
                         help="skip the critical-speed ramps (critical_speed = NaN)")
     parser.add_argument("--ramp-step", type=float, default=10.0, help="ramp step [km/h]")
@@ -397,12 +422,19 @@ def run(args: argparse.Namespace) -> int:
                              "reference or a model .zip")
         if spec.endswith(".zip") and not Path(spec).exists():
             raise SystemExit(f"--policies: model {spec!r} does not exist")
+        if spec == "reference" and not REFERENCE_MODEL.exists():
+            raise SystemExit(f"--policies: the reference policy {REFERENCE_MODEL} is missing")
     for name in args.scenarios:
         parse_scenario(name)  # fail before any run
+    if args.episodes < 1:
+        raise SystemExit(f"--episodes = {args.episodes}: must be >= 1")
+    if not (args.ramp_step > 0 and args.ramp_hold > 0):
+        raise SystemExit(f"--ramp-step = {args.ramp_step} km/h and --ramp-hold = "
+                         f"{args.ramp_hold} s must be > 0")
     kw = {} if args.duration is None else {"episode": {"duration": args.duration}}
     ramp = None if args.no_ramp else {"step_kmh": args.ramp_step, "hold": args.ramp_hold}
     rows = evaluate([*args.policies, *args.model], args.scenarios, episodes=args.episodes,
-                    seed=args.seed, env_kwargs=kw, ramp=ramp)
+                    seed=args.seed, env_kwargs=kw, ramp=ramp, progress=not args.no_progress)
     for p in write_results(rows, args.out)[:2]:
         print(f"wrote {p}")
     return 0

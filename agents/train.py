@@ -234,7 +234,10 @@ def training_curve(run_dir: str | Path, png: str | Path | None = None) -> Path |
     ax.set_xlabel("env steps (10 ms each)")
     ax.set_ylabel("episode return")
     ax.set_title(f"learning curve: {run_dir.name}", fontsize=9)
-    ax.legend(fontsize=7)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=7)
+    else:
+        ax.text(0.5, 0.5, "no finished episode yet", ha="center", transform=ax.transAxes)
     fig.tight_layout()
     path = atomic_savefig(fig, Path(png) if png else run_dir / "training_curve.png", dpi=90)
     plt.close(fig)

@@ -234,3 +234,17 @@ def test_lqr_designed_on_the_linearised_model() -> None:
                          **SHORT)
     out = ev.run_episode(env, pol, seed=0)
     assert len(out["rewards"]) == 50 and np.abs(out["F"]).max() > 0.0
+
+
+def test_committed_reference_policy_loads_and_damps_the_laden_hunting() -> None:
+    """The committed reference (model + VecNormalize) reproduces its headline on a short
+    held-out episode: much less carbody acceleration than the passive wagon."""
+    assert ev.REFERENCE_MODEL.exists()
+    env = gymnasium.make("wagon_env/WagonDamping-v0", preset="laden_120",
+                         episode={"duration": 6.0})
+    opts = {"track_seed": ev.HELD_OUT_SEED}
+    passive = ev.metrics([ev.run_episode(env, PassivePolicy(), 0, opts)])
+    ref = ev.metrics([ev.run_episode(env, ev.make_policy("reference"), 0, opts)])
+    assert ref["rms_carbody_lat_acc"] < 0.7 * passive["rms_carbody_lat_acc"]
+    assert ref["rms_actuator_force"] > 0.0
+    assert ev.policy_name(str(ev.REFERENCE_MODEL)) == "reference"

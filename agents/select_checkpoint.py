@@ -1,0 +1,88 @@
+"""Pick the checkpoint of a training run by the issue-7 target metrics on validation seeds.
+
+    python -m agents.select_checkpoint runs/reference --copy-to agents/reference
+
+Every ``checkpoints/rl_model_<n>_steps.zip`` of the run (with its VecNormalize file) runs
+``--episodes`` episodes of ``--scenario`` on the VALIDATION irregularity seeds 100000 + i
+(inside the training range 0-499999, disjoint from the held-out evaluation seeds >= 900000).
+Score = mean of (rms carbody lateral acceleration, max leading-wheelset amplitude), each
+relative to the passive wagon on the same seeds; the lowest wins. ``--copy-to`` copies the
+winner as ``model.zip`` + ``vecnormalize.pkl``. Prints one line per checkpoint.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import shutil
+from pathlib import Path
+from typing import Any
+
+VALIDATION_SEED = 100_000
+
+
+def score_checkpoints(run_dir: str | Path, scenario: str = "laden_120_kx3ky3_low",
+                      episodes: int = 4) -> list[dict[str, Any]]:
+    """Rows (steps, path, rms_carbody_lat_acc, max_wheelset_lat_amp, score), by steps."""
+    import gymnasium
+
+    import wagon_env  # noqa: F401
+    from agents.controllers import PassivePolicy
+    from agents.evaluate import metrics, parse_scenario, run_episode
+    from agents.train import load_policy
+
+    ckpts = sorted(Path(run_dir, "checkpoints").glob("rl_model_*_steps.zip"),
+                   key=lambda p: int(re.findall(r"\d+", p.stem)[0]))
+    if not ckpts:
+        raise FileNotFoundError(f"no checkpoints under {Path(run_dir) / 'checkpoints'}")
+    preset, options = parse_scenario(scenario)
+    env = gymnasium.make("wagon_env/WagonDamping-v0", preset=preset)
+
+    def run(policy: Any) -> dict[str, float]:
+        return metrics([run_episode(env, policy, i,
+                                    {**options, "track_seed": VALIDATION_SEED + i})
+                        for i in range(episodes)])
+
+    ref = run(PassivePolicy())
+    rows = []
+    for path in ckpts:
+        m = run(load_policy(path))
+        score = 0.5 * (m["rms_carbody_lat_acc"] / ref["rms_carbody_lat_acc"]
+                       + m["max_wheelset_lat_amp"] / ref["max_wheelset_lat_amp"])
+        rows.append({"steps": int(re.findall(r"\d+", path.stem)[0]), "path": path,
+                     "rms_carbody_lat_acc": m["rms_carbody_lat_acc"],
+                     "max_wheelset_lat_amp": m["max_wheelset_lat_amp"], "score": score})
+        print(f"{rows[-1]['steps']:>9d} steps: rms acc {m['rms_carbody_lat_acc']:.3f} m/s^2, "
+              f"max amp {m['max_wheelset_lat_amp'] * 1e3:.2f} mm, score {score:.3f}",
+              flush=True)
+    env.close()
+    return rows
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m agents.select_checkpoint",
+                                     description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("run_dir")
+    parser.add_argument("--scenario", default="laden_120_kx3ky3_low")
+    parser.add_argument("--episodes", type=int, default=4)
+    parser.add_argument("--copy-to", default=None)
+    args = parser.parse_args(argv)
+    if args.episodes < 1:
+        raise SystemExit(f"--episodes = {args.episodes}: must be >= 1")
+    rows = score_checkpoints(args.run_dir, args.scenario, args.episodes)
+    best = min(rows, key=lambda r: r["score"])
+    print(f"best: {best['path']} (score {best['score']:.3f})")
+    if args.copy_to:
+        from agents.train import vecnormalize_path_for
+
+        dest = Path(args.copy_to)
+        dest.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(best["path"], dest / "model.zip")
+        shutil.copyfile(vecnormalize_path_for(best["path"]), dest / "vecnormalize.pkl")
+        print(f"copied to {dest / 'model.zip'} and {dest / 'vecnormalize.pkl'}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
