@@ -75,11 +75,13 @@ def main(argv: list[str] | None = None) -> int:
     print(f"best: {best['path']} (score {best['score']:.3f})")
     if args.copy_to:
         from agents.train import vecnormalize_path_for
+        from wagon_env.io import atomic_write
 
         dest = Path(args.copy_to)
-        dest.mkdir(parents=True, exist_ok=True)
-        shutil.copyfile(best["path"], dest / "model.zip")
-        shutil.copyfile(vecnormalize_path_for(best["path"]), dest / "vecnormalize.pkl")
+        for src, name in ((best["path"], "model.zip"),
+                          (vecnormalize_path_for(best["path"]), "vecnormalize.pkl")):
+            with open(src, "rb") as fin:  # temp file + rename: no half-copied model
+                atomic_write(dest / name, lambda fout, fin=fin: shutil.copyfileobj(fin, fout))
         print(f"copied to {dest / 'model.zip'} and {dest / 'vecnormalize.pkl'}")
     return 0
 

@@ -190,6 +190,14 @@ def test_ppo_smoke_train_save_load(tmp_path) -> None:
     np.testing.assert_array_equal(act, ref)
     raw, _ = pol.model.predict(obs, deterministic=True)
     assert not np.array_equal(raw, act)  # the normalisation is applied
+    # checkpoint selection on validation seeds, copied atomically with its VecNormalize
+    from agents.select_checkpoint import main as select_main
+
+    assert select_main([str(out), "--scenario", "test_100_kx3ky3_low", "--episodes", "1",
+                        "--copy-to", str(tmp_path / "picked")]) == 0
+    picked = (tmp_path / "picked" / "model.zip").read_bytes()
+    assert any(picked == p.read_bytes() for p in (out / "checkpoints").glob("rl_model_*.zip"))
+    assert (tmp_path / "picked" / "vecnormalize.pkl").exists()
     # resume from the checkpoint, with its VecNormalize
     path = train("ppo", preset="test_100", out=tmp_path / "resumed", timesteps=256,
                  n_envs=2, env_kwargs=SHORT, resume=out / "checkpoints/rl_model_512_steps.zip",
