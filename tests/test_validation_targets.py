@@ -207,3 +207,22 @@ def test_step_size_criterion_judges_filtered_forces_not_raw_ones() -> None:
     x = np.sin(2 * np.pi * 2.0 * tt) + np.sin(2 * np.pi * 400.0 * tt)
     y = V.lowpass(x, fs)
     assert np.std(y[500:-500] - np.sin(2 * np.pi * 2.0 * tt[500:-500])) < 0.01
+
+
+def test_radial_steering_target_explains_a_kept_steering_with_the_creep_force_budget() -> None:
+    from wagon_env.analysis.curving import CurveSummary
+
+    def summary(name: str, mu: float, ratio: float) -> CurveSummary:
+        return CurveSummary(name=name, mu=mu, track="ideal", Q=np.array([124e3, 99e3, 124e3,
+                            99e3]), Y=np.zeros(4), Q0=110.4e3, ws_yaw=np.zeros(2),
+                            lon_stroke=np.array([-11.5e-3, 11.5e-3, 10e-3, -10e-3]),
+                            lon_force=np.array([-9.9e3, 9.9e3, 8e3, -8e3]), e_diss=np.zeros(4),
+                            radial_ratio=np.array([ratio, 0.9]), outer=1, dr_needed=1.7e-3,
+                            x_needed=11.25e-3, f_xi_eq83=13.1e3)
+
+    kept = {"mu0.4_ideal": summary("mu0.4_ideal", 0.4, 1.04),
+            "mu0.3_ideal": summary("mu0.3_ideal", 0.3, 1.02)}
+    t = _by_key(V.evaluate({}, curves=kept))["curve_radial"]
+    assert t.met is False and "F_xi = 13.1 kN" in t.why and "30-37 kN" in t.why
+    lost = {**kept, "mu0.3_ideal": summary("mu0.3_ideal", 0.3, 0.2)}
+    assert _by_key(V.evaluate({}, curves=lost))["curve_radial"].met is True

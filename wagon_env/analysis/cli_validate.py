@@ -57,11 +57,6 @@ FIGURES: list[tuple[str, list[str], str]] = [
 HINTS = {
     "empty_flange": "no flange-bounded 4.5-6 Hz motion: depends on the contact geometry "
                     "(amplitude-dependent conicity, flange) of the contact module",
-    "curve_radial": "the leading wheelset also stays radial with mu 0.3: the longitudinal "
-                    "creep forces available at mu 0.3 still exceed the break-out of the "
-                    "estimated kx3 longitudinal friction elements (Table 3 values lost, "
-                    "fd estimated); the thesis' loss of steering needs a larger break-out "
-                    "force or less creep force (Kalker reduction) than estimated here",
     "curve_q_outer": "quasi-static load transfer: mass-centre height, cant, contact angles",
     "hc_gone_above_124": "the measured worn BV50i30w rail of the thesis is not available; the "
                          "constructed head matches lambda_e = 0.41 at 3 mm only: its "

@@ -304,12 +304,22 @@ def evaluate(ramps: Mapping[str, RampResult], curves: Mapping[str, Any] | None =
                 f"run stopped: {c4.failure[:160]}" if c4.failure else "", "fig49_forces.png")
         if c4 is not None and c3 is not None:
             r4, r3 = c4.radial_ratio[0], c3.radial_ratio[0]
+            why = "; ".join(f"{c.name} stopped: {c.failure[:120]}" for c in (c4, c3)
+                            if c.failure)
+            if not why and r3 >= 0.7 and np.isfinite(c3.f_xi_eq83):
+                avail = c3.mu * np.asarray(c3.Q[:2])
+                why = (f"with mu 0.3 radial steering needs a longitudinal creep force of "
+                       f"F_xi = {abs(c3.f_xi_eq83) * 1e-3:.1f} kN per wheel (Eq. 83, from the "
+                       f"simulated box forces {np.abs(c3.lon_force[:2]).mean() * 1e-3:.1f} kN "
+                       f"at {np.abs(c3.lon_stroke[:2]).mean() * 1e3:.1f} mm), well below the "
+                       f"{avail.min() * 1e-3:.0f}-{avail.max() * 1e-3:.0f} kN that mu Q allows "
+                       "on the leading wheels, so the wheelset stays radial; the thesis' loss "
+                       "of steering implies a stiffer longitudinal suspension (its Table 3 "
+                       "values are lost; ours are estimates) or less creep force")
             add("curve_radial", "R400 curve (Fig. 48-49)",
                 "radial steering of the leading wheelset with mu 0.4, lost with mu 0.3 "
                 "(ratio = box displacement / Eq. 82)", "radial / not radial",
-                f"ratio {r4:.2f} / {r3:.2f}", bool(r4 >= 0.7 > r3),
-                "; ".join(f"{c.name} stopped: {c.failure[:120]}" for c in (c4, c3)
-                          if c.failure), "fig49_forces.png")
+                f"ratio {r4:.2f} / {r3:.2f}", bool(r4 >= 0.7 > r3), why, "fig49_forces.png")
         ci, cq = curves.get("kx5ky1_ideal"), curves.get("kx5ky1_qn1")
         if ci is not None and cq is not None:
             ei, eq = ci.e_diss_leading_outer, cq.e_diss_leading_outer
