@@ -27,14 +27,32 @@ from typing import Any
 
 import numpy as np
 
-#: observation scales of the signals used here (see the table above)
-ACC_SCALE = 1.5  # m/s^2
-YAW_RATE_SCALE = 0.015  # rad/s
-LAT_RATE_SCALE = 0.1  # m/s, lateral damper stroke rates (obs 11-14)
-YAW_RATE_SCALE_STROKE = 0.03  # m/s, yaw damper stroke rates (obs 15-16)
-#: actuator force limits of configs/suspension.yaml (lateral, yaw)
-F_MAX_LATERAL = 1.0e4  # N
-F_MAX_YAW = 1.5e4  # N
+from wagon_env.envs.observations import SENSOR_SCALES
+
+#: observation scales of the signals used here (the env's, see the table above)
+ACC_SCALE = float(SENSOR_SCALES[0])  # m/s^2, floor lateral acceleration
+YAW_RATE_SCALE = float(SENSOR_SCALES[2])  # rad/s, carbody yaw rate
+LAT_RATE_SCALE = float(SENSOR_SCALES[11])  # m/s, lateral damper stroke rates (obs 11-14)
+YAW_RATE_SCALE_STROKE = float(SENSOR_SCALES[15])  # m/s, yaw damper stroke rates (obs 15-16)
+
+
+def actuator_force_limits() -> tuple[float, float]:
+    """(lateral, yaw) actuator force limits F_max [N] of ``configs/suspension.yaml``
+    (validated, cached by the suspension module)."""
+    from wagon_env.suspension.cases import load_suspension_cases
+
+    d = load_suspension_cases()["dampers"]
+    return float(d["lateral"]["f_max"]), float(d["yaw"]["f_max"])
+
+
+def _force_limits(lateral: float | None, yaw: float | None) -> tuple[float, float]:
+    """Given force limits, the missing ones from the suspension config."""
+    if lateral is None or yaw is None:
+        lat0, yaw0 = actuator_force_limits()
+        lateral = lat0 if lateral is None else lateral
+        yaw = yaw0 if yaw is None else yaw
+    return float(lateral), float(yaw)
+
 
 State = Any
 
@@ -94,15 +112,14 @@ class SkyhookPolicy:
 
     def __init__(self, c_lateral: float = 4.0e4, c_yaw: float = 4.0e5,
                  control_period: float = 0.01, tau: float = 1.0,
-                 f_max_lateral: float = F_MAX_LATERAL, f_max_yaw: float = F_MAX_YAW) -> None:
+                 f_max_lateral: float | None = None, f_max_yaw: float | None = None) -> None:
         if control_period <= 0.0 or tau <= 0.0:
             raise ValueError("control_period and tau must be positive")
         self.c_lateral = float(c_lateral)  # N s/m, per wheelset (both boxes together)
         self.c_yaw = float(c_yaw)  # N s/rad, per yaw damper
         self.control_period = float(control_period)  # s
         self.decay = float(np.exp(-control_period / tau))
-        self.f_max_lateral = float(f_max_lateral)  # N
-        self.f_max_yaw = float(f_max_yaw)  # N
+        self.f_max_lateral, self.f_max_yaw = _force_limits(f_max_lateral, f_max_yaw)  # N
 
     def predict(self, obs: np.ndarray, state: State = None,
                 episode_start: np.ndarray | None = None, deterministic: bool = True
@@ -136,12 +153,13 @@ class ViscousPolicy:
     """
 
     def __init__(self, c_lateral: float = 30.0e3, c_yaw: float = 100.0e3,
-                 f_max_lateral: float = F_MAX_LATERAL, f_max_yaw: float = F_MAX_YAW) -> None:
+                 f_max_lateral: float | None = None, f_max_yaw: float | None = None) -> None:
         if c_lateral < 0.0 or c_yaw < 0.0:
             raise ValueError(f"damping coefficients must be >= 0, got c_lateral = {c_lateral}"
                              f" N s/m, c_yaw = {c_yaw} N s/m")
         self.c_lateral = float(c_lateral)  # N s/m, per axlebox damper
         self.c_yaw = float(c_yaw)  # N s/m, per yaw damper (stroke = lever x yaw angle)
+        f_max_lateral, f_max_yaw = _force_limits(f_max_lateral, f_max_yaw)
         self.gain = np.array([c_lateral * LAT_RATE_SCALE / f_max_lateral] * 4
                              + [c_yaw * YAW_RATE_SCALE_STROKE / f_max_yaw] * 2)
 

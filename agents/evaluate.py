@@ -38,6 +38,8 @@ from typing import Any
 
 import numpy as np
 
+from wagon_env.envs.rewards import OUTWARD
+
 METRICS: tuple[tuple[str, str], ...] = (
     ("rms_carbody_lat_acc", "m/s^2"),   # rms over both floor points and all samples
     ("max_carbody_lat_acc", "m/s^2"),   # max |a_y| of the floor points
@@ -60,9 +62,11 @@ DEFAULT_SCENARIOS = ("laden_120_kx3ky3_low", "laden_80_kx3ky3_low", "laden_160_k
 DEFAULT_POLICIES = ("passive", "kbps", "viscous", "viscous-best", "skyhook", "lqr",
                     "reference")
 _SCENARIO = re.compile(r"(?P<preset>.+)_kx(?P<kx>[1-5])ky(?P<ky>[1-5])_(?P<con>low|high)")
-_OUTWARD = np.array([1.0, -1.0, 1.0, -1.0])
 #: first irregularity seed of the evaluation; training presets draw theirs below 500000
 HELD_OUT_SEED = 900_000
+#: first irregularity seed of the validation set (passive sweep, checkpoint selection):
+#: inside the training range, disjoint from the held-out seeds
+VALIDATION_SEED = 100_000
 REFERENCE_MODEL = Path(__file__).resolve().parent / "reference" / "model.zip"
 #: oscillation amplitude of the leading wheelset that counts as surviving on a ramp [m]
 SURVIVAL_AMPLITUDE = 5.0e-4
@@ -164,7 +168,7 @@ def run_episode(env: Any, policy: Any, seed: int, options: Mapping[str, Any] | N
         reason = info["termination_reason"]
         if info["failure"]:
             break
-        row = base.sim.measure()
+        row = base.last_row
         x = base.sim.x
         rdy = row[O.O_RAIL_DY:O.O_RAIL_DY + 4]
         y = row[O.O_Y:O.O_Y + 4]
@@ -173,13 +177,28 @@ def run_episode(env: Any, policy: Any, seed: int, options: Mapping[str, Any] | N
         rec["acc"].append(row[O.O_ACC_Y:O.O_ACC_Y + 2].copy())
         rec["ws_y"].append(0.5 * (rdy[0::2] + rdy[1::2]))
         rec["Y"].append(y.copy())
-        rec["yq"].append(y * _OUTWARD / np.maximum(q, 1.0))
+        rec["yq"].append(y * OUTWARD / np.maximum(q, 1.0))
         rec["F"].append(np.asarray(f, dtype=float).copy())
         rec["P"].append(np.abs(f * row[O.O_DAMP_V:O.O_DAMP_V + 6]))
     out: dict[str, Any] = {k: np.array(v).reshape(len(v), -1) for k, v in rec.items()}
     out["rewards"] = np.array(rewards)
     out["termination_reason"] = reason
     return out
+
+
+def run_on_seeds(env: Any, policy: Any, options: Mapping[str, Any], track_seed: int,
+                 episodes: int, env_seed: int = 0) -> list[dict[str, Any]]:
+    """``episodes`` episodes with env seeds ``env_seed + i`` on the irregularity seeds
+    ``track_seed + i`` (see :func:`run_episode`)."""
+    return [run_episode(env, policy, env_seed + i, {**options, "track_seed": track_seed + i})
+            for i in range(episodes)]
+
+
+def target_score(m: Mapping[str, float], ref: Mapping[str, float]) -> float:
+    """Mean of the two issue-7 target ratios against a reference (the passive wagon): rms
+    carbody lateral acceleration and max leading-wheelset amplitude (lower is better)."""
+    return 0.5 * (m["rms_carbody_lat_acc"] / ref["rms_carbody_lat_acc"]
+                  + m["max_wheelset_lat_amp"] / ref["max_wheelset_lat_amp"])
 
 
 def metrics(episodes: Sequence[Mapping[str, Any]]) -> dict[str, float]:
@@ -254,7 +273,7 @@ def critical_speed(policy: Any, preset: str, options: Mapping[str, Any] | None =
             action, state = policy.predict(obs, state=state, episode_start=np.array([k == 0]),
                                            deterministic=True)
             obs, _, terminated, truncated, info = env.step(action)
-            ys.append(float(base.sim.measure()[O.O_WS_Y]))
+            ys.append(float(base.last_row[O.O_WS_Y]))
             if terminated or truncated:
                 stop = info["termination_reason"] or info["failure"] or "truncated"
                 fresh = True
@@ -292,9 +311,7 @@ def evaluate(policies: Sequence[str], scenarios: Sequence[str], *, episodes: int
             kw = _merge(env_kwargs or {}, policy_env_overrides(spec))
             env = gymnasium.make("wagon_env/WagonDamping-v0", preset=preset, **kw)
             policy = make_policy(spec, control_period=env.unwrapped.control_period)
-            eps = [run_episode(env, policy, seed + i,
-                               {**options, "track_seed": HELD_OUT_SEED + seed + i})
-                   for i in range(episodes)]
+            eps = run_on_seeds(env, policy, options, HELD_OUT_SEED + seed, episodes, seed)
             env.close()
             row = {"policy": policy_name(spec), "scenario": scenario, **metrics(eps),
                    "mean_return": float(np.mean([e["rewards"].sum() for e in eps])),
@@ -441,10 +458,9 @@ def run(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m agents.evaluate", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    add_arguments(parser)
-    return run(parser.parse_args(argv))
+    from wagon_env.cli import run_module
+
+    return run_module("python -m agents.evaluate", __doc__, add_arguments, run, argv)
 
 
 if __name__ == "__main__":

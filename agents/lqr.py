@@ -132,9 +132,9 @@ class LQRPolicy:
 
     def predict(self, obs: np.ndarray, state: Any = None, episode_start: Any = None,
                 deterministic: bool = True) -> tuple[np.ndarray, Any]:
-        arr = np.asarray(obs, dtype=np.float64)
-        single = arr.ndim == 1
-        arr = arr[None, :] if single else arr
+        from agents.controllers import _batch
+
+        arr, single = _batch(obs)
         n = self.gain.shape[1]
         if arr.shape[1] < n:
             raise ValueError(f"LQR needs the full-state observation ({n} + 7 values), got "

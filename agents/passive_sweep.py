@@ -1,11 +1,13 @@
 """Best passive damper setting: a small sweep of viscous coefficients on the target scenario.
 
-    python -m agents.passive_sweep                      # writes configs/agents/viscous_best.yml
+    python -m agents.passive_sweep          # (or wagon-env passive-sweep) writes
+                                            # configs/agents/viscous_best.yml
 
 Each setting (c_lateral per axlebox damper, c_yaw per yaw linkage) runs as
 :class:`agents.controllers.ViscousPolicy` (a viscous damper realised by the actuators, with
-their lag and force limits) for ``--episodes`` episodes of the scenario on TRAINING
-irregularity seeds (100000 + i; the evaluation uses held-out seeds >= 900000). The score is
+their lag and force limits) for ``--episodes`` episodes of the scenario on the validation
+irregularity seeds (``agents.evaluate.VALIDATION_SEED`` + i, inside the training range; the
+evaluation uses held-out seeds >= 900000). The score (``agents.evaluate.target_score``) is
 the mean of the two target ratios of issue 7 against the wagon without supplementary
 dampers: rms carbody lateral acceleration and maximum leading-wheelset lateral amplitude
 (lower is better). Writes ``<out>/passive_sweep.csv`` and ``passive_sweep.png`` (score map)
@@ -21,7 +23,6 @@ from typing import Any
 
 import numpy as np
 
-SWEEP_SEED = 100_000
 C_LATERAL = (0.0, 10.0e3, 30.0e3, 60.0e3, 120.0e3)  # N s/m per axlebox damper
 C_YAW = (0.0, 30.0e3, 100.0e3, 200.0e3, 400.0e3)  # N s/m per yaw damper
 
@@ -35,24 +36,21 @@ def sweep(c_lateral: Sequence[float] = C_LATERAL, c_yaw: Sequence[float] = C_YAW
 
     import wagon_env  # noqa: F401
     from agents.controllers import PassivePolicy, ViscousPolicy
-    from agents.evaluate import metrics, parse_scenario, run_episode
+    from agents.evaluate import VALIDATION_SEED, metrics, parse_scenario, run_on_seeds, target_score
 
     preset, options = parse_scenario(scenario)
     kw = {} if duration is None else {"episode": {"duration": duration}}
     env = gymnasium.make("wagon_env/WagonDamping-v0", preset=preset, **kw)
 
     def run(policy: Any) -> dict[str, float]:
-        eps = [run_episode(env, policy, i, {**options, "track_seed": SWEEP_SEED + i})
-               for i in range(episodes)]
-        return metrics(eps)
+        return metrics(run_on_seeds(env, policy, options, VALIDATION_SEED, episodes))
 
     ref = run(PassivePolicy())
     rows = []
     grid = [(cl, cy) for cl in c_lateral for cy in c_yaw]
     for cl, cy in tqdm(grid, desc="passive sweep", unit="setting", disable=not progress):
         m = run(ViscousPolicy(cl, cy))
-        score = 0.5 * (m["rms_carbody_lat_acc"] / ref["rms_carbody_lat_acc"]
-                       + m["max_wheelset_lat_amp"] / ref["max_wheelset_lat_amp"])
+        score = target_score(m, ref)
         rows.append({"c_lateral": cl, "c_yaw": cy,
                      "rms_carbody_lat_acc": m["rms_carbody_lat_acc"],
                      "max_wheelset_lat_amp": m["max_wheelset_lat_amp"], "score": score})
@@ -108,18 +106,20 @@ def write(rows: Sequence[dict[str, Any]], out: str | Path, best_path: str | Path
     return paths
 
 
-def main(argv: list[str] | None = None) -> int:
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Arguments of ``wagon-env passive-sweep``."""
     from wagon_env.config import CONFIG_ROOT
 
-    parser = argparse.ArgumentParser(prog="python -m agents.passive_sweep", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--scenario", default="laden_120_kx3ky3_low")
     parser.add_argument("--episodes", type=int, default=2)
     parser.add_argument("--duration", type=float, default=None, help="episode length [s]")
     parser.add_argument("--out", default="docs/results")
     parser.add_argument("--best", default=str(CONFIG_ROOT / "agents" / "viscous_best.yml"))
     parser.add_argument("--no-progress", action="store_true")
-    args = parser.parse_args(argv)
+
+
+def run(args: argparse.Namespace) -> int:
+    """``wagon-env passive-sweep``."""
     if args.episodes < 1:
         raise SystemExit(f"--episodes = {args.episodes}: must be >= 1")
     rows = sweep(scenario=args.scenario, episodes=args.episodes, duration=args.duration,
@@ -130,6 +130,12 @@ def main(argv: list[str] | None = None) -> int:
     print(f"best: c_lateral {best['c_lateral']:.0f} N s/m, c_yaw {best['c_yaw']:.0f} N s/m, "
           f"score {best['score']:.3f}")
     return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    from wagon_env.cli import run_module
+
+    return run_module("python -m agents.passive_sweep", __doc__, add_arguments, run, argv)
 
 
 if __name__ == "__main__":

@@ -1,12 +1,14 @@
 """Pick the checkpoint of a training run by the issue-7 target metrics on validation seeds.
 
     python -m agents.select_checkpoint runs/reference --copy-to agents/reference
+    wagon-env select-checkpoint runs/reference --copy-to agents/reference
 
 Every ``checkpoints/rl_model_<n>_steps.zip`` of the run (with its VecNormalize file) runs
-``--episodes`` episodes of ``--scenario`` on the VALIDATION irregularity seeds 100000 + i
-(inside the training range 0-499999, disjoint from the held-out evaluation seeds >= 900000).
-Score = mean of (rms carbody lateral acceleration, max leading-wheelset amplitude), each
-relative to the passive wagon on the same seeds; the lowest wins. ``--copy-to`` copies the
+``--episodes`` episodes of ``--scenario`` on the validation irregularity seeds
+``agents.evaluate.VALIDATION_SEED`` + i (inside the training range 0-499999, disjoint from
+the held-out evaluation seeds >= 900000). Score (``agents.evaluate.target_score``) = mean of
+(rms carbody lateral acceleration, max leading-wheelset amplitude), each relative to the
+passive wagon on the same seeds; the lowest wins. ``--copy-to`` copies the
 winner as ``model.zip`` + ``vecnormalize.pkl``. Prints one line per checkpoint.
 """
 
@@ -18,8 +20,6 @@ import shutil
 from pathlib import Path
 from typing import Any
 
-VALIDATION_SEED = 100_000
-
 
 def score_checkpoints(run_dir: str | Path, scenario: str = "laden_120_kx3ky3_low",
                       episodes: int = 4) -> list[dict[str, Any]]:
@@ -28,7 +28,7 @@ def score_checkpoints(run_dir: str | Path, scenario: str = "laden_120_kx3ky3_low
 
     import wagon_env  # noqa: F401
     from agents.controllers import PassivePolicy
-    from agents.evaluate import metrics, parse_scenario, run_episode
+    from agents.evaluate import VALIDATION_SEED, metrics, parse_scenario, run_on_seeds, target_score
     from agents.train import load_policy
 
     ckpts = sorted(Path(run_dir, "checkpoints").glob("rl_model_*_steps.zip"),
@@ -39,16 +39,13 @@ def score_checkpoints(run_dir: str | Path, scenario: str = "laden_120_kx3ky3_low
     env = gymnasium.make("wagon_env/WagonDamping-v0", preset=preset)
 
     def run(policy: Any) -> dict[str, float]:
-        return metrics([run_episode(env, policy, i,
-                                    {**options, "track_seed": VALIDATION_SEED + i})
-                        for i in range(episodes)])
+        return metrics(run_on_seeds(env, policy, options, VALIDATION_SEED, episodes))
 
     ref = run(PassivePolicy())
     rows = []
     for path in ckpts:
         m = run(load_policy(path))
-        score = 0.5 * (m["rms_carbody_lat_acc"] / ref["rms_carbody_lat_acc"]
-                       + m["max_wheelset_lat_amp"] / ref["max_wheelset_lat_amp"])
+        score = target_score(m, ref)
         rows.append({"steps": int(re.findall(r"\d+", path.stem)[0]), "path": path,
                      "rms_carbody_lat_acc": m["rms_carbody_lat_acc"],
                      "max_wheelset_lat_amp": m["max_wheelset_lat_amp"], "score": score})
@@ -59,15 +56,16 @@ def score_checkpoints(run_dir: str | Path, scenario: str = "laden_120_kx3ky3_low
     return rows
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m agents.select_checkpoint",
-                                     description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Arguments of ``wagon-env select-checkpoint``."""
     parser.add_argument("run_dir")
     parser.add_argument("--scenario", default="laden_120_kx3ky3_low")
     parser.add_argument("--episodes", type=int, default=4)
     parser.add_argument("--copy-to", default=None)
-    args = parser.parse_args(argv)
+
+
+def run(args: argparse.Namespace) -> int:
+    """``wagon-env select-checkpoint``."""
     if args.episodes < 1:
         raise SystemExit(f"--episodes = {args.episodes}: must be >= 1")
     rows = score_checkpoints(args.run_dir, args.scenario, args.episodes)
@@ -84,6 +82,12 @@ def main(argv: list[str] | None = None) -> int:
                 atomic_write(dest / name, lambda fout, fin=fin: shutil.copyfileobj(fin, fout))
         print(f"copied to {dest / 'model.zip'} and {dest / 'vecnormalize.pkl'}")
     return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    from wagon_env.cli import run_module
+
+    return run_module("python -m agents.select_checkpoint", __doc__, add_arguments, run, argv)
 
 
 if __name__ == "__main__":

@@ -22,14 +22,24 @@ import numpy as np
 import yaml
 
 ALGOS = ("ppo", "sac", "td3")
-CONFIG_DIR = Path(__file__).resolve().parent.parent / "configs" / "agents"
+
+
+def algo_class(algo: str) -> Any:
+    """The Stable-Baselines3 class of ``algo`` (imports SB3 and torch)."""
+    import stable_baselines3
+
+    if algo not in ALGOS:
+        raise ValueError(f"unknown algo {algo!r}: {', '.join(ALGOS)}")
+    return getattr(stable_baselines3, algo.upper())
 
 
 def load_config(algo: str, path: str | Path | None = None) -> dict[str, Any]:
     """Hyperparameter file of ``algo`` (or ``path``) as a dict."""
     if algo not in ALGOS:
         raise ValueError(f"unknown algo {algo!r}: {', '.join(ALGOS)}")
-    with open(path or CONFIG_DIR / f"{algo}.yml", encoding="utf-8") as f:
+    from wagon_env.config import CONFIG_ROOT
+
+    with open(path or CONFIG_ROOT / "agents" / f"{algo}.yml", encoding="utf-8") as f:
         cfg = yaml.safe_load(f)
     for key in ("policy", "hyperparams"):
         if key not in cfg:
@@ -135,7 +145,6 @@ def train(algo: str = "ppo", *, preset: str = "train_random", out: str | Path = 
           hyperparams: Mapping[str, Any] | None = None) -> Path:
     """Train and save ``out/model.zip`` + ``out/vecnormalize.pkl``; returns the model path.
     ``hyperparams`` overrides entries of the config's ``hyperparams`` block."""
-    from stable_baselines3 import PPO, SAC, TD3
     from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback, EvalCallback
     from stable_baselines3.common.vec_env import VecNormalize
 
@@ -148,7 +157,7 @@ def train(algo: str = "ppo", *, preset: str = "train_random", out: str | Path = 
     out.mkdir(parents=True, exist_ok=True)
     norm = dict(cfg.get("normalize") or {})
     venv = make_vec_env(preset, n_envs, seed, env_kwargs, monitor=out / "monitor.csv")
-    cls = {"ppo": PPO, "sac": SAC, "td3": TD3}[algo]
+    cls = algo_class(algo)
     if resume is not None:
         venv = VecNormalize.load(str(vecnormalize_path_for(resume)), venv)
         venv.training = True
@@ -249,14 +258,12 @@ def load_policy(model_path: str | Path, algo: str | None = None, device: str = "
     observations (the normalisation applied inside)."""
     import pickle
 
-    from stable_baselines3 import PPO, SAC, TD3
-
     path = Path(model_path)
-    classes = {"ppo": PPO, "sac": SAC, "td3": TD3}
-    if algo is None:
-        cfg = path.with_name("config.yml")
-        algo = yaml.safe_load(cfg.read_text())["algo"] if cfg.exists() else "ppo"
-    model = classes[algo].load(str(path), device=device)
+    if algo is None:  # the run's config.yml: beside the model, or above checkpoints/
+        cfgs = [d / "config.yml" for d in (path.parent, path.parent.parent)]
+        cfg = next((c for c in cfgs if c.exists()), None)
+        algo = yaml.safe_load(cfg.read_text())["algo"] if cfg is not None else "ppo"
+    model = algo_class(algo).load(str(path), device=device)
     norm_path = vecnormalize_path_for(path)
     vecnorm = None
     if norm_path.exists():
@@ -295,10 +302,9 @@ def run(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m agents.train", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    add_arguments(parser)
-    return run(parser.parse_args(argv))
+    from wagon_env.cli import run_module
+
+    return run_module("python -m agents.train", __doc__, add_arguments, run, argv)
 
 
 if __name__ == "__main__":

@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+from collections.abc import Callable
 
 # command -> (module, one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -21,6 +22,9 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "bench": ("wagon_env.bench", "benchmarks: contact | sim | env"),
     "train": ("agents.train", "train an SB3 agent on the damping env"),
     "evaluate": ("agents.evaluate", "passive vs active evaluation"),
+    "passive-sweep": ("agents.passive_sweep", "best viscous damper setting (viscous-best)"),
+    "select-checkpoint": ("agents.select_checkpoint",
+                          "pick a training run's checkpoint on validation seeds"),
 }
 
 
@@ -32,6 +36,16 @@ def _top_parser() -> argparse.ArgumentParser:
         epilog="commands:\n" + lines + "\n\n'wagon-env COMMAND --help' for a command's options.",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
+
+
+def run_module(prog: str, doc: str | None,
+               add_arguments: Callable[[argparse.ArgumentParser], None],
+               run: Callable[[argparse.Namespace], int], argv: list[str] | None = None) -> int:
+    """``python -m <module>`` entry of a command module (its doc as the help text)."""
+    parser = argparse.ArgumentParser(prog=prog, description=doc,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_arguments(parser)
+    return int(run(parser.parse_args(argv)) or 0)
 
 
 def main(argv: list[str] | None = None) -> int:

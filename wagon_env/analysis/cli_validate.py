@@ -199,7 +199,7 @@ def run(args: argparse.Namespace) -> int:
 def dynamic_hints(ramps: dict, dt_rows: list) -> dict[str, str]:
     """"why" texts that follow from the results themselves: no surviving oscillation,
     a step size that is not converged."""
-    from wagon_env.analysis.validation import _oscillating
+    from wagon_env.analysis.validation import _oscillating, with_twins
 
     out: dict[str, str] = {}
     dead = {load for load in ("empty", "laden") if f"{load}_down" in ramps
@@ -223,50 +223,54 @@ def dynamic_hints(ramps: dict, dt_rows: list) -> dict[str, str]:
         out["dt_vcrit"] = text
     # every other target not met: what its ramps did (facts, so the reader sees why)
     for key, names in TARGET_RAMPS.items():
-        facts = [ramp_facts(ramps[n]) for n in names if n in ramps]
+        facts = [ramp_facts(ramps[n]) for n in with_twins(names, ramps) if n in ramps]
         if facts:
             out.setdefault(key, "ramps: " + "; ".join(facts))
     return out
 
 
-#: the ramps a target is decided on (for the "why" of targets not met)
+#: the ramps a target is decided on (for the "why" of targets not met); empty down-ramps
+#: bring their 140 km/h twins along (``validation.with_twins``)
 TARGET_RAMPS = {
-    "empty_vcrit": ["empty_down", "empty_cb_down"],
-    "empty_cb_freq": ["empty_down", "empty_cb_down"],
-    "empty_cb_amp": ["empty_down", "empty_cb_down"],
-    "load_vcrit": ["empty_down", "empty_cb_down", "laden_down"],
+    "empty_vcrit": ["empty_down"],
+    "empty_cb_freq": ["empty_down"],
+    "empty_cb_amp": ["empty_down"],
+    "load_vcrit": ["empty_down", "laden_down"],
     "hc_gone_above_124": ["laden_hc_down", "laden_hc_up"],
     "hc_flange_onset": ["laden_up320", "laden_hc_up320"],
     "height_freq": ["laden_down", "laden_h18_down", "laden_h22_down"],
     "flex_laden": ["laden_down", "laden_rigid_down"],
-    "flex_empty": ["empty_down", "empty_cb_down", "empty_rigid_down", "empty_rigid_cb_down"],
+    "flex_empty": ["empty_down", "empty_rigid_down"],
     "previous_model": ["laden_down", "laden_previous_down"],
     "wear_laden": ["laden_new_down", "laden_down", "laden_worn_down"],
-    "wear_empty": ["empty_new_down", "empty_new_cb_down", "empty_down", "empty_cb_down",
-                   "empty_worn_down", "empty_worn_cb_down"],
+    "wear_empty": ["empty_new_down", "empty_down", "empty_worn_down"],
     "laden_play_down": ["laden_down", "laden_play_down"],
-    "empty_play_down": ["empty_down", "empty_cb_down", "empty_play_down",
-                        "empty_play_cb_down"],
+    "empty_play_down": ["empty_down", "empty_play_down"],
     "laden_variable_down": ["laden_down", "laden_variable_down"],
 }
+
+ATTRACTOR_CLASSES = ("carbody", "flange", "other", "failed")
+
+
+def attractor_bands(r: Any) -> list[tuple[str, np.ndarray]]:
+    """(class, mask of its speeds) for every attractor class the ramp found, in order."""
+    return [(cls, m) for cls in ATTRACTOR_CLASSES if (m := r.where(cls)).any()]
 
 
 def ramp_facts(r: Any) -> str:
     """One-line summary of a ramp: attractor bands with amplitude and frequency, v_crit."""
     parts = []
-    for cls in ("carbody", "flange", "other", "failed"):
-        m = r.where(cls)
-        if m.any():
-            v = r.speed[m] / KMH
-            txt = f"{cls} {v.min():.0f}-{v.max():.0f} km/h"
-            if cls != "failed":
-                a = r.ws_amp[m] * 1e3
-                f = r.freq[m]
-                txt += f" ({a.min():.1f}-{a.max():.1f} mm"
-                if np.isfinite(f).any():
-                    txt += f", {np.nanmin(f):.1f}-{np.nanmax(f):.1f} Hz"
-                txt += ")"
-            parts.append(txt)
+    for cls, m in attractor_bands(r):
+        v = r.speed[m] / KMH
+        txt = f"{cls} {v.min():.0f}-{v.max():.0f} km/h"
+        if cls != "failed":
+            a = r.ws_amp[m] * 1e3
+            f = r.freq[m]
+            txt += f" ({a.min():.1f}-{a.max():.1f} mm"
+            if np.isfinite(f).any():
+                txt += f", {np.nanmin(f):.1f}-{np.nanmax(f):.1f} Hz"
+            txt += ")"
+        parts.append(txt)
     body = ", ".join(parts) if parts else "no oscillation survives the kick (decays at every speed)"
     return f"{r.name}: {body}"
 
@@ -320,11 +324,8 @@ def report(targets: list, ramps: dict, curves: dict, ontrack: dict, dt_rows: lis
           "| ramp | config | overrides | speeds | v_crit (down) | attractors found | wall |",
           "|---|---|---|---|---|---|---|"]
     for r in ramps.values():
-        kinds = []
-        for cls in ("carbody", "flange", "other", "failed"):
-            v = r.speed[r.where(cls)] / KMH
-            if v.size:
-                kinds.append(f"{cls} {v.min():.0f}-{v.max():.0f}")
+        kinds = [f"{cls} {r.speed[m].min() / KMH:.0f}-{r.speed[m].max() / KMH:.0f}"
+                 for cls, m in attractor_bands(r)]
         ov = ", ".join(f"{k}={v}" for k, v in r.overrides.items()) or "-"
         vc = r.critical_speed
         vtxt = "-" if r.direction != "down" else (f"{vc / KMH:.0f}" if math.isfinite(vc)

@@ -9,7 +9,7 @@ Reference case: kx3/ky3, S1002 on 50E3 (BV50) 1:30, 1435 mm, mu 0.4, 14 % vertic
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Container, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -89,6 +89,16 @@ def branch_twin(name: str) -> str:
 RAMPS += [RampSpec(branch_twin(s.name), s.config, dict(s.overrides), vmax=140.0)
           for s in list(RAMPS) if s.name.startswith("empty") and s.name.endswith("_down")
           and s.name != "empty_halfdt_down"]
+
+
+def with_twins(names: Sequence[str], available: Container[str]) -> list[str]:
+    """``names`` with the 140 km/h twin of each (present in ``available``) after it."""
+    out = []
+    for n in names:
+        out.append(n)
+        if n.startswith("empty") and n.endswith("_down") and branch_twin(n) in available:
+            out.append(branch_twin(n))
+    return out
 
 
 def branch_critical_speed(R: Mapping[str, RampResult], name: str) -> float:
@@ -209,9 +219,8 @@ def evaluate(ramps: Mapping[str, RampResult], curves: Mapping[str, Any] | None =
 
     # ---------------- empty wagon (Fig. 25): both down-ramps (160 and 140 km/h starts)
     if "empty_down" in R:
-        eds = [R[n] for n in ("empty_down", "empty_cb_down") if n in R]
-        crit = [r.critical_speed for r in eds if math.isfinite(r.critical_speed)]
-        vc = min(crit) if crit else math.nan
+        eds = [R[n] for n in ("empty_down", branch_twin("empty_down")) if n in R]
+        vc = branch_critical_speed(R, "empty_down")
         add("empty_vcrit", "empty 6.5 t (Fig. 25)", "non-linear critical speed (lowest speed "
             "with a surviving oscillation on the down-ramps from 160 and 140 km/h)",
             "73 km/h (± 8)", _kmh(vc) + " (" + " / ".join(

@@ -12,10 +12,11 @@ its centre (at the nominal height ``H0``), a wheel profile point (local ``y_w``,
 ``Z = H0 + (b_w + y_w) sin(phi) + (z_w - r_nom) cos(phi)`` with ``b_w`` the lateral position of
 the taping line (``back_to_back/2 - flange_back``). The vertical gap ``Z - Z_rail(Y)`` is
 minimised over the wheel (exact for zero yaw: the lowest point of every wheel circle lies in
-the axle's vertical plane); its global minimum is contact point 0 and a second, separate local
-minimum (separated by ``SEPARATION`` laterally and by a hump of at least ``HUMP`` in the gap)
-is point 1 (two-point contact). The rail is the upper envelope of the inclined head, so steep
-gauge faces (1:20 flank on a 1:20 inclination is vertical) are handled.
+the axle's vertical plane) separately over the tread region (point 0) and the flange region
+(point 1) of the wheel, split in the flange root where no rigid contact occurs
+(:func:`flange_split`): each region minimum has a gap continuous in (dy, droll), and both
+points in contact at once are a two-point contact. The rail is the upper envelope of the
+inclined head, so steep gauge faces (1:20 flank on a 1:20 inclination is vertical) are handled.
 
 Table fields per point: the ``G_*`` constants below. The numba lookup
 :func:`wheel_contact_geometry` interpolates bilinearly, matching points of the four nodes by
@@ -61,8 +62,7 @@ H_NFIELDS = 9
 H_SIZE = 16
 GEO_VERSION = 2.0  # 2: tread / flange region minima
 
-SEPARATION = 2.0e-3  # m, minimum lateral distance on the wheel between two contact points
-HUMP = 1.0e-6  # m, minimum rise of the gap between two separate local minima
+SEPARATION = 2.0e-3  # m, least lateral distance on the wheel of tread and flange points
 CONFORMAL_Q = 100.0  # B is clamped to at least A/CONFORMAL_Q (and A to B/CONFORMAL_Q)
 
 STATUS_OK = 0

@@ -42,6 +42,25 @@ def episode_steps(duration: float, distance: float | None, speed: float, period:
     return n
 
 
+def configure(env: Any, preset: str | os.PathLike | Mapping[str, Any],
+              kwargs: Mapping[str, Any], overrides: Mapping[str, Any] | None,
+              record: bool = False) -> tuple[spaces.Box, spaces.Box]:
+    """Set what the single and the vector env derive from a preset on ``env`` (preset,
+    episode factory, reward model, control period, observation set and its bounds) and return
+    one wagon's action and observation spaces."""
+    env.preset = load_preset(preset, kwargs, overrides)
+    env.factory = EpisodeFactory(env.preset, record=record)
+    env.model = RewardModel(env.preset["reward"], env.preset["termination"])
+    env.reward_weights = {t: float(w) for t, w in zip(TERMS, env.model.weights)}
+    env.control_period = float(env.preset["control_period"])
+    env.n_substeps = env.factory.substeps
+    env.full = env.preset["observation"] == "full"
+    low, high, env.observation_names = obs_mod.bounds_and_names(env.full)
+    env._low64, env._high64 = low.astype(np.float64), high.astype(np.float64)
+    return (spaces.Box(-1.0, 1.0, (6,), dtype=np.float32),
+            spaces.Box(low, high, dtype=np.float32))
+
+
 class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
     """Gymnasium env: 6 damper commands in [-1, 1] -> wagon running on a (random) track.
 
@@ -70,20 +89,13 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
         if render_mode == "human" and not display_available():
             raise ValueError("render_mode = 'human' needs a display (DISPLAY or "
                              "WAYLAND_DISPLAY); use render_mode='rgb_array' instead")
-        self.preset = load_preset(preset, kwargs, overrides)
         self.render_mode = render_mode
-        self.factory = EpisodeFactory(self.preset, record=record)
-        self.model = RewardModel(self.preset["reward"], self.preset["termination"])
-        self.reward_weights = {t: float(w) for t, w in zip(TERMS, self.model.weights)}
-        self.control_period = float(self.preset["control_period"])
-        self.n_substeps = self.factory.substeps
-        self.full = self.preset["observation"] == "full"
-        self.action_space = spaces.Box(-1.0, 1.0, (6,), dtype=np.float32)
-        low, high = obs_mod.full_bounds() if self.full else obs_mod.sensor_bounds()
-        self._low64, self._high64 = low.astype(np.float64), high.astype(np.float64)
-        self.observation_space = spaces.Box(low, high, dtype=np.float32)
-        self.observation_names = obs_mod.full_names() if self.full else obs_mod.SENSOR_NAMES
+        self.action_space, self.observation_space = configure(self, preset, kwargs, overrides,
+                                                              record)
         self.sim = None
+        #: outputs (``wagon_env.sim.outputs``) measured at the end of the last reset / step
+        #: (all NaN after a numerical failure); read it instead of measuring again
+        self.last_row: np.ndarray | None = None
         self.episode: dict[str, Any] = {}
         self._done = True
         self._renderer = None
@@ -105,11 +117,8 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
         self.episode = params
         self._P = sim.P[None, :].copy()
         self._const = self.model.episode_constants(self._P)
-        if self.full:
-            self._x_static = x_static[None, :]
-            self._inv_scale = 1.0 / obs_mod.full_state_scale(self._P)
-        else:
-            self._inv_scale = obs_mod.sensor_inverse_scale(self._P)
+        self._x_static = x_static[None, :]
+        self._inv_scale = obs_mod.inverse_scale(self._P, self.full)
         speed = float(params["speed"])
         self._ds = np.array([speed * self.control_period])
         self._max_steps = episode_steps(self.preset["episode"]["duration"],
@@ -122,6 +131,7 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
         self._yq_count = np.zeros((1, 4), dtype=np.int64)
         self._lift_count = np.zeros((1, 4), dtype=np.int64)
         row = sim.measure()[None, :]
+        self.last_row = row[0]
         obs = self._observe(row, sim.x[None, :], np.zeros((1, 2)))
         self._last_obs = obs
         if self._renderer is not None:
@@ -150,8 +160,10 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
             code = NUMERICAL
             obs = self._last_obs
             diag = dict.fromkeys(DIAGNOSTICS, float("nan"))
+            self.last_row = np.full_like(self.last_row, np.nan)
         else:
             row = self.sim.measure()[None, :]
+            self.last_row = row[0]
             x = self.sim.x[None, :]
             v = x[:, obs_mod.WS_VY]
             box_acc = (v - self._v_prev) / self.control_period
@@ -233,11 +245,8 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
         return a, clipped
 
     def _observe(self, row: np.ndarray, x: np.ndarray, box_acc: np.ndarray) -> np.ndarray:
-        if self.full:
-            return obs_mod.full_observation(x, self._x_static, self._inv_scale, self._P,
-                                            self._action, self._low64, self._high64)[0]
-        return obs_mod.sensor_observation(row, x, box_acc, self._P, self._action,
-                                          self._inv_scale, self._low64, self._high64)[0]
+        return obs_mod.observe(self.full, row, x, box_acc, self._x_static, self._inv_scale,
+                               self._P, self._action, self._low64, self._high64)[0]
 
     def __getstate__(self) -> dict[str, Any]:
         state = self.__dict__.copy()

@@ -69,18 +69,19 @@ class EpisodeFactory:
         self.substeps = next(iter(self.n_substeps.values()))
         self.dt = period / self.substeps
         self._tracks = {name: load_yaml(name, folder="tracks") for name in rnd["track"]}
+        self._contacts: dict[str, Any] = {}  # combination -> ContactArrays (shared tables)
         self._check_cases()
         self._check_tracks()
         self._cache: OrderedDict[tuple, Any] = OrderedDict()
         self._failed: dict[tuple, str] = {}
-        self._contacts: dict[str, Any] = {}
 
     # ------------------------------------------------------------------ validation
     def _check_cases(self) -> None:
         """Each listed suspension / contact case and mu bound must resolve for each wagon;
-        the contact tables of each combination are loaded (built and cached on first use)."""
-        from wagon_env.contact import load_contact_model
+        the contact tables of each combination are loaded once (built and disk-cached on
+        first use) and shared by every Simulator of that combination."""
         from wagon_env.vehicle.params import load_config
+        from wagon_env.vehicle.parts import build_contact
 
         rnd = self.spec["randomise"]
         fields = {"suspension_longitudinal": "suspension_cases.longitudinal",
@@ -99,7 +100,8 @@ class EpisodeFactory:
             cfg["contact"]["combination"] for cfg in self._wagons.values()}
         for combo in sorted(names):
             try:
-                load_contact_model(combo, progress=False)
+                self._contacts[combo] = build_contact({"contact": {"combination": combo}},
+                                                      progress=False)
             except ConfigError as exc:
                 raise ConfigError(f"contact combination {combo!r}: {exc}") from None
 
@@ -268,15 +270,9 @@ class EpisodeFactory:
         if sim is None:
             cfg = self.wagon_config(params, validate=False)
             combo = cfg["contact"]["combination"]
-            extra = {}
-            if combo in self._contacts and _accepts_contact(Simulator):
-                extra["contact"] = self._contacts[combo]  # skip reloading the tables
             sim = Simulator(cfg, speed=params["speed"], track=track_cfg, record=self.record,
-                            track_seed=params["track_seed"], **extra)
-            shared = self._contacts.setdefault(combo, sim.contact)
-            if shared is not sim.contact and np.array_equal(shared.geo, sim.contact.geo) \
-                    and np.array_equal(shared.creep, sim.contact.creep):
-                sim.contact = shared  # one copy of the (tens of MB) tables per combination
+                            track_seed=params["track_seed"], contact=self._contacts.get(combo))
+            self._contacts.setdefault(combo, sim.contact)  # one copy of the tables per combo
             try:
                 sim.reset()
             except RuntimeError as exc:  # no static equilibrium: remembered, not cached
@@ -296,13 +292,6 @@ class EpisodeFactory:
         if params["disturbance_kind"] == "initial_state":
             sim.set_state(initial_offset(sim.x, params["disturbance_amplitude"]))
         return sim, x_static
-
-
-def _accepts_contact(cls: Any) -> bool:
-    """Whether ``Simulator`` takes prebuilt contact tables (``contact=``)."""
-    import inspect
-
-    return "contact" in inspect.signature(cls.__init__).parameters
 
 
 def initial_offset(x: np.ndarray, amplitude: float) -> np.ndarray:

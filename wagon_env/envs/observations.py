@@ -45,7 +45,8 @@ N_SENSORS = len(SENSOR_NAMES)
 SPEED_SCALE = 100.0 / 3.6  # m/s
 SENSOR_CLIP = 5.0
 FULL_CLIP = 10.0
-_FIXED_SCALE = np.array([1.5, 1.5, 0.015, 3.0, 3.0] + [0.008] * 4 + [0.002] * 2
+#: reference magnitudes of the sensor signals 0-16 (the table above), raw units
+SENSOR_SCALES = np.array([1.5, 1.5, 0.015, 3.0, 3.0] + [0.008] * 4 + [0.002] * 2
                         + [0.1] * 4 + [0.03] * 2)
 _I_ACT = N_SENSORS - 6
 _I_SPEED = _I_ACT - 1
@@ -78,7 +79,7 @@ def sensor_inverse_scale(P: np.ndarray) -> np.ndarray:
     """(N, N_SENSORS) factors that turn the raw signals into the scaled observation."""
     n = P.shape[0]
     inv = np.empty((n, N_SENSORS))
-    inv[:, :_I_FORCE] = 1.0 / _FIXED_SCALE
+    inv[:, :_I_FORCE] = 1.0 / SENSOR_SCALES
     inv[:, _I_FORCE:_I_SPEED] = 1.0 / force_reference(P)
     inv[:, _I_SPEED] = 1.0 / SPEED_SCALE
     inv[:, _I_ACT:] = 1.0
@@ -150,3 +151,23 @@ def full_observation(x: np.ndarray, x_static: np.ndarray, inv_scale: np.ndarray,
 
 def full_names() -> tuple[str, ...]:
     return (*L.state_names(), "speed", *(f"action_{j}" for j in range(6)))
+
+
+def bounds_and_names(full: bool) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
+    """Low, high bounds (float32) and entry names of the ``full`` or ``sensors`` set."""
+    low, high = full_bounds() if full else sensor_bounds()
+    return low, high, full_names() if full else SENSOR_NAMES
+
+
+def inverse_scale(P: np.ndarray, full: bool) -> np.ndarray:
+    """(N, n) factors that scale the raw signals of the chosen observation set."""
+    return 1.0 / full_state_scale(P) if full else sensor_inverse_scale(P)
+
+
+def observe(full: bool, rows: np.ndarray, x: np.ndarray, box_acc: np.ndarray,
+            x_static: np.ndarray | None, inv_scale: np.ndarray, P: np.ndarray,
+            action: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """(N, n) float32 observation of the chosen set (a new array)."""
+    if full:
+        return full_observation(x, x_static, inv_scale, P, action, low, high)
+    return sensor_observation(rows, x, box_acc, P, action, inv_scale, low, high)

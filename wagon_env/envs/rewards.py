@@ -39,7 +39,7 @@ from wagon_env.sim import pindex as p
 TERMS = ("hunting", "carbody_acc", "track_force", "effort", "termination")
 REASONS = ("", "y_over_q", "wheel_lift", "flange_climb", "numerical")
 NONE, Y_OVER_Q, WHEEL_LIFT, FLANGE_CLIMB, NUMERICAL = range(5)
-_OUTWARD = np.array([1.0, -1.0, 1.0, -1.0])  # Y outward positive: left wheels +y, right -y
+OUTWARD = np.array([1.0, -1.0, 1.0, -1.0])  # Y outward positive: left wheels +y, right -y
 
 
 class RewardModel:
@@ -110,7 +110,7 @@ class RewardModel:
         span D of travel: (count - 1) ds >= D, ds the distance run per control step.
         """
         q = rows[:, O.O_Q:O.O_Q + 4]
-        yq = rows[:, O.O_Y:O.O_Y + 4] * _OUTWARD / np.maximum(q, 1.0)
+        yq = rows[:, O.O_Y:O.O_Y + 4] * OUTWARD / np.maximum(q, 1.0)
         over = yq > self.yq_limit
         yq_count[:] = np.where(over, yq_count + 1, 0)
         lift = q < const["q_lift"][:, None]
@@ -132,7 +132,7 @@ class RewardModel:
         y = rows[:, O.O_Y:O.O_Y + 4]
         rdy = rows[:, O.O_RAIL_DY:O.O_RAIL_DY + 4]
         return {
-            "y_over_q_max": (y * _OUTWARD / np.maximum(q, 1.0)).max(axis=1),
+            "y_over_q_max": (y * OUTWARD / np.maximum(q, 1.0)).max(axis=1),
             "sum_y_max": np.abs(y[:, 0::2] + y[:, 1::2]).max(axis=1),
             "q_min_ratio": q.min(axis=1) / P[:, p.Q0],
             "ws_y_max": np.abs(0.5 * (rdy[:, 0::2] + rdy[:, 1::2])).max(axis=1),

@@ -20,16 +20,14 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
-from gymnasium import spaces
 from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from wagon_env.envs import observations as obs_mod
-from wagon_env.envs.damping import DIAGNOSTICS, INFO_TERMS, episode_steps
-from wagon_env.envs.episode import EpisodeFactory
-from wagon_env.envs.presets import load_preset
-from wagon_env.envs.rewards import NONE, NUMERICAL, REASONS, TERMS, RewardModel
+from wagon_env.envs.damping import DIAGNOSTICS, INFO_TERMS, configure, episode_steps
+from wagon_env.envs.rewards import NONE, NUMERICAL, REASONS
+from wagon_env.sim import pindex as p
 
 _REASONS = np.array(REASONS, dtype=object)
 
@@ -52,7 +50,6 @@ class WagonDampingVectorEnv(VectorEnv):
 
         from wagon_env.sim import layout as L
         from wagon_env.sim import outputs as O
-        from wagon_env.sim import pindex as p
         from wagon_env.vehicle.parts import memory_size
 
         if not isinstance(num_envs, int) or isinstance(num_envs, bool) or num_envs < 1:
@@ -63,21 +60,11 @@ class WagonDampingVectorEnv(VectorEnv):
         self.autoreset_mode = AutoresetMode(autoreset_mode)
         self.metadata = {**self.metadata, "autoreset_mode": self.autoreset_mode}
         self.num_envs = num_envs
-        self.preset = load_preset(preset, kwargs, overrides)
-        self.factory = EpisodeFactory(self.preset)
-        self.model = RewardModel(self.preset["reward"], self.preset["termination"])
-        self.reward_weights = {t: float(w) for t, w in zip(TERMS, self.model.weights)}
-        self.control_period = float(self.preset["control_period"])
-        self.n_substeps = self.factory.substeps
+        self.single_action_space, self.single_observation_space = configure(
+            self, preset, kwargs, overrides)
         self.dt = self.factory.dt
-        self.full = self.preset["observation"] == "full"
-        self.single_action_space = spaces.Box(-1.0, 1.0, (6,), dtype=np.float32)
-        low, high = obs_mod.full_bounds() if self.full else obs_mod.sensor_bounds()
-        self._low64, self._high64 = low.astype(np.float64), high.astype(np.float64)
-        self.single_observation_space = spaces.Box(low, high, dtype=np.float32)
         self.action_space = batch_space(self.single_action_space, num_envs)
         self.observation_space = batch_space(self.single_observation_space, num_envs)
-        self.observation_names = obs_mod.full_names() if self.full else obs_mod.SENSOR_NAMES
         n = num_envs
         self._x = np.zeros((n, L.N_STATE))
         self._clock = np.zeros((n, 3))
@@ -161,11 +148,8 @@ class WagonDampingVectorEnv(VectorEnv):
         self._track[i] = sim.track.array
         sl = slice(i, i + 1)
         P = self._P[sl]
-        if self.full:
-            self._x_static[i] = x_static
-            self._inv_scale[i] = 1.0 / obs_mod.full_state_scale(P)[0]
-        else:
-            self._inv_scale[i] = obs_mod.sensor_inverse_scale(P)[0]
+        self._x_static[i] = x_static
+        self._inv_scale[i] = obs_mod.inverse_scale(P, self.full)[0]
         speed = float(params["speed"])
         self._ds[i] = speed * self.control_period
         self._max_steps[i] = episode_steps(self.preset["episode"]["duration"],
@@ -288,7 +272,7 @@ class WagonDampingVectorEnv(VectorEnv):
             put(key, terms[:, j], np.float64)
         put("time", self._clock[idx, 0], np.float64)
         put("distance", self._clock[idx, 1], np.float64)
-        put("speed", self._P[idx, 1], np.float64)
+        put("speed", self._P[idx, p.SPEED], np.float64)
         put("termination_reason", _REASONS[code], object)
         fail = np.full(code.shape, "", dtype=object)
         bad = code == NUMERICAL
@@ -316,13 +300,9 @@ class WagonDampingVectorEnv(VectorEnv):
 
     def _observe(self, idx: Any, rows: np.ndarray, box_acc: np.ndarray,
                  x: np.ndarray | None = None) -> np.ndarray:
-        x = self._x[idx] if x is None else x
-        if self.full:
-            return obs_mod.full_observation(x, self._x_static[idx], self._inv_scale[idx],
-                                            self._P[idx], self._action[idx], self._low64,
-                                            self._high64)
-        return obs_mod.sensor_observation(rows, x, box_acc, self._P[idx], self._action[idx],
-                                          self._inv_scale[idx], self._low64, self._high64)
+        return obs_mod.observe(self.full, rows, self._x[idx] if x is None else x, box_acc,
+                               self._x_static[idx], self._inv_scale[idx], self._P[idx],
+                               self._action[idx], self._low64, self._high64)
 
     def close_extras(self, **kwargs: Any) -> None:
         self._geo = self._creep = self._track = None  # type: ignore[assignment]

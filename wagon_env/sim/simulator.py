@@ -8,6 +8,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Mapping
 from typing import Any
@@ -23,6 +24,15 @@ from wagon_env.sim.result import SimulationResult
 from wagon_env.sim.static import static_equilibrium
 from wagon_env.vehicle.params import load_config, pack_parameters
 from wagon_env.vehicle.parts import ContactArrays, build_contact, memory_size
+
+
+@functools.lru_cache(maxsize=1)
+def _ideal_track() -> np.ndarray:
+    """Track array of the ideal tangent track (static equilibrium, static outputs), built
+    once per process; the kernels only read it."""
+    from wagon_env.track.track import build_track
+
+    return build_track("tangent").array
 
 
 class SimulationError(RuntimeError):
@@ -111,12 +121,9 @@ class Simulator:
             self.track = build_track(self._track_spec, seed=seed)
         if self._x_static is None:
             # at rest on the ideal track: the same start for every irregularity seed
-            from wagon_env.track.track import build_track
-
-            ideal = build_track("tangent").array
             mem = np.zeros(memory_size())
             self._x_static = static_equilibrium(self.P, mem, self.contact.geo, self.contact.creep,
-                                                ideal, self._initial_guess())
+                                                _ideal_track(), self._initial_guess())
             self._mem_static = mem
         self.x[:] = self._x_static
         self.mem[:] = self._mem_static
@@ -129,14 +136,11 @@ class Simulator:
         """Outputs (one row) at the static equilibrium at rest: wheel loads, spring forces."""
         if self._x_static is None:
             self.reset()
-        from wagon_env.track.track import build_track
-
         P = self.P.copy()
         P[p.STATIC] = 1.0
         P[p.SPEED] = 0.0
         row = np.zeros(O.N_OUT)
-        self._rhs_row(self._x_static, P, self._mem_static.copy(), row,
-                      build_track("tangent").array)
+        self._rhs_row(self._x_static, P, self._mem_static.copy(), row, _ideal_track())
         return SimulationResult(row[None, :], meta={"config": self.config.get("name", "?")})
 
     def measure(self) -> np.ndarray:
