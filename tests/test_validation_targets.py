@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from wagon_env.analysis import cli_validate
+from wagon_env.analysis import existence as E
 from wagon_env.analysis import validation as V
 from wagon_env.analysis.limit_cycle import KMH, RampResult
 
@@ -136,6 +137,8 @@ def test_validation_cases_are_valid_configs(name: str) -> None:
 def test_validate_command_end_to_end_reduced(tmp_path, monkeypatch) -> None:
     keep = {"empty_down", "empty_up", "empty_halfdt_down"}
     monkeypatch.setattr(V, "RAMPS", [s for s in V.RAMPS if s.name in keep])
+    scan = {"exist_h14", "exist_previous"}
+    monkeypatch.setattr(E, "VARIANTS", [v for v in E.VARIANTS if v.name in scan])
     parser = argparse.ArgumentParser()
     cli_validate.add_arguments(parser)
     args = parser.parse_args(["--out", str(tmp_path), "--quick", "--no-progress"])
@@ -145,7 +148,9 @@ def test_validate_command_end_to_end_reduced(tmp_path, monkeypatch) -> None:
     for png in ("fig25_empty.png", "fig49_forces.png", "fig37_ontrack.png", "fig27_klingel.png"):
         assert (tmp_path / "validation" / png).stat().st_size > 10_000
     assert sorted(p.name for p in (tmp_path / "validation" / "cache").glob("*.csv")) == sorted(
-        f"{k}.csv" for k in keep)
+        f"{k}.csv" for k in keep | scan)
+    assert (tmp_path / "validation" / "existence_laden.png").stat().st_size > 10_000
+    assert "## Where the laden carbody-hunting attractor exists" in text
     assert (tmp_path / "validation" / "targets.csv").read_text().startswith("key,group,met")
 
 

@@ -39,6 +39,8 @@ suspension_cases:             # names in configs/suspension.yaml (geometry, stop
   model: new                  # new | previous (previous: a_al = 0, mu_lsa = 0, sec. 3.1.9)
   variable_characteristics: false  # sec. 5.8: update horizontal characteristics with the dynamic box load
   bearing_play: 0.0           # m, lateral play leaf spring - axlebox (0.4 mm option, sec. 5.9)
+  mu_lsa: null                # -, leaf spring - axlebox yaw friction (Eq. 83's M_lsa); null: suspension.yaml (0.4)
+  a_al: null                  # m, lateral-element offset of Fig. 18; null: suspension.yaml (0.75)
 
 contact:                      # materials and profiles: configs/contact/<combination>.yaml
   combination: s1002_50e3_1in30_1435  # S1002 on BV50 (50E3) 1:30, 1435 mm (thesis reference, lambda_e ~ 0.12)

@@ -64,20 +64,11 @@ HINTS = {
                          "and 1.25 at 5 mm (flange root), so the amplitude dependence that "
                          "shapes the thesis' resonance attractor is not reproduced; with it "
                          "the laden wagon returns to rest after the kick at every speed",
-    "height_freq": "with h = 1.8 m the kicked laden wagon returns to rest (6 mm -> 0 within "
-                   "7 s after kicks at 160, 130 and 115 km/h, hand runs): here the higher "
-                   "mass centre stabilises the laden carbody hunting instead of lowering its "
-                   "frequency; the mechanism (lower-sway tuning against the wheelset "
-                   "motion) is not identified",
-    "previous_model": "with the previous model (a_al = 0, no leaf-spring yaw friction) the "
-                      "kicked laden wagon returns to rest (5-6 mm -> 0 within 7 s at 160, "
-                      "130 and 115 km/h, hand runs), so there is no attractor to compare",
-    "laden_play_down": "both keep a 5.8-6.3 mm carbody-hunting cycle down to a fold where "
-                       "it vanishes abruptly; the fold speed is sensitive to small "
-                       "damping changes (here 15 km/h), the amplitudes and frequencies "
-                       "above it agree",
-    "laden_variable_down": "as for the bearing play: same 5.8-6.2 mm, 1.7-2.0 Hz cycle, "
-                           "the abrupt fold moves from 108 to 92 km/h",
+    "laden_play_down": "both keep the same carbody-hunting cycle (amplitudes and frequencies "
+                       "agree above the fold, ramps below) down to a fold where it "
+                       "vanishes abruptly, and the fold speed moves",
+    "laden_variable_down": "as for the bearing play: the same cycle down to an abrupt fold "
+                           "that moves",
     "hc_flange_onset": "neither the nominal nor the high-conicity laden wagon reaches "
                        "flange-to-flange motion on the up-ramp to 318 km/h (thesis: above "
                        "300 and 240 km/h), so the direction cannot be shown; the constructed "
@@ -116,6 +107,7 @@ def provisional_parts() -> list[str]:
 def run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
+    from wagon_env.analysis import existence as E
     from wagon_env.analysis import validation as V
     from wagon_env.analysis.curving import run_curve, thesis_cases, write_summary
     from wagon_env.analysis.limit_cycle import _model_fingerprint, run_cached
@@ -138,6 +130,10 @@ def run(args: argparse.Namespace) -> int:
     ramps_list = run_cached(cases, vdir / "cache", reuse=args.reuse, workers=args.workers,
                             progress=not args.no_progress, desc="validate ramps")
     ramps = {r.name: r for r in ramps_list}
+    scan = run_cached(E.existence_cases(crit), vdir / "cache", reuse=args.reuse,
+                      workers=args.workers, progress=not args.no_progress,
+                      desc="existence scan")
+    scan_rows = E.rows({r.name: r for r in scan})
     curve_runs = [run_curve(c) for c in tqdm(thesis_cases(), desc="curving", unit="run",
                                              disable=args.no_progress)]
     curves = {r.case.name: r.summary for r in curve_runs}
@@ -148,6 +144,8 @@ def run(args: argparse.Namespace) -> int:
     hints = dict(HINTS)
     if prov:
         hints["*"] = "provisional stand-ins in main (" + ", ".join(prov) + ")"
+    for key, text in scan_hints(scan_rows).items():
+        hints[key] = f"{hints[key]}; {text}" if key in hints else text
     for key, text in dynamic_hints(ramps, dt_rows).items():  # model reason first, then facts
         hints[key] = f"{hints[key]}. {text}" if key in hints and key != "*" else text
     targets = V.evaluate(ramps, curves, ontrack, dt_rows, hints,
@@ -182,10 +180,12 @@ def run(args: argparse.Namespace) -> int:
     _plot_klingel(ramps.get("empty_cb_down", ramps.get("empty_down")),
                   vdir / "fig27_klingel.png")
     _plot_ontrack(ontrack_res, ontrack, vdir / "fig37_ontrack.png")
+    if scan_rows:
+        E.plot_existence(scan_rows, vdir / "existence_laden.png")
 
     # ------------------------------------------------------------ report
     text = report(targets, ramps, curves, ontrack, dt_rows, prov, step, quick,
-                  _model_fingerprint(), time.perf_counter() - t0)
+                  _model_fingerprint(), time.perf_counter() - t0, scan_rows)
     from wagon_env.io import atomic_write_text
 
     atomic_write_text(out / "VALIDATION.md", text)
@@ -194,6 +194,17 @@ def run(args: argparse.Namespace) -> int:
     print(f"{n_met}/{len(targets)} targets met; wrote {out / 'VALIDATION.md'} "
           f"({time.perf_counter() - t0:.0f} s)")
     return 0
+
+
+def scan_hints(scan_rows: list) -> dict[str, str]:
+    """"why" texts measured by the laden existence scan (``analysis.existence``)."""
+    from wagon_env.analysis import existence as E
+
+    out = {"height_freq": E.height_text(scan_rows), "previous_model": E.coupling_text(scan_rows)}
+    border = E.border_text(scan_rows)
+    for key in ("laden_play_down", "laden_variable_down"):
+        out[key] = border
+    return {k: v for k, v in out.items() if v}
 
 
 def dynamic_hints(ramps: dict, dt_rows: list) -> dict[str, str]:
@@ -289,7 +300,7 @@ def _md(s: str) -> str:
 
 def report(targets: list, ramps: dict, curves: dict, ontrack: dict, dt_rows: list,
            provisional: list[str], step: float, quick: bool, fingerprint: str,
-           wall: float) -> str:
+           wall: float, scan_rows: list | None = None) -> str:
     """Markdown text of docs/VALIDATION.md."""
     mark = {True: "met", False: "**not met**", None: "n/a"}
     n_met = sum(t.met is True for t in targets)
@@ -367,6 +378,8 @@ def report(targets: list, ramps: dict, curves: dict, ontrack: dict, dt_rows: lis
             L.append(f"- {t.text}: thesis {t.thesis}; simulated {t.simulated} -> "
                      f"{mark[t.met]}")
         L.append("")
+    if scan_rows:
+        L += existence_section(scan_rows)
     L += ["## Quasi-static curving, R400 (thesis Table 9, Fig. 48-51)", "",
           "Averages over the circular curve (from 30 m after its start). Leading outer wheel = "
           "wheel 1 right (left curve). Radial ratio = box displacement (dx_r - dx_l)/2 over "
@@ -396,6 +409,27 @@ def report(targets: list, ramps: dict, curves: dict, ontrack: dict, dt_rows: lis
     L += ["", "## Regenerate", "", "```", "wagon-env validate --out docs --step 1 --reuse",
           "```", "Cached ramps: `docs/validation/cache/*.csv` (key = case + model sources).", ""]
     return "\n".join(L)
+
+
+def existence_section(scan_rows: list) -> list[str]:
+    """Markdown lines: where the laden carbody-hunting attractor exists (table + figure)."""
+    from wagon_env.analysis.existence import SCAN_SPEED_KMH
+
+    L = ["## Where the laden carbody-hunting attractor exists", "",
+         f"One speed ({SCAN_SPEED_KMH:g} km/h, inside the reference's attractor band) per "
+         "variant, kicked and settled as a ramp point; one parameter changed at a time from "
+         "the laden reference. It measures why the mass-centre-height and previous-model "
+         "ramps find no attractor, and how close the reference is to the border of its "
+         "existence (the fold sensitivity of the bearing-play and variable-characteristics "
+         "targets).", "", "![existence_laden.png](validation/existence_laden.png)", "",
+         "| variant | overrides | wheelset amplitude [mm] | frequency [Hz] | settled on |",
+         "|---|---|---|---|---|"]
+    for r in scan_rows:
+        ov = ", ".join(f"{k}={v}" for k, v in r.variant.overrides.items()) or "- (reference)"
+        f = f"{r.freq:.2f}" if math.isfinite(r.freq) else "-"
+        L.append(f"| {_md(r.variant.label)} | {_md(ov)} | {r.ws_amp * 1e3:.2f} | {f} | "
+                 f"{r.attractor} ({r.status}) |")
+    return L + [""]
 
 
 def _plot_klingel(res: Any, path: Path) -> None:

@@ -66,6 +66,12 @@ RANGES: list[tuple[str, float, float, str]] = [
     ("simulation.max_lateral_displacement", 0.005, 0.1, "m"),
 ]
 
+# optional overrides of suspension-file values (null: the value of configs/suspension.yaml)
+OPTIONAL_RANGES: list[tuple[str, float, float, str]] = [
+    ("suspension_cases.mu_lsa", 0.0, 1.0, "-"),
+    ("suspension_cases.a_al", 0.0, 1.5, "m"),
+]
+
 DAMPER_MODES = {"none": p.DAMPER_NONE, "passive": p.DAMPER_PASSIVE, "active": p.DAMPER_ACTIVE,
                 "semi-active": p.DAMPER_SEMI}
 
@@ -77,6 +83,10 @@ def _get(cfg: Mapping[str, Any], dotted: str) -> Any:
             raise ConfigError(f"{dotted} is missing from the configuration")
         node = node[part]
     return node
+
+
+def _optional_float(value: Any) -> float | None:
+    return None if value is None else float(value)
 
 
 def validate(cfg: dict[str, Any]) -> dict[str, Any]:
@@ -100,6 +110,10 @@ def validate(cfg: dict[str, Any]) -> dict[str, Any]:
                               ("suspension_cases.lateral", "lateral", CASE_NAMES_Y)):
         check_choice(field, sc[key], names)
     check_choice("suspension_cases.vertical", sc["vertical"], tuple(susp["vertical"]["cases"]))
+    for field, lo, hi, unit in OPTIONAL_RANGES:
+        value = cfg["suspension_cases"].get(field.split(".")[-1])
+        if value is not None:
+            check_range(field, value, lo, hi, unit)
     return cfg
 
 
@@ -210,7 +224,8 @@ def pack_parameters(cfg: Mapping[str, Any], speed: float = 0.0) -> np.ndarray:
     sc = cfg["suspension_cases"]
     P[p.HP0:p.HP0 + HP_SIZE] = wheelset_params(
         susp, sc["longitudinal"], sc["lateral"], previous_model=sc["model"] == "previous",
-        variable=bool(sc["variable_characteristics"]), bearing_play=float(sc["bearing_play"]))
+        variable=bool(sc["variable_characteristics"]), bearing_play=float(sc["bearing_play"]),
+        mu_lsa=_optional_float(sc.get("mu_lsa")), a_al=_optional_float(sc.get("a_al")))
     vp = leaf_spring_params(susp, sc["vertical"])
     P[p.VP0:p.VP0 + vp.size] = vp
     P[p.VZ_STATIC] = static_deflection(vp, loads["box"])
