@@ -231,3 +231,18 @@ def test_radial_steering_target_explains_a_kept_steering_with_the_creep_force_bu
     assert t.met is False and "F_xi = 13.1 kN" in t.why and "30-37 kN" in t.why
     lost = {**kept, "mu0.3_ideal": summary("mu0.3_ideal", 0.3, 0.2)}
     assert _by_key(V.evaluate({}, curves=lost))["curve_radial"].met is True
+
+
+@pytest.mark.parametrize("q,met", [(0.24, True), (0.30, True), (0.40, False), (0.60, False)])
+def test_laden_q_klingel_target(q: float, met: bool) -> None:
+    from wagon_env.analysis import linear
+
+    v = np.arange(160, 107, -2.0)
+    ff = np.array([linear.klingel_free(x * KMH, V.NOMINAL_CONICITY) for x in v])
+    fk = np.array([linear.klingel_stiff(x * KMH, V.NOMINAL_CONICITY, 4.5) for x in v])
+    laden = _ramp("laden_down", v, 6.0, fk + q * (ff - fk))
+    empty = _ramp("empty_cb_down", v, 4.0, fk + 0.55 * (ff - fk))
+    t = _by_key(V.evaluate({"laden_down": laden, "empty_cb_down": empty}))
+    assert t["klingel_laden"].met is met
+    assert f"{q * 100:.0f} %" in t["klingel_laden"].simulated
+    assert "empty 55 %" in t["klingel_laden"].simulated

@@ -341,7 +341,8 @@ def evaluate(ramps: Mapping[str, RampResult], curves: Mapping[str, Any] | None =
                 "fig50_longitudinal.png")
     # ---------------- linear estimates
     # carbody-hunting points: the 140 km/h branch ramp when present
-    lin = linear_checks(R.get("empty_cb_down", R.get("empty_down")), conicity)
+    lin = linear_checks(R.get("empty_cb_down", R.get("empty_down")), conicity,
+                        R.get("laden_down"))
     for t in lin:
         add(*t)
     # ---------------- parameter effects (directions)
@@ -392,10 +393,27 @@ def _onset(r: RampResult, cls: str) -> float:
     return float(v.min()) if v.size else math.nan
 
 
+def klingel_ratios(r: RampResult, conicity: Callable[[float], float] | None, a: float,
+                   r0: float, b0: float = 0.75) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(f_sim, f_free, Q_Klingel) per oscillating point of ``r`` (Eq. 71-73), lambda_e at
+    each point's wheelset amplitude (nominal lambda_e when ``conicity`` is None)."""
+    m = _oscillating(r) & np.isfinite(r.freq)
+    v, fs = r.speed[m], r.freq[m]
+    lam = np.array([conicity(x) if conicity else NOMINAL_CONICITY for x in r.ws_amp[m]])
+    ff = np.array([linear.klingel_free(x, c, b0, r0) for x, c in zip(v, lam)])
+    fk = np.array([linear.klingel_stiff(x, c, a, b0, r0) for x, c in zip(v, lam)])
+    return fs, ff, (fs - fk) / (ff - fk)
+
+
+Q_KLINGEL_TOL = 0.10  # -, +-10 %-points on the thesis' mean Q_Klingel (its digits are exact)
+
+
 def linear_checks(empty_down: RampResult | None,
-                  conicity: Callable[[float], float] | None = None) -> list[tuple]:
+                  conicity: Callable[[float], float] | None = None,
+                  laden_down: RampResult | None = None) -> list[tuple]:
     """Eq. 74-75 with k_y = 0.53 MN/m (2.8 Hz) and Klingel (Eq. 71-73) vs the simulation,
-    the conicity taken at each point's wheelset amplitude (thesis sec. 5.1, Fig. 26-27)."""
+    the conicity taken at each point's wheelset amplitude (thesis sec. 5.1-5.2, Fig. 26-27):
+    empty Q_Klingel 61 %, laden (new model) 24 %."""
     from wagon_env.vehicle.params import carbody_properties, load_config
 
     cfg = load_config("kbps_empty")
@@ -405,24 +423,36 @@ def linear_checks(empty_down: RampResult | None,
     out: list[tuple] = [("yaw_eigenfrequency", "linear estimates (Eq. 71-79)",
                          "carbody yaw eigenfrequency, Eq. 74-75, k_y = 0.53 MN/m, empty J_zz",
                          "2.8 Hz", f"{f:.2f} Hz", abs(f - 2.8) <= 0.1, "", "")]
+    which = ("lambda_e(amplitude)" if conicity else
+             f"nominal lambda_e {NOMINAL_CONICITY} (no lambda_e(amplitude) given)")
+    q_empty = math.nan
     if empty_down is not None:
-        m = _oscillating(empty_down) & np.isfinite(empty_down.freq)
-        if m.any():
-            v = empty_down.speed[m]
-            fs = empty_down.freq[m]
-            lam = np.array([conicity(x) if conicity else NOMINAL_CONICITY
-                            for x in empty_down.ws_amp[m]])
-            ff = np.array([linear.klingel_free(x, c, 0.75, r0) for x, c in zip(v, lam)])
-            fk = np.array([linear.klingel_stiff(x, c, a, 0.75, r0) for x, c in zip(v, lam)])
-            q = np.mean((fs - fk) / (ff - fk))
-            which = ("lambda_e(amplitude)" if conicity else
-                     f"nominal lambda_e {NOMINAL_CONICITY} (no lambda_e(amplitude) given)")
+        fs, ff, q = klingel_ratios(empty_down, conicity, a, r0)
+        if q.size:
+            q_empty = float(np.mean(q))
             out.append(("klingel", "linear estimates (Eq. 71-79)",
                         "simulated hunting frequency below the free-wheelset Klingel "
                         f"frequency, {which}; mean Q_Klingel (Eq. 73)",
                         "below f_free; Q_Klingel 61 %",
                         f"{np.mean(fs < ff) * 100:.0f} % of points below; Q_Klingel "
-                        f"{q * 100:.0f} %", bool(np.all(fs < ff)), "", "fig27_klingel.png"))
+                        f"{q_empty * 100:.0f} %", bool(np.all(fs < ff)), "",
+                        "fig27_klingel.png"))
+    if laden_down is not None:
+        _, _, q = klingel_ratios(laden_down, conicity, a, r0)
+        if q.size:
+            ql = float(np.mean(q))
+            ok = abs(ql - 0.24) <= Q_KLINGEL_TOL and not ql >= q_empty
+            out.append(("klingel_laden", "linear estimates (Eq. 71-79)",
+                        f"laden hunting: mean Q_Klingel (Eq. 73, {which}) far below the "
+                        "empty wagon's (more sliding, sec. 5.2)",
+                        f"24 % (± {Q_KLINGEL_TOL * 100:.0f}), empty 61 %",
+                        f"{ql * 100:.0f} % ({np.min(q) * 100:.0f}-{np.max(q) * 100:.0f} %), "
+                        f"empty {q_empty * 100:.0f} %", bool(ok), "", "fig30_load.png"))
+        else:
+            out.append(("klingel_laden", "linear estimates (Eq. 71-79)",
+                        "laden hunting: mean Q_Klingel (Eq. 73) far below the empty wagon's",
+                        "24 %, empty 61 %", "no laden hunting", False,
+                        "no oscillation on the laden down-ramp", "fig30_load.png"))
     return out
 
 
