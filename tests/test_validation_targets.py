@@ -217,20 +217,45 @@ def test_step_size_criterion_judges_filtered_forces_not_raw_ones() -> None:
 def test_radial_steering_target_explains_a_kept_steering_with_the_creep_force_budget() -> None:
     from wagon_env.analysis.curving import CurveSummary
 
-    def summary(name: str, mu: float, ratio: float) -> CurveSummary:
+    def summary(name: str, mu: float, ratio: float, yaw: float = 0.0, y: float = 15e3,
+                e: float = 100.0) -> CurveSummary:
         return CurveSummary(name=name, mu=mu, track="ideal", Q=np.array([124e3, 99e3, 124e3,
-                            99e3]), Y=np.zeros(4), Q0=110.4e3, ws_yaw=np.zeros(2),
+                            99e3]), Y=np.array([0.0, -y, 0.0, 0.0]), Q0=110.4e3,
+                            ws_yaw=np.array([yaw, 0.0]),
                             lon_stroke=np.array([-11.5e-3, 11.5e-3, 10e-3, -10e-3]),
-                            lon_force=np.array([-9.9e3, 9.9e3, 8e3, -8e3]), e_diss=np.zeros(4),
+                            lon_force=np.array([-9.9e3, 9.9e3, 8e3, -8e3]),
+                            e_diss=np.array([0.0, e, 0.0, 0.0]),
                             radial_ratio=np.array([ratio, 0.9]), outer=1, dr_needed=1.7e-3,
                             x_needed=11.25e-3, f_xi_eq83=13.1e3)
 
     kept = {"mu0.4_ideal": summary("mu0.4_ideal", 0.4, 1.04),
             "mu0.3_ideal": summary("mu0.3_ideal", 0.3, 1.02)}
     t = _by_key(V.evaluate({}, curves=kept))["curve_radial"]
-    assert t.met is False and "F_xi = 13.1 kN" in t.why and "30-37 kN" in t.why
+    assert t.met is False and "F_xi = 13.1 kN" in t.why and "102 % of Eq. 82" in t.why
+    assert "40 % of mu Q0 at mu 0.3 and 30 % at 0.4" in t.why
     lost = {**kept, "mu0.3_ideal": summary("mu0.3_ideal", 0.3, 0.2)}
     assert _by_key(V.evaluate({}, curves=lost))["curve_radial"].met is True
+
+
+@pytest.mark.parametrize("yaw,y,e,met", [(-3e-3, 29e3, 250.0, True), (-3e-3, 14e3, 250.0, False),
+                                         (0.0, 29e3, 250.0, False), (-3e-3, 29e3, 90.0, False)])
+def test_friction_direction_target_in_the_curve(yaw: float, y: float, e: float,
+                                                met: bool) -> None:
+    from wagon_env.analysis.curving import CurveSummary
+
+    def summary(name: str, mu: float, yaw: float, y: float, e: float) -> CurveSummary:
+        return CurveSummary(name=name, mu=mu, track="ideal", Q=np.full(4, 110e3),
+                            Y=np.array([0.0, -y, 0.0, 0.0]), Q0=110.4e3,
+                            ws_yaw=np.array([yaw, 0.0]), lon_stroke=np.full(4, 10e-3),
+                            lon_force=np.full(4, 9e3), e_diss=np.array([0.0, e, 0.0, 0.0]),
+                            radial_ratio=np.array([1.0, 1.0]), outer=1, dr_needed=1.7e-3,
+                            x_needed=11.25e-3, f_xi_eq83=13e3)
+
+    curves = {"mu0.4_ideal": summary("mu0.4_ideal", 0.4, -0.04e-3, 15e3, 103.0),
+              "mu0.3_ideal": summary("mu0.3_ideal", 0.3, yaw, y, e)}
+    t = _by_key(V.evaluate({}, curves=curves))["curve_mu_direction"]
+    assert t.met is met
+    assert "Y 15.0 ->" in t.simulated
 
 
 @pytest.mark.parametrize("q,met", [(0.24, True), (0.30, True), (0.40, False), (0.60, False)])

@@ -19,5 +19,6 @@ contact:
   combination: s1002_60e1_1in30_1435  # sec. 4.2: UIC60 rails with 1:30 inclination
   mu: 0.3                     # sec. 4.2
   kalker_reduction: 1.0       # sec. 4.2: reduction factors set to 1
+  kalker_reference_mu: null   # constant factor (not scaled with mu)
 track:
   rigid: true                 # sec. 4.2: track DOF removed

@@ -45,7 +45,8 @@ suspension_cases:             # names in configs/suspension.yaml (geometry, stop
 contact:                      # materials and profiles: configs/contact/<combination>.yaml
   combination: s1002_50e3_1in30_1435  # S1002 on BV50 (50E3) 1:30, 1435 mm (thesis reference, lambda_e ~ 0.12)
   mu: 0.4                     # -, wheel-rail friction (thesis sec. 5)
-  kalker_reduction: 0.667     # -, factor on Kalker's coefficients: thesis "reduced with the factor mu/0.6" (sec. 5, digits partly lost) -> 0.4/0.6
+  kalker_reduction: 0.667     # -, factor on Kalker's coefficients at kalker_reference_mu: thesis "reduced with the factor mu/0.6" (sec. 5, digits partly lost) -> 0.4/0.6
+  kalker_reference_mu: 0.4    # -, the factor follows mu (thesis: "mu/0.6"): kalker_reduction * mu / 0.4, at most 1 (0.5 at mu 0.3); null: constant
 
 track:
   rigid: false                # true: rails fixed (no track DOF), as in the DTU comparison (sec. 4.2)

@@ -316,19 +316,34 @@ def evaluate(ramps: Mapping[str, RampResult], curves: Mapping[str, Any] | None =
             why = "; ".join(f"{c.name} stopped: {c.failure[:120]}" for c in (c4, c3)
                             if c.failure)
             if not why and r3 >= 0.7 and np.isfinite(c3.f_xi_eq83):
-                avail = c3.mu * np.asarray(c3.Q[:2])
-                why = (f"with mu 0.3 radial steering needs a longitudinal creep force of "
-                       f"F_xi = {abs(c3.f_xi_eq83) * 1e-3:.1f} kN per wheel (Eq. 83, from the "
-                       f"simulated box forces {np.abs(c3.lon_force[:2]).mean() * 1e-3:.1f} kN "
-                       f"at {np.abs(c3.lon_stroke[:2]).mean() * 1e3:.1f} mm), well below the "
-                       f"{avail.min() * 1e-3:.0f}-{avail.max() * 1e-3:.0f} kN that mu Q allows "
-                       "on the leading wheels, so the wheelset stays radial; the thesis' loss "
-                       "of steering implies a stiffer longitudinal suspension (its Table 3 "
-                       "values are lost; ours are estimates) or less creep force")
+                fxi = abs(c3.f_xi_eq83)
+                q_static = c3.Q0
+                why = (f"with mu 0.3 the box displacement still reaches {r3 * 100:.0f} % of "
+                       "Eq. 82 (the thesis' under-radial kx5 case: 6.5 of 11.25 mm = 58 %); "
+                       f"radial steering needs F_xi = {fxi * 1e-3:.1f} kN per wheel (Eq. 83, "
+                       f"from the simulated box forces {np.abs(c3.lon_force[:2]).mean() * 1e-3:.1f}"
+                       f" kN at {np.abs(c3.lon_stroke[:2]).mean() * 1e3:.1f} mm), "
+                       f"{fxi / (0.3 * q_static) * 100:.0f} % of mu Q0 at mu 0.3 and "
+                       f"{fxi / (0.4 * q_static) * 100:.0f} % at 0.4: the thesis' rule of thumb "
+                       "(sec. 6.1: about 40 % of mu Q0 is usable longitudinally) puts this "
+                       "kx3 estimate (Table 3 values lost) on the border, where the thesis' "
+                       "kx3 lies beyond it")
             add("curve_radial", "R400 curve (Fig. 48-49)",
                 "radial steering of the leading wheelset with mu 0.4, lost with mu 0.3 "
                 "(ratio = box displacement / Eq. 82)", "radial / not radial",
                 f"ratio {r4:.2f} / {r3:.2f}", bool(r4 >= 0.7 > r3), why, "fig49_forces.png")
+            y4, y3 = abs(c4.Y[c4.outer]), abs(c3.Y[c3.outer])
+            p4, p3 = abs(c4.ws_yaw[0]), abs(c3.ws_yaw[0])
+            e4, e3 = c4.e_diss_leading_outer, c3.e_diss_leading_outer
+            add("curve_mu_direction", "R400 curve (Fig. 48-49)",
+                "mu 0.3 instead of 0.4: yaw angle of the leading wheelset, lateral force and "
+                "energy dissipation of its outer wheel increase (sec. 6.1)",
+                "yaw, Y and E increase",
+                f"|yaw| {p4 * 1e3:.2f} -> {p3 * 1e3:.2f} mrad, Y {y4 * 1e-3:.1f} -> "
+                f"{y3 * 1e-3:.1f} kN, E {e4:.0f} -> {e3:.0f} Nm/m",
+                bool(p3 > p4 and y3 > y4 and e3 > e4),
+                "; ".join(f"{c.name} stopped: {c.failure[:120]}" for c in (c4, c3)
+                          if c.failure), "fig49_forces.png")
         ci, cq = curves.get("kx5ky1_ideal"), curves.get("kx5ky1_qn1")
         if ci is not None and cq is not None:
             ei, eq = ci.e_diss_leading_outer, cq.e_diss_leading_outer

@@ -66,10 +66,12 @@ RANGES: list[tuple[str, float, float, str]] = [
     ("simulation.max_lateral_displacement", 0.005, 0.1, "m"),
 ]
 
-# optional overrides of suspension-file values (null: the value of configs/suspension.yaml)
+# optional fields (null: suspension_cases.* take configs/suspension.yaml's value,
+# contact.kalker_reference_mu a constant Kalker factor)
 OPTIONAL_RANGES: list[tuple[str, float, float, str]] = [
     ("suspension_cases.mu_lsa", 0.0, 1.0, "-"),
     ("suspension_cases.a_al", 0.0, 1.5, "m"),
+    ("contact.kalker_reference_mu", 0.05, 0.8, "-"),
 ]
 
 DAMPER_MODES = {"none": p.DAMPER_NONE, "passive": p.DAMPER_PASSIVE, "active": p.DAMPER_ACTIVE,
@@ -83,6 +85,17 @@ def _get(cfg: Mapping[str, Any], dotted: str) -> Any:
             raise ConfigError(f"{dotted} is missing from the configuration")
         node = node[part]
     return node
+
+
+def kalker_factor(contact: Mapping[str, Any]) -> float:
+    """Reduction factor on Kalker's coefficients at the config's mu (thesis sec. 5: "reduced
+    with the factor mu/0.6"): ``kalker_reduction * mu / kalker_reference_mu``, at most 1 (the
+    full coefficients); ``kalker_reduction`` itself when the reference is null."""
+    k = float(contact["kalker_reduction"])
+    ref = contact.get("kalker_reference_mu")
+    if ref is None:
+        return k
+    return min(1.0, k * (float(contact["mu"]) / float(ref)))
 
 
 def _optional_float(value: Any) -> float | None:
@@ -111,7 +124,8 @@ def validate(cfg: dict[str, Any]) -> dict[str, Any]:
         check_choice(field, sc[key], names)
     check_choice("suspension_cases.vertical", sc["vertical"], tuple(susp["vertical"]["cases"]))
     for field, lo, hi, unit in OPTIONAL_RANGES:
-        value = cfg["suspension_cases"].get(field.split(".")[-1])
+        section, key = field.split(".")
+        value = cfg[section].get(key)
         if value is not None:
             check_range(field, value, lo, hi, unit)
     return cfg
@@ -240,7 +254,7 @@ def pack_parameters(cfg: Mapping[str, Any], speed: float = 0.0) -> np.ndarray:
     P[p.TR_KRZ], P[p.TR_CRZ] = tr["rail_vertical_stiffness"], tr["rail_vertical_damping"]
     P[p.TR_KSY], P[p.TR_CSY] = tr["sleeper_lateral_stiffness"], tr["sleeper_lateral_damping"]
     ct = cfg["contact"]
-    P[p.MU], P[p.KALKER_RED] = ct["mu"], ct["kalker_reduction"]  # G: from the contact model
+    P[p.MU], P[p.KALKER_RED] = ct["mu"], kalker_factor(ct)  # G: from the contact model
     d = cfg["dampers"]
     P[p.D_MODE] = DAMPER_MODES[d["mode"]]
     P[p.D_BASE] = 1.0 if d.get("passive_base", False) else 0.0
