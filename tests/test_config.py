@@ -18,3 +18,21 @@ def test_check_range_names_field_value_and_range():
     with pytest.raises(ValueError, match="not a number"):
         check_range("x", "abc", 0, 1)
     assert check_range("x", 0.5, 0, 1) == 0.5
+
+
+def test_kalker_factor_follows_mu_as_the_thesis_states():
+    from wagon_env.sim import pindex as p
+    from wagon_env.vehicle.params import kalker_factor, load_config, pack_parameters
+
+    def factor(name, **ov):
+        return pack_parameters(load_config(name, ov))[p.KALKER_RED]
+
+    assert factor("kbps_laden") == 0.667  # exactly the configured value at mu 0.4
+    assert factor("kbps_laden", **{"contact.mu": 0.3}) == pytest.approx(0.50025)
+    assert factor("kbps_laden", **{"contact.mu": 0.8}) == 1.0  # never above Kalker's own
+    assert factor("kbps_laden", **{"contact.kalker_reference_mu": None,
+                                   "contact.mu": 0.3}) == 0.667  # constant when null
+    assert factor("hbbills") == 1.0  # sec. 4.2: factors set to 1 (at mu 0.3)
+    assert kalker_factor({"mu": 0.2, "kalker_reduction": 0.5, "kalker_reference_mu": 0.4}) == 0.25
+    with pytest.raises(ConfigError, match="contact.kalker_reference_mu = 0"):
+        load_config("kbps_laden", {"contact.kalker_reference_mu": 0.0})

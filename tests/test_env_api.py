@@ -23,6 +23,7 @@ from wagon_env.envs.observations import force_reference
 from wagon_env.envs.rewards import TERMS, RewardModel
 from wagon_env.sim import layout as L
 from wagon_env.sim import outputs as O
+from wagon_env.sim import pindex as p
 from wagon_env.suspension.dampers import DA_FMAX
 
 # Derailment criteria relaxed where a test needs episodes that run their full length whatever
@@ -197,7 +198,6 @@ def test_reward_is_the_weighted_sum_of_the_info_terms() -> None:
 def test_reward_terms_follow_their_references() -> None:
     """Synthetic output rows: each term equals its documented normalised form."""
     from wagon_env.envs.presets import load_preset
-    from wagon_env.sim import pindex as p
 
     spec = load_preset("laden_120")
     model = RewardModel(spec["reward"], spec["termination"])
@@ -220,7 +220,6 @@ def test_reward_terms_follow_their_references() -> None:
 def test_derailment_criteria_need_their_distance() -> None:
     from wagon_env.envs.presets import load_preset
     from wagon_env.envs.rewards import FLANGE_CLIMB, NONE, WHEEL_LIFT, Y_OVER_Q
-    from wagon_env.sim import pindex as p
 
     spec = load_preset("laden_120", {"termination": {"wheel_lift_distance": 0.5}})
     model = RewardModel(spec["reward"], spec["termination"])
@@ -309,6 +308,8 @@ def test_randomised_episode_parameters_reach_the_simulator(random_env: WagonDamp
         assert cfg["suspension_cases"]["lateral"] == ep["suspension_lateral"]
         assert cfg["contact"]["combination"] == ep["contact_combination"]
         assert cfg["contact"]["mu"] == ep["mu"] and spec["mu"][0] <= ep["mu"] <= spec["mu"][1]
+        assert random_env.sim.P[p.MU] == ep["mu"]  # Kalker factor follows mu (thesis mu/0.6)
+        assert random_env.sim.P[p.KALKER_RED] == pytest.approx(0.667 * ep["mu"] / 0.4)
         assert spec["speed"][0] <= random_env.sim.speed <= spec["speed"][1]
         assert random_env.sim.speed == ep["speed"]
         assert random_env.sim.track.seed == ep["track_seed"]
