@@ -271,3 +271,22 @@ def test_laden_q_klingel_target(q: float, met: bool) -> None:
     assert t["klingel_laden"].met is met
     assert f"{q * 100:.0f} %" in t["klingel_laden"].simulated
     assert "empty 55 %" in t["klingel_laden"].simulated
+
+
+def test_contact_facts_of_the_two_conicity_cases() -> None:
+    import re
+
+    nominal = V.contact_facts("s1002_50e3_1in30_1435")
+    worn = V.contact_facts("s1002_bv50i30w_1431")
+
+    def numbers(text: str) -> tuple[float, float]:
+        m = re.search(r"contact angle (\d+) mrad at the centre, flange contact from ([\d.]+) mm",
+                      text)
+        assert m, text
+        return float(m.group(1)), float(m.group(2))
+
+    g_nom, y_nom = numbers(nominal)
+    g_worn, y_worn = numbers(worn)
+    assert 5 < g_nom < 40 and 5.0 < y_nom < 7.5  # S1002 on 1435 mm: about 6 mm clearance
+    assert g_worn > 2 * g_nom and y_worn < y_nom - 1.0  # tight gauge, worn shoulder
+    assert V.contact_facts("no_such_combination") == ""

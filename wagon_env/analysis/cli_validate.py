@@ -29,8 +29,9 @@ FIGURES: list[tuple[str, list[str], str]] = [
      "6.5 t vs 22.5 t, nominal conicity (Fig. 30)"),
     ("fig29_model.png", ["laden_down", "laden_previous_down"],
      "laden: new vs previous model (Fig. 29)"),
-    ("fig31_conicity.png", ["laden_down", "laden_up", "laden_hc_down", "laden_hc_up"],
-     "laden: nominal vs high conicity s1002_bv50i30w_1431 (Fig. 31)"),
+    ("fig31_conicity.png", ["laden_down", "laden_up", "laden_hc_down", "laden_hc_up",
+                            "empty_hc_down", "empty_hc_cb_down"],
+     "nominal vs high conicity s1002_bv50i30w_1431, laden and empty (Fig. 31)"),
     ("fig31_conicity_320.png", ["laden_up320", "laden_hc_up320"],
      "laden up-ramps to 320 km/h: flange-to-flange onset (sec. 5.3)"),
     ("fig36_flexibility.png", ["laden_down", "laden_rigid_down", "empty_down",
@@ -59,11 +60,10 @@ HINTS = {
                     "(amplitude-dependent conicity, flange) of the contact module",
     "curve_q_outer": "quasi-static load transfer: mass-centre height, cant, contact angles",
     "hc_gone_above_124": "the measured worn BV50i30w rail of the thesis is not available; the "
-                         "constructed head matches lambda_e = 0.41 at 3 mm only: its "
-                         "lambda_e(amplitude) is 0.46 / 0.30 / 0.41 / 0.52 at 1 / 2 / 3 / 4 mm "
-                         "and 1.25 at 5 mm (flange root), so the amplitude dependence that "
-                         "shapes the thesis' resonance attractor is not reproduced; with it "
-                         "the laden wagon returns to rest after the kick at every speed",
+                         "constructed head matches lambda_e = 0.41 at 3 mm only, not the "
+                         "amplitude dependence nor the contact geometry that shape the "
+                         "thesis' resonance attractor; with it the laden wagon returns to rest "
+                         "after the kick at every speed",
     "laden_play_down": "both keep the same carbody-hunting cycle (amplitudes and frequencies "
                        "agree above the fold, ramps below) down to a fold where it "
                        "vanishes abruptly, and the fold speed moves",
@@ -144,6 +144,14 @@ def run(args: argparse.Namespace) -> int:
     hints = dict(HINTS)
     if prov:
         hints["*"] = "provisional stand-ins in main (" + ", ".join(prov) + ")"
+    facts = [V.contact_facts(c) for c in ("s1002_bv50i30w_1431", "s1002_50e3_1in30_1435")]
+    empty_hc = [ramps[n] for n in V.with_twins(["empty_hc_down"], ramps) if n in ramps]
+    if all(facts):
+        text = "; contact geometry: " + "; ".join(facts)
+        if empty_hc and not any(V._oscillating(r).any() for r in empty_hc):
+            text += ("; even the empty wagon, for which the thesis also finds the resonance "
+                     "attractor, returns to rest on this head at every speed")
+        hints["hc_gone_above_124"] += text
     for key, text in scan_hints(scan_rows).items():
         hints[key] = f"{hints[key]}; {text}" if key in hints else text
     for key, text in dynamic_hints(ramps, dt_rows).items():  # model reason first, then facts
@@ -247,7 +255,7 @@ TARGET_RAMPS = {
     "empty_cb_freq": ["empty_down"],
     "empty_cb_amp": ["empty_down"],
     "load_vcrit": ["empty_down", "laden_down"],
-    "hc_gone_above_124": ["laden_hc_down", "laden_hc_up"],
+    "hc_gone_above_124": ["laden_hc_down", "laden_hc_up", "empty_hc_down"],
     "hc_flange_onset": ["laden_up320", "laden_hc_up320"],
     "height_freq": ["laden_down", "laden_h18_down", "laden_h22_down"],
     "flex_laden": ["laden_down", "laden_rigid_down"],

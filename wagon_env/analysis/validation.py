@@ -51,6 +51,7 @@ RAMPS: list[RampSpec] = [
     RampSpec("laden_up", "kbps_laden", direction="up"),
     RampSpec("laden_v6_down", "kbps_laden", {"suspension_cases.vertical": "single_06"}),
     RampSpec("laden_hc_down", "kbps_laden", HIGH_CONICITY),
+    RampSpec("empty_hc_down", "kbps_empty", HIGH_CONICITY),
     RampSpec("laden_hc_up", "kbps_laden", HIGH_CONICITY, direction="up"),
     RampSpec("laden_up320", "kbps_laden", direction="up", vmax=320.0, min_step=4.0),
     RampSpec("laden_hc_up320", "kbps_laden", HIGH_CONICITY, direction="up", vmax=320.0,
@@ -400,6 +401,27 @@ def conicity_function(config: str = "kbps_empty") -> Callable[[float], float] | 
         return float(model.equivalent_conicity(max(float(amplitude), 1e-4)))
 
     return lam
+
+
+FLANGE_ANGLE = 0.5  # rad, contact angle beyond which a contact counts as on the flange
+
+
+def contact_facts(combination: str) -> str:
+    """Contact angle at the centred wheelset and the lateral offset of flange contact of a
+    profile combination (from its contact model), for the "why" of the conicity targets."""
+    try:
+        from wagon_env.contact import load_contact_model
+
+        m = load_contact_model(combination, progress=False)
+    except (ImportError, AttributeError, KeyError, ValueError, OSError):
+        return ""
+    y = np.arange(0.0, 0.010 + 1e-9, 5e-5)
+    gl, _ = m.contact_angles(y)
+    flange = y[gl > FLANGE_ANGLE]
+    onset = f"flange contact from {flange[0] * 1e3:.1f} mm" if flange.size else "no flange contact"
+    lam = "/".join(f"{m.equivalent_conicity(a * 1e-3):.2f}" for a in (1, 2, 3, 4, 5))
+    return (f"{combination}: contact angle {gl[0] * 1e3:.0f} mrad at the centre, {onset}, "
+            f"lambda_e {lam} at 1/2/3/4/5 mm")
 
 
 def _onset(r: RampResult, cls: str) -> float:
