@@ -64,6 +64,9 @@ def test_wrong_results_fail_with_the_number_and_a_reason() -> None:
                             np.where(np.arange(160, 49, -2) >= 92, 7.6, 0.0), 1.6)
     t = _by_key(V.evaluate(r, hints={"*": "because"}))
     assert t["empty_vcrit"].met is False and t["empty_vcrit"].simulated.startswith("92 km/h")
+    assert t["empty_vcrit"].difference == "+19 km/h"  # simulated minus thesis
+    assert t["empty_cb_freq"].difference == "-0.68 / -1.03 Hz"  # range ends vs 2.28-2.63
+    assert t["empty_cb_amp"].difference == "+3.8 / +1.4 mm"
     assert t["empty_vcrit"].why == "because"
     assert t["empty_cb_freq"].met is False and "1.60" in t["empty_cb_freq"].simulated
     assert t["empty_cb_amp"].met is False
@@ -78,6 +81,8 @@ def test_parameter_effect_directions_and_identical_variants() -> None:
                  overrides={"suspension_cases.vertical": "single_06"})
     t = _by_key(V.evaluate({"laden_down": base, "laden_v6_down": v6}))
     assert t["laden_vcrit"].met is True and t["v6_direction"].met is True
+    assert t["laden_vcrit"].difference == "+0 km/h"
+    assert t["v6_direction"].difference == "shift +14 km/h vs +14 km/h"
     t = _by_key(V.evaluate({"laden_down": base, "laden_v6_down": same}))
     assert t["v6_direction"].met is False
     assert "ignores suspension_cases.vertical=single_06" in t["v6_direction"].why

@@ -295,10 +295,10 @@ def ramp_facts(r: Any) -> str:
 
 
 def _targets_csv(targets: list) -> str:
-    lines = ["key,group,met,simulated"]
+    lines = ["key,group,met,simulated,difference"]
     for t in targets:
         lines.append(f"{t.key},{t.group.replace(',', ';')},{t.met},"
-                     f"{t.simulated.replace(',', ';')}")
+                     f"{t.simulated.replace(',', ';')},{(t.difference or '-').replace(',', ';')}")
     return "\n".join(lines) + "\n"
 
 
@@ -333,11 +333,12 @@ def report(targets: list, ramps: dict, curves: dict, ontrack: dict, dt_rows: lis
               "step-size section): every other number below depends on dt and is not a "
               "property of the model yet.", ""]
     L += [f"**{n_met} of {len(targets)} targets met.**", "",
-          "| # | group | target | thesis | simulated | result | why (if not met) |",
-          "|---|---|---|---|---|---|---|"]
+          "| # | group | target | thesis | simulated | difference | result | why (if not met) |",
+          "|---|---|---|---|---|---|---|---|"]
     for i, t in enumerate(targets, 1):
         L.append(f"| {i} | {_md(t.group)} | {_md(t.text)} | {_md(t.thesis)} | "
-                 f"{_md(t.simulated)} | {mark[t.met]} | {_md(t.why)} |")
+                 f"{_md(t.simulated)} | {_md(t.difference or '-')} | {mark[t.met]} | "
+                 f"{_md(t.why)} |")
     L.append("")
     L += ["## Critical speeds and attractors per ramp", "",
           "| ramp | config | overrides | speeds | v_crit (down) | attractors found | wall |",

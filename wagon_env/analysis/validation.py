@@ -145,6 +145,22 @@ class Target:
     met: bool | None  # None: could not be evaluated
     why: str = ""
     figure: str = ""
+    difference: str = ""  # simulated minus thesis, where both are numbers ("-" otherwise)
+
+
+def _diff(x: float, ref: float, unit: str, fmt: str = "{:+.0f}") -> str:
+    """``x - ref`` with unit, "-" when x is not finite."""
+    if not math.isfinite(x):
+        return "-"
+    text = fmt.format(x - ref)
+    return f"{'+' + text[1:] if float(text) == 0.0 else text} {unit}"  # no "-0.00"
+
+
+def _band_diff(x: np.ndarray, lo: float, hi: float, unit: str, fmt: str = "{:+.2f}") -> str:
+    """Ends of a simulated range minus the ends of the thesis range."""
+    if not x.size:
+        return "-"
+    return f"{fmt.format(float(x.min()) - lo)} / {fmt.format(float(x.max()) - hi)} {unit}"
 
 
 def _kmh(v: float) -> str:
@@ -213,10 +229,10 @@ def evaluate(ramps: Mapping[str, RampResult], curves: Mapping[str, Any] | None =
     hints = hints or {}
 
     def add(key: str, group: str, text: str, thesis: str, sim: str, met: bool | None,
-            why: str = "", fig: str = "") -> None:
+            why: str = "", fig: str = "", diff: str = "-") -> None:
         if met is False and not why:
             why = hints.get(key, hints.get("*", ""))
-        T.append(Target(key, group, text, thesis, sim, met, why, fig))
+        T.append(Target(key, group, text, thesis, sim, met, why, fig, diff))
 
     # ---------------- empty wagon (Fig. 25): both down-ramps (160 and 140 km/h starts)
     if "empty_down" in R:
@@ -226,18 +242,21 @@ def evaluate(ramps: Mapping[str, RampResult], curves: Mapping[str, Any] | None =
             "with a surviving oscillation on the down-ramps from 160 and 140 km/h)",
             "73 km/h (± 8)", _kmh(vc) + " (" + " / ".join(
                 f"{r.name} {_kmh(r.critical_speed)}" for r in eds) + ")",
-            bool(math.isfinite(vc) and abs(vc / KMH - 73) <= 8), fig="fig25_empty.png")
+            bool(math.isfinite(vc) and abs(vc / KMH - 73) <= 8), fig="fig25_empty.png",
+            diff=_diff(vc / KMH, 73, "km/h"))
         sel = [(r, _sel(r, "carbody", 80, 160)) for r in eds]
         f = np.concatenate([r.freq[m] for r, m in sel])
         a = np.concatenate([r.ws_amp[m] for r, m in sel]) * 1e3
         add("empty_cb_freq", "empty 6.5 t (Fig. 25)",
             "carbody-hunting frequency over 80-160 km/h", "2.28-2.63 Hz (band 2.0-2.9)",
             _range(f, "{:.2f}") + " Hz" if f.size else "no carbody hunting",
-            bool(f.size and np.all((f >= 2.0) & (f <= 2.9))), fig="fig25_empty.png")
+            bool(f.size and np.all((f >= 2.0) & (f <= 2.9))), fig="fig25_empty.png",
+            diff=_band_diff(f, 2.28, 2.63, "Hz"))
         add("empty_cb_amp", "empty 6.5 t (Fig. 25)",
             "leading-wheelset amplitude of the carbody-hunting attractor",
             "3.8-6.2 mm (band 3-7)", _range(a, "{:.1f}") + " mm" if a.size else "-",
-            bool(a.size and np.all((a >= 3.0) & (a <= 7.0))), fig="fig25_empty.png")
+            bool(a.size and np.all((a >= 3.0) & (a <= 7.0))), fig="fig25_empty.png",
+            diff=_band_diff(a, 3.8, 6.2, "mm", "{:+.1f}"))
         found = []
         for name in ("empty_down", "empty_up"):
             if name in R:
@@ -254,7 +273,7 @@ def evaluate(ramps: Mapping[str, RampResult], curves: Mapping[str, Any] | None =
         vc = ld.critical_speed
         add("laden_vcrit", "laden 22.5 t (Fig. 29-30)", "non-linear critical speed",
             "100 km/h (± 10)", _kmh(vc), bool(math.isfinite(vc) and abs(vc / KMH - 100) <= 10),
-            fig="fig30_load.png")
+            fig="fig30_load.png", diff=_diff(vc / KMH, 100, "km/h"))
         fl = [f"{v / KMH:.0f}" for n in ("laden_down", "laden_up") if n in R
               for v in R[n].speed[_sel(R[n], "flange", 0, 160)]]
         add("laden_no_flange", "laden 22.5 t (Fig. 29-30)",
@@ -267,7 +286,8 @@ def evaluate(ramps: Mapping[str, RampResult], curves: Mapping[str, Any] | None =
             add("v6_direction", "parameter effects", "6 % instead of 14 % vertical friction "
                 "raises the critical speed (sec. 5.6)", "100 -> 114 km/h",
                 f"{_kmh(vc)} -> {_kmh(v6.critical_speed)}",
-                bool(math.isfinite(d) and d > 0), _no_effect(ld, v6), "fig40_vertical.png")
+                bool(math.isfinite(d) and d > 0), _no_effect(ld, v6), "fig40_vertical.png",
+                f"shift {_diff(d / KMH, 0, 'km/h')} vs +14 km/h")
     # ---------------- high conicity
     hc = [R[n] for n in ("laden_hc_down", "laden_hc_up") if n in R]
     if hc:
@@ -301,7 +321,8 @@ def evaluate(ramps: Mapping[str, RampResult], curves: Mapping[str, Any] | None =
         add("ontrack_freq", "on-track test (sec. 4, Fig. 37)",
             "kbps_test 18 t, h 1.3 m, QN2, 100 km/h: dominating lateral carbody frequency",
             "1.8 Hz (± 0.4)", f"{f:.2f} Hz (trailing {ontrack.get('freq_trailing', math.nan):.2f}"
-            " Hz)", bool(math.isfinite(f) and abs(f - 1.8) <= 0.4), fig="fig37_ontrack.png")
+            " Hz)", bool(math.isfinite(f) and abs(f - 1.8) <= 0.4), fig="fig37_ontrack.png",
+            diff=_diff(f, 1.8, "Hz", "{:+.2f}"))
     # ---------------- curving
     if curves:
         c4 = curves.get("mu0.4_ideal")
@@ -311,7 +332,8 @@ def evaluate(ramps: Mapping[str, RampResult], curves: Mapping[str, Any] | None =
             add("curve_q_outer", "R400 curve (Fig. 49)",
                 "outer-wheel Q over static, circular curve, mu 0.4", "128.7/110.4 = 1.17 (± 0.05)",
                 f"{q:.3f}", bool(math.isfinite(q) and abs(q - 1.17) <= 0.05),
-                f"run stopped: {c4.failure[:160]}" if c4.failure else "", "fig49_forces.png")
+                f"run stopped: {c4.failure[:160]}" if c4.failure else "", "fig49_forces.png",
+                _diff(q, 1.17, "", "{:+.3f}").strip())
         if c4 is not None and c3 is not None:
             r4, r3 = c4.radial_ratio[0], c3.radial_ratio[0]
             why = "; ".join(f"{c.name} stopped: {c.failure[:120]}" for c in (c4, c3)
@@ -354,7 +376,8 @@ def evaluate(ramps: Mapping[str, RampResult], curves: Mapping[str, Any] | None =
                 "irregularities, kx5/ky1", "467 -> 53 Nm/m (ratio 0.11)",
                 f"{ei:.0f} -> {eq:.0f} Nm/m (ratio {eq / ei:.2f})" if ei > 0 else "-",
                 bool(math.isfinite(eq) and ei > 0 and eq / ei < 0.5), why,
-                "fig50_longitudinal.png")
+                "fig50_longitudinal.png",
+                _diff(eq / ei, 0.11, "", "{:+.2f}").strip() if ei > 0 else "-")
     # ---------------- linear estimates
     # carbody-hunting points: the 140 km/h branch ramp when present
     lin = linear_checks(R.get("empty_cb_down", R.get("empty_down")), conicity,
@@ -459,7 +482,8 @@ def linear_checks(empty_down: RampResult | None,
     f = linear.carbody_yaw_frequency(0.53e6, a, carbody_properties(cfg)["J_zz"])
     out: list[tuple] = [("yaw_eigenfrequency", "linear estimates (Eq. 71-79)",
                          "carbody yaw eigenfrequency, Eq. 74-75, k_y = 0.53 MN/m, empty J_zz",
-                         "2.8 Hz", f"{f:.2f} Hz", abs(f - 2.8) <= 0.1, "", "")]
+                         "2.8 Hz", f"{f:.2f} Hz", abs(f - 2.8) <= 0.1, "", "",
+                         _diff(f, 2.8, "Hz", "{:+.2f}"))]
     which = ("lambda_e(amplitude)" if conicity else
              f"nominal lambda_e {NOMINAL_CONICITY} (no lambda_e(amplitude) given)")
     q_empty = math.nan
@@ -473,7 +497,7 @@ def linear_checks(empty_down: RampResult | None,
                         "below f_free; Q_Klingel 61 %",
                         f"{np.mean(fs < ff) * 100:.0f} % of points below; Q_Klingel "
                         f"{q_empty * 100:.0f} %", bool(np.all(fs < ff)), "",
-                        "fig27_klingel.png"))
+                        "fig27_klingel.png", _diff(q_empty * 100, 61, "%-points")))
     if laden_down is not None:
         _, _, q = klingel_ratios(laden_down, conicity, a, r0)
         if q.size:
@@ -484,7 +508,8 @@ def linear_checks(empty_down: RampResult | None,
                         "empty wagon's (more sliding, sec. 5.2)",
                         f"24 % (± {Q_KLINGEL_TOL * 100:.0f}), empty 61 %",
                         f"{ql * 100:.0f} % ({np.min(q) * 100:.0f}-{np.max(q) * 100:.0f} %), "
-                        f"empty {q_empty * 100:.0f} %", bool(ok), "", "fig30_load.png"))
+                        f"empty {q_empty * 100:.0f} %", bool(ok), "", "fig30_load.png",
+                        _diff(ql * 100, 24, "%-points")))
         else:
             out.append(("klingel_laden", "linear estimates (Eq. 71-79)",
                         "laden hunting: mean Q_Klingel (Eq. 73) far below the empty wagon's",
@@ -503,7 +528,7 @@ def _effects(R: Mapping[str, RampResult], add: Callable[..., None]) -> None:
         e, l_ = vc("empty_down"), vc("laden_down")
         add("load_vcrit", g, "load raises the critical speed (sec. 5.3)", "73 -> 100 km/h",
             f"{_kmh(e)} -> {_kmh(l_)}", bool(math.isfinite(e) and math.isfinite(l_) and l_ > e),
-            fig="fig30_load.png")
+            fig="fig30_load.png", diff=f"shift {_diff((l_ - e) / KMH, 0, 'km/h')} vs +27 km/h")
         fe, fl = _mean_freq(R["empty_down"]), _mean_freq(R["laden_down"])
         add("load_freq", g, "the laden wagon hunts at a lower frequency (sec. 5.3)",
             "laden lower", f"{fe:.2f} -> {fl:.2f} Hz (mean)",
@@ -539,7 +564,8 @@ def _effects(R: Mapping[str, RampResult], add: Callable[..., None]) -> None:
         add("flex_empty", g, "empty: flexible vs rigid carbody, small difference (Fig. 36)",
             f"|dv_crit| <= {LIMITED:.0f} km/h",
             f"{_kmh(vc('empty_down'))} vs {_kmh(vc('empty_rigid_down'))}",
-            bool(d <= LIMITED) if math.isfinite(d) else None, fig="fig36_flexibility.png")
+            bool(d <= LIMITED) if math.isfinite(d) else None, fig="fig36_flexibility.png",
+            diff=f"dv_crit {_diff((vc('empty_rigid_down') - vc('empty_down')) / KMH, 0, 'km/h')}")
     if "laden_down" in R and "laden_previous_down" in R:
         new, prev = R["laden_down"], R["laden_previous_down"]
         m_n, m_p = new.speed / KMH >= 110, prev.speed / KMH >= 110
@@ -563,7 +589,8 @@ def _effects(R: Mapping[str, RampResult], add: Callable[..., None]) -> None:
                 0.0 if not math.isfinite(a) and not math.isfinite(b) else math.inf)
             add(f"{var}", g, f"{load}: {label} has limited influence (sec. 5.8-5.9)",
                 f"|dv_crit| <= {LIMITED:.0f} km/h", f"{_kmh(a)} vs {_kmh(b)}",
-                bool(d <= LIMITED), fig=f"{fig}.png")
+                bool(d <= LIMITED), fig=f"{fig}.png",
+                diff=f"dv_crit {_diff((b - a) / KMH, 0, 'km/h')}")
 
 
 # --------------------------------------------------------------------------- runs
