@@ -152,7 +152,7 @@ def run(args: argparse.Namespace) -> int:
             text += ("; even the empty wagon, for which the thesis also finds the resonance "
                      "attractor, returns to rest on this head at every speed")
         hints["hc_gone_above_124"] += text
-    for key, text in scan_hints(scan_rows).items():
+    for key, text in scan_hints(scan_rows, ramps).items():
         hints[key] = f"{hints[key]}; {text}" if key in hints else text
     for key, text in dynamic_hints(ramps, dt_rows).items():  # model reason first, then facts
         hints[key] = f"{hints[key]}. {text}" if key in hints and key != "*" else text
@@ -204,11 +204,16 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def scan_hints(scan_rows: list) -> dict[str, str]:
-    """"why" texts measured by the laden existence scan (``analysis.existence``)."""
+def scan_hints(scan_rows: list, ramps: dict | None = None) -> dict[str, str]:
+    """"why" texts measured by the laden existence scan (``analysis.existence``); ``ramps``
+    (the validation ramps) tell whether the 160 km/h ramps found the variants' hunting."""
     from wagon_env.analysis import existence as E
+    from wagon_env.analysis.validation import _oscillating
 
-    out = {"height_freq": E.height_text(scan_rows), "previous_model": E.coupling_text(scan_rows)}
+    found = {h: bool(_oscillating(ramps[n]).any()) for h, n in
+             ((1.8, "laden_h18_down"), (2.2, "laden_h22_down")) if ramps and n in ramps}
+    out = {"height_freq": E.height_text(scan_rows, found),
+           "previous_model": E.coupling_text(scan_rows)}
     border = E.border_text(scan_rows)
     for key in ("laden_play_down", "laden_variable_down"):
         out[key] = border
@@ -422,22 +427,25 @@ def report(targets: list, ramps: dict, curves: dict, ontrack: dict, dt_rows: lis
 
 def existence_section(scan_rows: list) -> list[str]:
     """Markdown lines: where the laden carbody-hunting attractor exists (table + figure)."""
-    from wagon_env.analysis.existence import SCAN_SPEED_KMH
+    from wagon_env.analysis.existence import SCAN_STEP_KMH, SCAN_VMAX_KMH
 
     L = ["## Where the laden carbody-hunting attractor exists", "",
-         f"One speed ({SCAN_SPEED_KMH:g} km/h, inside the reference's attractor band) per "
-         "variant, kicked and settled as a ramp point; one parameter changed at a time from "
-         "the laden reference. It measures why the mass-centre-height and previous-model "
-         "ramps find no attractor, and how close the reference is to the border of its "
-         "existence (the fold sensitivity of the bearing-play and variable-characteristics "
-         "targets).", "", "![existence_laden.png](validation/existence_laden.png)", "",
-         "| variant | overrides | wheelset amplitude [mm] | frequency [Hz] | settled on |",
-         "|---|---|---|---|---|"]
+         f"A down-ramp from {SCAN_VMAX_KMH:g} km/h ({SCAN_STEP_KMH:g} km/h steps, the thesis "
+         "method started higher than its 160 km/h) per variant, one parameter changed at a "
+         "time from the laden reference. It measures why the mass-centre-height and "
+         "previous-model ramps from 160 km/h find no attractor, and how far small "
+         "suspension changes move the laden critical speed (the bearing-play and "
+         "variable-characteristics targets).", "",
+         "![existence_laden.png](validation/existence_laden.png)", "",
+         "| variant | overrides | critical speed [km/h] | carbody-hunting amplitude [mm] | "
+         "frequency [Hz] | attractors |", "|---|---|---|---|---|---|"]
     for r in scan_rows:
         ov = ", ".join(f"{k}={v}" for k, v in r.variant.overrides.items()) or "- (reference)"
-        f = f"{r.freq:.2f}" if math.isfinite(r.freq) else "-"
-        L.append(f"| {_md(r.variant.label)} | {_md(ov)} | {r.ws_amp * 1e3:.2f} | {f} | "
-                 f"{r.attractor} ({r.status}) |")
+        vc = f"{r.v_crit / KMH:.0f}" if math.isfinite(r.v_crit) else f"none to {SCAN_VMAX_KMH:g}"
+        amp = f"{r.amp[0] * 1e3:.1f}-{r.amp[1] * 1e3:.1f}" if r.hunts else "-"
+        fr = f"{r.freq[0]:.2f}-{r.freq[1]:.2f}" if r.hunts else "-"
+        L.append(f"| {_md(r.variant.label)} | {_md(ov)} | {vc} | {amp} | {fr} | "
+                 f"{', '.join(r.classes) or 'none'} |")
     return L + [""]
 
 

@@ -1,16 +1,16 @@
-"""Where the laden carbody-hunting attractor exists: one kicked speed per parameter variant.
+"""Where the laden carbody-hunting attractor exists: a coarse down-ramp per parameter variant.
 
-The ramp method of thesis ch. 5 at a single speed (``SCAN_SPEED_KMH``, inside the nominal
-laden attractor band): kick on ideal tangent track, settle with the ramp's convergence
-criterion, measure and classify as a ramp point. Scanned, one at a time from the laden
-reference (kx3/ky3, h 1.4 m): the mass-centre height (sec. 5.7), the roll moment arm
-h - h_link of the lateral link force at constant height and at constant roll inertia
-(Eq. 67-68, 76), the leaf-spring yaw friction mu_lsa (Eq. 83) and the lateral-element offset
-a_al (Fig. 18) that the previous model sets to zero (sec. 3.1.9).
+The ramp method of thesis ch. 5 (kick, settle, next speed from the last state), started at
+``SCAN_VMAX_KMH`` = 250 km/h instead of 160 so that a critical speed pushed above the
+thesis' range is still found, with ``SCAN_STEP_KMH`` steps down to 50 km/h. Scanned, one at
+a time from the laden reference (kx3/ky3, h 1.4 m): the mass-centre height (sec. 5.7), the
+roll moment arm h - h_link of the lateral link force at constant height and at constant roll
+inertia (Eq. 67-68, 76), the leaf-spring yaw friction mu_lsa (Eq. 83) and the
+lateral-element offset a_al (Fig. 18) that the previous model sets to zero (sec. 3.1.9).
 
-It answers why a variant's down-ramp finds no attractor (targets "mass-centre height" and
-"previous model" of docs/VALIDATION.md) with measured numbers instead of a guess.
-Pure functions of the results except :func:`existence_cases`.
+It answers why a variant's 160 km/h down-ramp finds no attractor (targets "mass-centre
+height" and "previous model" of docs/VALIDATION.md) with measured critical speeds instead of
+a guess. Pure functions of the results except :func:`existence_cases`.
 """
 
 from __future__ import annotations
@@ -21,15 +21,20 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
 from wagon_env.analysis.limit_cycle import (
     KMH,
     ConvergenceCriterion,
     RampCase,
     RampResult,
-    RampSettings,
+    ramp_settings,
 )
 
-SCAN_SPEED_KMH = 130.0  # km/h: mid-band of the laden carbody-hunting attractor (108-160 km/h)
+SCAN_VMAX_KMH = 250.0  # km/h, start of the scan ramps (the laden reference hunts there too)
+SCAN_VMIN_KMH = 50.0
+SCAN_STEP_KMH = 5.0
+THESIS_VMAX_KMH = 160.0  # km/h, start of the thesis' ramps
 CONFIG = "kbps_laden"
 NOMINAL_H = 1.4        # m, kbps_laden mass-centre height
 NOMINAL_LINK = 0.90    # m, kbps_base geometry.link_height
@@ -70,27 +75,38 @@ VARIANTS: list[Variant] = (
 
 
 def existence_cases(convergence: ConvergenceCriterion | None = None,
-                    speed_kmh: float = SCAN_SPEED_KMH) -> list[RampCase]:
-    """The variants as one-speed :class:`RampCase` (cached and run like the ramps)."""
+                    step_kmh: float = SCAN_STEP_KMH) -> list[RampCase]:
+    """The variants as down-ramps 250 -> 50 km/h (cached and run like the validation ramps)."""
     crit = convergence or ConvergenceCriterion()
-    settings = RampSettings(speeds=(speed_kmh * KMH,), convergence=crit)
+    settings = ramp_settings("down", SCAN_VMIN_KMH, SCAN_VMAX_KMH, step_kmh, convergence=crit)
     return [RampCase(v.name, CONFIG, dict(v.overrides), "down", "tangent_kick", settings)
             for v in VARIANTS]
 
 
 @dataclass(frozen=True)
 class Row:
-    """Measured outcome of one variant (SI)."""
+    """Measured outcome of one variant's scan ramp (SI; NaN where nothing oscillates)."""
 
     variant: Variant
-    ws_amp: float     # m, leading wheelset lateral amplitude after settling
-    freq: float       # Hz, dominating carbody lateral acceleration frequency (NaN at rest)
-    attractor: str    # class of the settled motion (attractors.classify)
-    status: str       # convergence status
+    v_crit: float       # m/s, lowest speed with a surviving oscillation (NaN: none)
+    amp: tuple[float, float]    # m, leading-wheelset amplitude range of the carbody points
+    freq: tuple[float, float]   # Hz, frequency range of the carbody points
+    classes: tuple[str, ...]    # attractor classes found on the ramp
+    points: tuple[tuple[float, float, float], ...] = ()  # (speed, amp, freq) carbody points
 
     @property
     def hunts(self) -> bool:
-        return self.attractor == "carbody"
+        return "carbody" in self.classes
+
+    @property
+    def below_thesis_range(self) -> bool:
+        """Hunting reachable on the thesis' 160 km/h ramp (critical speed <= 160 km/h)."""
+        return bool(math.isfinite(self.v_crit) and self.v_crit <= THESIS_VMAX_KMH * KMH + 1e-6)
+
+
+def _span(x: np.ndarray) -> tuple[float, float]:
+    x = x[np.isfinite(x)]
+    return (float(x.min()), float(x.max())) if x.size else (math.nan, math.nan)
 
 
 def rows(results: Mapping[str, RampResult]) -> list[Row]:
@@ -100,7 +116,12 @@ def rows(results: Mapping[str, RampResult]) -> list[Row]:
         r = results.get(v.name)
         if r is None or len(r) == 0:
             continue
-        out.append(Row(v, float(r.ws_amp[0]), float(r.freq[0]), r.attractor[0], r.status[0]))
+        m = r.where("carbody")
+        classes = tuple(sorted({c for c in r.attractor if c not in ("none", "failed")}))
+        pts = tuple((float(a), float(b), float(c))
+                    for a, b, c in zip(r.speed[m], r.ws_amp[m], r.freq[m]))
+        out.append(Row(v, r.critical_speed, _span(r.ws_amp[m]), _span(r.freq[m]), classes,
+                       pts))
     return out
 
 
@@ -108,92 +129,138 @@ def _group(rs: Sequence[Row], group: str) -> list[Row]:
     return [r for r in rs if r.variant.group == group]
 
 
+def _vc(r: Row) -> str:
+    return f"{r.v_crit / KMH:.0f}" if math.isfinite(r.v_crit) else f"none to {SCAN_VMAX_KMH:g}"
+
+
 def _outcome(r: Row) -> str:
-    if r.hunts:
-        return f"{r.ws_amp * 1e3:.1f} mm, {r.freq:.2f} Hz"
-    return "at rest" if r.attractor == "none" else r.attractor
+    if not r.hunts:
+        return f"no carbody hunting to {SCAN_VMAX_KMH:g} km/h"
+    return (f"v_crit {_vc(r)} km/h, {r.amp[0] * 1e3:.1f}-{r.amp[1] * 1e3:.1f} mm, "
+            f"{r.freq[0]:.2f}-{r.freq[1]:.2f} Hz")
 
 
-def _values(rs: Sequence[Row], unit: str) -> str:
-    return "/".join(f"{r.variant.value:g}" for r in rs) + f" {unit}" if rs else "-"
+def _series(rs: Sequence[Row], name: str, unit: str) -> str:
+    return (f"{name} = " + "/".join(f"{r.variant.value:g}" for r in rs) + f"{unit}: v_crit "
+            + "/".join(_vc(r) for r in rs) + " km/h")
 
 
-def height_text(rs: Sequence[Row]) -> str:
-    """Why the higher mass centre has no attractor, from the scan (empty string if absent)."""
+def _preamble() -> str:
+    return (f"down-ramps from {SCAN_VMAX_KMH:g} km/h ({SCAN_STEP_KMH:g} km/h steps, one change "
+            "at a time from the reference)")
+
+
+def common_frequencies(rs: Sequence[Row]) -> tuple[float, float, list[float]]:
+    """Mean carbody-hunting frequency of each row over the speeds at which all of them hunt:
+    (lowest common speed, highest, [mean frequency per row]); NaNs if there is none."""
+    sets = [{round(p[0] / KMH, 3): p[2] for p in r.points} for r in rs]
+    common = sorted(set.intersection(*(set(d) for d in sets))) if sets else []
+    if not common:
+        return math.nan, math.nan, [math.nan] * len(rs)
+    return common[0], common[-1], [float(np.mean([d[v] for v in common])) for d in sets]
+
+
+def height_text(rs: Sequence[Row], thesis_ramp_found: Mapping[float, bool] | None = None
+                ) -> str:
+    """Why the higher mass centre finds no attractor on the 160 km/h ramp (scan rows);
+    ``thesis_ramp_found``: h -> whether the validation ramp from 160 km/h found hunting."""
     hs = _group(rs, "h")
     if not hs:
         return ""
-    yes, no = [r for r in hs if r.hunts], [r for r in hs if not r.hunts]
-    parts = [f"scan at {SCAN_SPEED_KMH:g} km/h (kicked): carbody hunting at h = "
-             f"{_values(yes, 'm')}"]
-    if yes:
-        parts[-1] += (" (" + " / ".join(f"{r.freq:.2f}" for r in yes) + " Hz"
-                      + (", falling with h as in the thesis" if len(yes) > 1 and all(
-                          a.freq > b.freq for a, b in zip(yes, yes[1:])) else "") + ")")
-    parts.append(f"at rest at h = {_values(no, 'm')}")
+    parts = [_preamble() + ": " + _series(hs, "h", " m")]
+    by_h = {r.variant.value: r for r in hs}
     arm = {r.variant.value: r for r in _group(rs, "arm")}
     inertia = _group(rs, "inertia")
     if 0.5 in arm and 0.9 in arm:
-        parts.append(f"h = 1.8 m with the arm h - h_link kept at 0.5 m: "
-                     f"{_outcome(arm[0.5])}; h = 1.4 m with the arm of 1.8 m (0.9 m): "
-                     f"{_outcome(arm[0.9])}")
+        parts.append(f"h = 1.8 m with the arm h - h_link kept at 0.5 m: v_crit {_vc(arm[0.5])}"
+                     f" km/h; h = 1.4 m with the arm of 1.8 m (0.9 m): v_crit {_vc(arm[0.9])}"
+                     " km/h")
     if inertia:
-        parts.append(f"h = 1.8 m with the roll inertia of 1.4 m: {_outcome(inertia[0])}")
+        parts.append(f"h = 1.8 m with the roll inertia of 1.4 m: v_crit {_vc(inertia[0])} km/h")
+    ref, h18 = by_h.get(NOMINAL_H), by_h.get(1.8)
     text = "; ".join(parts)
-    if 0.5 in arm and 0.9 in arm and arm[0.5].hunts and not arm[0.9].hunts:
-        text += (". So the roll moment arm of the lateral link force (the lower-sway "
-                 "coupling of Eq. 76), not the larger roll inertia, removes the laden "
-                 "attractor; the link height 0.9 m is an estimate (Fig. 6) and this model's "
-                 "attractor is more fragile in it than the thesis', where h = 1.8 m still "
-                 "hunts like 1.4 m")
+
+    def near(a: Row, b: Row) -> bool:
+        both = math.isfinite(a.v_crit) and math.isfinite(b.v_crit)
+        return both and abs(a.v_crit - b.v_crit) <= 10.0 * KMH
+
+    if ref is not None and h18 is not None and 0.5 in arm and 0.9 in arm and near(
+            arm[0.5], ref) and near(arm[0.9], h18) and not near(ref, h18):
+        text += (". The critical speed follows the roll moment arm of the lateral link force "
+                 "(the lower-sway coupling of Eq. 76), not the height or the roll inertia; the "
+                 "link height 0.9 m is an estimate (Fig. 6)")
+    if (h18 is not None and h18.below_thesis_range and thesis_ramp_found is not None
+            and thesis_ramp_found.get(1.8) is False):
+        text += (f". With h = 1.8 m the attractor exists down to {_vc(h18)} km/h but the "
+                 "kick at 160 km/h does not reach it, so the thesis-method ramp finds none")
+    if ref is not None and h18 is not None and ref.hunts and h18.hunts:
+        lo, hi, (f14, f18) = common_frequencies([ref, h18])
+        if math.isfinite(lo):
+            text += (f"; at the speeds where both hunt ({lo:.0f}-{hi:.0f} km/h) the mean "
+                     f"frequency is {f14:.2f} Hz at h = 1.4 m and {f18:.2f} Hz at 1.8 m"
+                     + (" (lower, as in the thesis)" if f18 < f14 else
+                        " (not lower, unlike the thesis)"))
+    h22 = by_h.get(2.2)
+    if h22 is not None and not h22.hunts:
+        text += f"; h = 2.2 m: no carbody hunting down from {SCAN_VMAX_KMH:g} km/h"
     return text
 
 
 def coupling_text(rs: Sequence[Row]) -> str:
-    """Why the previous model has no attractor, from the mu_lsa / a_al scan."""
+    """Why the previous model has no attractor on the 160 km/h ramp (mu_lsa / a_al scan)."""
+    ref = next((r for r in _group(rs, "h") if r.variant.value == NOMINAL_H), None)
     parts = []
-    for group, name, unit, nominal in (("mu_lsa", "mu_lsa", "", 0.4),
-                                       ("a_al", "a_al", " m", 0.75)):
+    for group, unit, nominal in (("mu_lsa", "", 0.4), ("a_al", " m", 0.75)):
         g = _group(rs, group)
-        if not g:
-            continue
-        yes = [r.variant.value for r in g if r.hunts] + [nominal]
-        no = [r.variant.value for r in g if not r.hunts]
-        parts.append(f"{name} = " + "/".join(f"{x:g}" for x in sorted(yes)) + f"{unit} hunts, "
-                     + ("/".join(f"{x:g}" for x in sorted(no)) + f"{unit} at rest"
-                        if no else "none at rest"))
+        if g:
+            if ref is not None:
+                g = sorted(g + [Row(Variant(ref.variant.name, group, nominal), ref.v_crit,
+                                    ref.amp, ref.freq, ref.classes)],
+                           key=lambda r: r.variant.value)
+            parts.append(_series(g, group, unit))
     prev = _group(rs, "model")
     if prev:
         parts.append(f"previous model: {_outcome(prev[0])}")
+        if ref is not None and ref.hunts:
+            parts[-1] += f" (new model {_outcome(ref)})"
+            if prev[0].hunts and prev[0].amp[1] < ref.amp[0]:
+                parts[-1] += ": smaller wheelset amplitude than the new model, as in the thesis"
     if not parts:
         return ""
-    return (f"scan at {SCAN_SPEED_KMH:g} km/h (kicked), one change at a time from the new "
-            "model: " + "; ".join(parts) + ". The laden attractor needs both couplings of "
-            "the new model (the leaf-spring yaw friction, Eq. 83, and the offset lateral "
-            "elements, Fig. 18); the previous model removes both. In the thesis the previous "
-            "model still hunts (Q_Klingel 35 %), so this model's laden attractor sits closer "
-            "to the border of its existence than the thesis'")
+    text = _preamble() + ": " + "; ".join(parts)
+    if prev and not prev[0].below_thesis_range:
+        text += (". Weaker wheelset-carbody yaw coupling (leaf-spring yaw friction, Eq. 83, "
+                 "and offset lateral elements, Fig. 18) raises the laden critical speed; the "
+                 f"previous model removes both and its attractor lies above the thesis' "
+                 f"{THESIS_VMAX_KMH:g} km/h, where in the thesis it hunts below 160 km/h "
+                 "(Q_Klingel 35 %)")
+    return text
 
 
 def border_text(rs: Sequence[Row]) -> str:
-    """One sentence for the fold-sensitivity targets: how close the reference is to the
-    border of the attractor's existence."""
-    mu = [r for r in _group(rs, "mu_lsa") if not r.hunts]
-    hs = [r for r in _group(rs, "h") if not r.hunts]
-    bits = []
-    if mu:
-        bits.append(f"mu_lsa {max(r.variant.value for r in mu):g} instead of 0.4")
-    if hs:
-        bits.append(f"h {min(r.variant.value for r in hs):g} m instead of 1.4 m")
-    if not bits:
+    """One sentence for the fold-sensitivity targets: how far the reference's critical speed
+    moves for small changes of the yaw coupling and the roll arm."""
+    ref = next((r for r in _group(rs, "h") if r.variant.value == NOMINAL_H), None)
+    if ref is None or not math.isfinite(ref.v_crit):
         return ""
-    return ("the reference lies close to the border of the attractor's existence (scan: "
-            + " or ".join(bits) + " removes it at "
-            f"{SCAN_SPEED_KMH:g} km/h), where a fold moves far for a small change")
+    shifts = []
+    nominal = {"h": NOMINAL_H, "mu_lsa": 0.4, "a_al": 0.75}
+    for group, value in nominal.items():  # the smallest change of each parameter
+        g = [r for r in _group(rs, group) if r.variant.value != value
+             and math.isfinite(r.v_crit)]
+        if g:
+            r = min(g, key=lambda r: abs(r.variant.value - value))
+            shifts.append(f"{r.variant.label}: {(r.v_crit - ref.v_crit) / KMH:+.0f} km/h")
+    if not shifts:
+        return ""
+    return ("the laden critical speed is sensitive to the yaw coupling and the roll arm (scan, "
+            + ", ".join(shifts[:4]) + "), so small changes of the suspension such as bearing "
+            "play or variable characteristics move its fold too")
 
 
 def plot_existence(rs: Sequence[Row], path: str | os.PathLike) -> None:
-    """Amplitude of the settled motion per scanned parameter (filled: carbody hunting)."""
+    """Laden critical speed per scanned parameter: filled = carbody hunting found (at its
+    critical speed), open at the top = no hunting down from 250 km/h."""
     from wagon_env.analysis.plots import _plt
     from wagon_env.io import atomic_savefig
 
@@ -204,30 +271,35 @@ def plot_existence(rs: Sequence[Row], path: str | os.PathLike) -> None:
               ("a_al", "lateral-element offset a_al [m]")]
     nominal = {"h": NOMINAL_H, "arm": NOMINAL_H - NOMINAL_LINK, "mu_lsa": 0.4, "a_al": 0.75}
     ref = next((r for r in rs if r.variant.group == "h" and r.variant.value == NOMINAL_H), None)
-    fig, axes = plt.subplots(1, 4, figsize=(16, 4.2), sharey=True)
+    top = SCAN_VMAX_KMH + 15.0
+    fig, axes = plt.subplots(1, 4, figsize=(16, 4.4), sharey=True)
     for ax, (group, xlabel) in zip(axes, groups):
-        pts = [(r.variant.value, r, "s") for r in _group(rs, group)]
+        pts = [(r.variant.value, r, "s" if group == "arm" else "o") for r in _group(rs, group)]
         if group == "arm":  # the height variants at their arm (link height kept)
             pts += [(r.variant.value - NOMINAL_LINK, r, "o") for r in _group(rs, "h")]
         elif ref is not None and group != "h":
             pts.append((nominal[group], ref, "o"))
-        if group != "arm":
-            pts = [(x, r, "o") for x, r, _ in pts]
         for x, r, marker in sorted(pts, key=lambda t: t[0]):
-            amp = r.ws_amp * 1e3 if math.isfinite(r.ws_amp) else 0.0
-            ax.plot(x, amp, marker, ms=9, color="tab:blue" if marker == "o" else "tab:red",
-                    mfc=("tab:blue" if marker == "o" else "tab:red") if r.hunts else "white")
-            if r.hunts:
-                ax.annotate(f"{r.freq:.2f} Hz", (x, amp), textcoords="offset points",
-                            xytext=(0, 8), ha="center", fontsize=8)
+            colour = "tab:blue" if marker == "o" else "tab:red"
+            found = r.hunts and math.isfinite(r.v_crit)
+            y = r.v_crit / KMH if found else top
+            ax.plot(x, y, marker, ms=9, color=colour, mfc=colour if found else "white")
+            if found:
+                ax.annotate(f"{r.amp[1] * 1e3:.1f} mm", (x, y), textcoords="offset points",
+                            xytext=(0, 8), ha="center", fontsize=8, color=colour)
+        ax.axhline(THESIS_VMAX_KMH, color="k", ls="--", lw=0.8)
+        ax.axhspan(90, 110, color="tab:green", alpha=0.12)
         ax.axvline(nominal[group], color="gray", ls=":", lw=1)
         ax.set_xlabel(xlabel)
         ax.grid(alpha=0.3)
     axes[1].set_title("circles: h varied; squares: link height varied", fontsize=9)
-    axes[0].set_ylabel("leading wheelset amplitude [mm]")
-    axes[0].set_ylim(-0.5, 8.0)
-    fig.suptitle(f"kbps_laden 22.5 t at {SCAN_SPEED_KMH:g} km/h after the kick: filled = "
-                 "carbody hunting, open = back at rest; dotted = reference")
+    axes[0].set_ylabel("laden critical speed [km/h]")
+    axes[0].set_ylim(40, top + 20)
+    axes[0].text(axes[0].get_xlim()[0], THESIS_VMAX_KMH + 3, " thesis ramps start here",
+                 fontsize=8)
+    fig.suptitle(f"kbps_laden 22.5 t, down-ramps from {SCAN_VMAX_KMH:g} km/h: filled = "
+                 f"critical speed (max. amplitude), open at {top:g} = no carbody hunting; "
+                 "green = thesis 100 ± 10 km/h; dotted = reference")
     fig.tight_layout()
     atomic_savefig(fig, path)
     plt.close(fig)
