@@ -489,11 +489,12 @@ def run_ramps(cases: Sequence[RampCase], workers: int = 2, progress: bool = True
 
 
 def run_cached(cases: Sequence[RampCase], folder: str | Path, reuse: bool = True,
-               workers: int = 2, progress: bool = True, desc: str = "ramps"
-               ) -> list[RampResult]:
+               workers: int = 2, progress: bool = True, desc: str = "ramps",
+               stats: dict[str, int] | None = None) -> list[RampResult]:
     """:func:`run_ramps` with a CSV cache per case in ``folder`` (``<name>.csv``): with
     ``reuse`` a cached file whose key matches (same case spec and model sources) is read
-    instead of recomputed. Fresh results are written atomically."""
+    instead of recomputed. Fresh results are written atomically. ``stats`` (if given) gets
+    the counts ``cached`` and ``computed`` added."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     if not (folder / ".gitignore").exists():  # a cache, not a source: keep it out of git
@@ -511,6 +512,9 @@ def run_cached(cases: Sequence[RampCase], folder: str | Path, reuse: bool = True
                 out[i] = cached
                 continue
         todo.append(i)
+    if stats is not None:
+        stats["cached"] = stats.get("cached", 0) + len(out)
+        stats["computed"] = stats.get("computed", 0) + len(todo)
     fresh = run_ramps([cases[i] for i in todo], workers=workers, progress=progress, desc=desc)
     for i, res in zip(todo, fresh):
         res.save_csv(folder / f"{cases[i].name}.csv")
