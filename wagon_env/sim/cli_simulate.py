@@ -48,7 +48,8 @@ def run(args: argparse.Namespace) -> int:
     plot_time_series(res, png)
     s = summary(res)
     print(f"wrote {out} ({len(res)} samples) and {png}")
-    print(f"max wheelset lateral {s['max_wheelset_lat_amp'] * 1e3:.2f} mm, "
+    print(f"max wheelset lateral (from the design line, rail kicks included) "
+          f"{s['max_wheelset_lat_amp'] * 1e3:.2f} mm, "
           f"rms carbody lateral acc {s['rms_carbody_lat_acc']:.3f} m/s^2, "
           f"max |Y| {s['max_Y'] / 1e3:.1f} kN, max Q {s['max_Q'] / 1e3:.1f} kN")
     return 0

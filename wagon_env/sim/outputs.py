@@ -11,7 +11,9 @@ from __future__ import annotations
 _fields: list[tuple[str, int, str]] = [
     ("time", 1, "s"),
     ("distance", 1, "m"),
-    ("ws_y", 2, "m"),              # wheelset lateral displacement relative to track centre line
+    # wheelset lateral displacement from the design track centre line (rails moved by
+    # alignment irregularities and kicks are not subtracted)
+    ("ws_y", 2, "m"),
     ("ws_yaw", 2, "rad"),
     ("ws_roll", 2, "rad"),
     ("cb_acc_y", 2, "m/s^2"),      # carbody lateral acceleration at floor above each wheelset

@@ -29,7 +29,8 @@ def plot_time_series(res: SimulationResult, path: str | os.PathLike, title: str 
     for k in range(4):
         axes[3].plot(t, 1e-3 * res["Y"][:, k], label=f"wheel {wheel_names[k]}", lw=0.8)
         axes[4].plot(t, 1e-3 * res["Q"][:, k], label=f"wheel {wheel_names[k]}", lw=0.8)
-    ylabels = ("wheelset lateral [mm]", "wheelset yaw [mrad]", "carbody lateral acc. [m/s²]",
+    ylabels = ("wheelset lateral from design line [mm]", "wheelset yaw [mrad]",
+               "carbody lateral acc. [m/s²]",
                "Y (wheel→rail, +left) [kN]", "Q vertical [kN]")
     for ax, lab in zip(axes, ylabels):
         ax.set_ylabel(lab)
