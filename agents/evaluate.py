@@ -32,7 +32,7 @@ from __future__ import annotations
 import argparse
 import math
 import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -199,6 +199,33 @@ def target_score(m: Mapping[str, float], ref: Mapping[str, float]) -> float:
     carbody lateral acceleration and max leading-wheelset amplitude (lower is better)."""
     return 0.5 * (m["rms_carbody_lat_acc"] / ref["rms_carbody_lat_acc"]
                   + m["max_wheelset_lat_amp"] / ref["max_wheelset_lat_amp"])
+
+
+def score_on_validation_seeds(candidates: Iterable[tuple[Any, Any]], scenario: str,
+                              episodes: int, env_kwargs: Mapping[str, Any] | None = None
+                              ) -> Iterator[tuple[Any, dict[str, float], float]]:
+    """(key, metrics, :func:`target_score`) per ``(key, policy)`` candidate, each run on the
+    validation seeds ``VALIDATION_SEED + i`` of ``scenario`` and scored against the passive
+    wagon on the same seeds (the selection used by the passive sweep and the checkpoint
+    choice, never the held-out seeds)."""
+    import gymnasium
+
+    import wagon_env  # noqa: F401
+    from agents.controllers import PassivePolicy
+
+    preset, options = parse_scenario(scenario)
+    env = gymnasium.make("wagon_env/WagonDamping-v0", preset=preset, **(env_kwargs or {}))
+
+    def run(policy: Any) -> dict[str, float]:
+        return metrics(run_on_seeds(env, policy, options, VALIDATION_SEED, episodes))
+
+    try:
+        ref = run(PassivePolicy())
+        for key, policy in candidates:
+            m = run(policy)
+            yield key, m, target_score(m, ref)
+    finally:
+        env.close()
 
 
 def metrics(episodes: Sequence[Mapping[str, Any]]) -> dict[str, float]:

@@ -31,30 +31,20 @@ def sweep(c_lateral: Sequence[float] = C_LATERAL, c_yaw: Sequence[float] = C_YAW
           scenario: str = "laden_120_kx3ky3_low", episodes: int = 2,
           duration: float | None = None, progress: bool = True) -> list[dict[str, Any]]:
     """Rows (c_lateral, c_yaw, rms_carbody_lat_acc, max_wheelset_lat_amp, score)."""
-    import gymnasium
     from tqdm import tqdm
 
-    import wagon_env  # noqa: F401
-    from agents.controllers import PassivePolicy, ViscousPolicy
-    from agents.evaluate import VALIDATION_SEED, metrics, parse_scenario, run_on_seeds, target_score
+    from agents.controllers import ViscousPolicy
+    from agents.evaluate import score_on_validation_seeds
 
-    preset, options = parse_scenario(scenario)
     kw = {} if duration is None else {"episode": {"duration": duration}}
-    env = gymnasium.make("wagon_env/WagonDamping-v0", preset=preset, **kw)
-
-    def run(policy: Any) -> dict[str, float]:
-        return metrics(run_on_seeds(env, policy, options, VALIDATION_SEED, episodes))
-
-    ref = run(PassivePolicy())
-    rows = []
     grid = [(cl, cy) for cl in c_lateral for cy in c_yaw]
-    for cl, cy in tqdm(grid, desc="passive sweep", unit="setting", disable=not progress):
-        m = run(ViscousPolicy(cl, cy))
-        score = target_score(m, ref)
+    candidates = ((g, ViscousPolicy(*g)) for g in tqdm(grid, desc="passive sweep",
+                                                        unit="setting", disable=not progress))
+    rows = []
+    for (cl, cy), m, score in score_on_validation_seeds(candidates, scenario, episodes, kw):
         rows.append({"c_lateral": cl, "c_yaw": cy,
                      "rms_carbody_lat_acc": m["rms_carbody_lat_acc"],
                      "max_wheelset_lat_amp": m["max_wheelset_lat_amp"], "score": score})
-    env.close()
     return rows
 
 

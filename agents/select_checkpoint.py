@@ -21,38 +21,29 @@ from pathlib import Path
 from typing import Any
 
 
+def _steps(path: Path) -> int:
+    """Training steps of a checkpoint ``rl_model_<n>_steps.zip``."""
+    return int(re.findall(r"\d+", path.stem)[0])
+
+
 def score_checkpoints(run_dir: str | Path, scenario: str = "laden_120_kx3ky3_low",
                       episodes: int = 4) -> list[dict[str, Any]]:
     """Rows (steps, path, rms_carbody_lat_acc, max_wheelset_lat_amp, score), by steps."""
-    import gymnasium
-
-    import wagon_env  # noqa: F401
-    from agents.controllers import PassivePolicy
-    from agents.evaluate import VALIDATION_SEED, metrics, parse_scenario, run_on_seeds, target_score
+    from agents.evaluate import score_on_validation_seeds
     from agents.train import load_policy
 
-    ckpts = sorted(Path(run_dir, "checkpoints").glob("rl_model_*_steps.zip"),
-                   key=lambda p: int(re.findall(r"\d+", p.stem)[0]))
+    ckpts = sorted(Path(run_dir, "checkpoints").glob("rl_model_*_steps.zip"), key=_steps)
     if not ckpts:
         raise FileNotFoundError(f"no checkpoints under {Path(run_dir) / 'checkpoints'}")
-    preset, options = parse_scenario(scenario)
-    env = gymnasium.make("wagon_env/WagonDamping-v0", preset=preset)
-
-    def run(policy: Any) -> dict[str, float]:
-        return metrics(run_on_seeds(env, policy, options, VALIDATION_SEED, episodes))
-
-    ref = run(PassivePolicy())
     rows = []
-    for path in ckpts:
-        m = run(load_policy(path))
-        score = target_score(m, ref)
-        rows.append({"steps": int(re.findall(r"\d+", path.stem)[0]), "path": path,
+    candidates = ((path, load_policy(path)) for path in ckpts)
+    for path, m, score in score_on_validation_seeds(candidates, scenario, episodes):
+        rows.append({"steps": _steps(path), "path": path,
                      "rms_carbody_lat_acc": m["rms_carbody_lat_acc"],
                      "max_wheelset_lat_amp": m["max_wheelset_lat_amp"], "score": score})
         print(f"{rows[-1]['steps']:>9d} steps: rms acc {m['rms_carbody_lat_acc']:.3f} m/s^2, "
               f"max amp {m['max_wheelset_lat_amp'] * 1e3:.2f} mm, score {score:.3f}",
               flush=True)
-    env.close()
     return rows
 
 

@@ -256,3 +256,17 @@ def test_committed_reference_policy_loads_and_damps_the_laden_hunting() -> None:
     assert ref["rms_carbody_lat_acc"] < 0.7 * passive["rms_carbody_lat_acc"]
     assert ref["rms_actuator_force"] > 0.0
     assert ev.policy_name(str(ev.REFERENCE_MODEL)) == "reference"
+
+
+def test_validation_seed_scoring_is_relative_to_the_passive_wagon() -> None:
+    from agents.controllers import PassivePolicy
+    from agents.evaluate import score_on_validation_seeds
+    from agents.passive_sweep import sweep
+
+    kw = {"episode": {"duration": 0.5}}
+    (key, m, score), = score_on_validation_seeds([("passive", PassivePolicy())],
+                                                 "laden_120_kx3ky3_low", 1, kw)
+    assert key == "passive" and score == 1.0 and m["rms_carbody_lat_acc"] > 0.0
+    rows = sweep([60e3], [100e3], episodes=1, duration=0.5, progress=False)
+    assert len(rows) == 1 and (rows[0]["c_lateral"], rows[0]["c_yaw"]) == (60e3, 100e3)
+    assert np.isfinite(rows[0]["score"]) and rows[0]["score"] != 1.0

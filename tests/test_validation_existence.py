@@ -30,6 +30,12 @@ def test_existence_variants_are_valid_down_ramps_from_250_kmh() -> None:
         assert c.direction == "down" and c.track == "tangent_kick"
         assert sp[0] == pytest.approx(250.0) and sp[-1] == pytest.approx(50.0)
         assert np.allclose(np.diff(sp), -5.0)
+    cfg = load_config("kbps_laden")
+    nominal = E.nominal()  # the reference values are the configs'
+    assert nominal["h"] == cfg["carbody"]["mass_centre_height"] == E.VARIANTS[0].value
+    assert nominal["arm"] == pytest.approx(nominal["h"] - cfg["geometry"]["link_height"])
+    assert (nominal["mu_lsa"], nominal["a_al"]) == (0.4, 0.75)  # configs/suspension.yaml
+    assert E.VARIANTS[0].overrides == {}  # the reference
     arm = {v.value: v for v in E.VARIANTS if v.group == "arm"}
     for value, v in arm.items():  # the arm variants keep what their label says
         cfg = load_config("kbps_laden", v.overrides)
@@ -56,11 +62,10 @@ def _row(name: str, v_crit_kmh: float | None, amp_mm: float = 6.0, freq: float =
          ) -> E.Row:
     v = next(v for v in E.VARIANTS if v.name == name)
     if v_crit_kmh is None:
-        return E.Row(v, math.nan, (math.nan, math.nan), (math.nan, math.nan), ())
+        return E.Row(v, math.nan, ())
     speeds = np.arange(250.0, v_crit_kmh - 1, -5.0) * KMH
     pts = tuple((float(x), amp_mm * 1e-3, freq) for x in speeds)
-    return E.Row(v, v_crit_kmh * KMH, (amp_mm * 1e-3, amp_mm * 1e-3), (freq, freq),
-                 ("carbody",), pts)
+    return E.Row(v, v_crit_kmh * KMH, ("carbody",), pts)
 
 
 def test_texts_follow_the_rows() -> None:

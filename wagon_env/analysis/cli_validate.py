@@ -145,7 +145,7 @@ def run(args: argparse.Namespace) -> int:
     hints = dict(HINTS)
     if prov:
         hints["*"] = "provisional stand-ins in main (" + ", ".join(prov) + ")"
-    facts = [V.contact_facts(c) for c in ("s1002_bv50i30w_1431", "s1002_50e3_1in30_1435")]
+    facts = [V.contact_facts(c) for c in V.conicity_combinations()]
     empty_hc = [ramps[n] for n in V.with_twins(["empty_hc_down"], ramps) if n in ramps]
     if all(facts):
         text = "; contact geometry: " + "; ".join(facts)
@@ -209,10 +209,10 @@ def scan_hints(scan_rows: list, ramps: dict | None = None) -> dict[str, str]:
     """"why" texts measured by the laden existence scan (``analysis.existence``); ``ramps``
     (the validation ramps) tell whether the 160 km/h ramps found the variants' hunting."""
     from wagon_env.analysis import existence as E
-    from wagon_env.analysis.validation import _oscillating
+    from wagon_env.analysis.validation import MASS_CENTRE, RAMPS, _oscillating
 
-    found = {h: bool(_oscillating(ramps[n]).any()) for h, n in
-             ((1.8, "laden_h18_down"), (2.2, "laden_h22_down")) if ramps and n in ramps}
+    found = {float(spec.overrides[MASS_CENTRE]): bool(_oscillating(ramps[spec.name]).any())
+             for spec in RAMPS if MASS_CENTRE in spec.overrides and ramps and spec.name in ramps}
     out = {"height_freq": E.height_text(scan_rows, found),
            "previous_model": E.coupling_text(scan_rows)}
     border = E.border_text(scan_rows)
@@ -304,7 +304,7 @@ def _targets_csv(targets: list) -> str:
     lines = ["key,group,met,simulated,difference"]
     for t in targets:
         lines.append(f"{t.key},{t.group.replace(',', ';')},{t.met},"
-                     f"{t.simulated.replace(',', ';')},{(t.difference or '-').replace(',', ';')}")
+                     f"{t.simulated.replace(',', ';')},{t.difference.replace(',', ';')}")
     return "\n".join(lines) + "\n"
 
 
@@ -346,7 +346,7 @@ def report(targets: list, ramps: dict, curves: dict, ontrack: dict, dt_rows: lis
           "|---|---|---|---|---|---|---|---|"]
     for i, t in enumerate(targets, 1):
         L.append(f"| {i} | {_md(t.group)} | {_md(t.text)} | {_md(t.thesis)} | "
-                 f"{_md(t.simulated)} | {_md(t.difference or '-')} | {mark[t.met]} | "
+                 f"{_md(t.simulated)} | {_md(t.difference)} | {mark[t.met]} | "
                  f"{_md(t.why)} |")
     L.append("")
     L += ["## Critical speeds and attractors per ramp", "",

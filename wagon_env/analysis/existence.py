@@ -15,6 +15,7 @@ a guess. Pure functions of the results except :func:`existence_cases`.
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 from collections.abc import Mapping, Sequence
@@ -36,8 +37,21 @@ SCAN_VMIN_KMH = 50.0
 SCAN_STEP_KMH = 5.0
 THESIS_VMAX_KMH = 160.0  # km/h, start of the thesis' ramps
 CONFIG = "kbps_laden"
-NOMINAL_H = 1.4        # m, kbps_laden mass-centre height
-NOMINAL_LINK = 0.90    # m, kbps_base geometry.link_height
+
+
+@functools.lru_cache(maxsize=1)
+def nominal() -> dict[str, float]:
+    """Reference values of the scanned parameters, read from the configs: mass-centre height
+    ``h`` [m], ``link`` height [m], roll ``arm`` h - h_link [m], ``mu_lsa`` [-], ``a_al`` [m]."""
+    from wagon_env.vehicle.params import load_config, suspension_cases
+
+    cfg = load_config(CONFIG)
+    susp = suspension_cases(cfg)
+    h = float(cfg["carbody"]["mass_centre_height"])
+    link = float(cfg["geometry"]["link_height"])
+    return {"h": h, "link": link, "arm": h - link,
+            "mu_lsa": float(susp["yaw_coupling"]["mu_lsa"]),
+            "a_al": float(susp["geometry"]["a_al"])}
 
 
 @dataclass(frozen=True)
@@ -55,13 +69,15 @@ def _h(h: float, **extra: Any) -> dict[str, Any]:
     return {"carbody.mass_centre_height": h, **extra}
 
 
+#: the reference (no overrides: h 1.4 m, link height 0.9 m) and one change each; the arm
+#: variants keep h - h_link of the other height (checked against the configs in the tests)
 VARIANTS: list[Variant] = (
-    [Variant(f"exist_h{round(h * 10):02d}", "h", h, _h(h) if h != NOMINAL_H else {},
-             f"h = {h:g} m") for h in (1.4, 1.5, 1.6, 1.7, 1.8, 2.2)]
-    + [Variant("exist_h18_arm05", "arm", 0.5,
-               _h(1.8, **{"geometry.link_height": NOMINAL_LINK + 0.4}),
+    [Variant("exist_h14", "h", 1.4, {}, "h = 1.4 m")]
+    + [Variant(f"exist_h{round(h * 10):02d}", "h", h, _h(h), f"h = {h:g} m")
+       for h in (1.5, 1.6, 1.7, 1.8, 2.2)]
+    + [Variant("exist_h18_arm05", "arm", 0.5, _h(1.8, **{"geometry.link_height": 1.3}),
                "h = 1.8 m, h_link = 1.3 m (arm 0.5 m as at 1.4 m)"),
-       Variant("exist_h14_arm09", "arm", 0.9, {"geometry.link_height": NOMINAL_LINK - 0.4},
+       Variant("exist_h14_arm09", "arm", 0.9, {"geometry.link_height": 0.5},
                "h = 1.4 m, h_link = 0.5 m (arm 0.9 m as at 1.8 m)"),
        Variant("exist_h18_jxx14", "inertia", 1.8, _h(1.8, **{"carbody.low_height": 1.4}),
                "h = 1.8 m, roll inertia of h = 1.4 m (h_low 1.4 m)")]
@@ -89,8 +105,6 @@ class Row:
 
     variant: Variant
     v_crit: float       # m/s, lowest speed with a surviving oscillation (NaN: none)
-    amp: tuple[float, float]    # m, leading-wheelset amplitude range of the carbody points
-    freq: tuple[float, float]   # Hz, frequency range of the carbody points
     classes: tuple[str, ...]    # attractor classes found on the ramp
     points: tuple[tuple[float, float, float], ...] = ()  # (speed, amp, freq) carbody points
 
@@ -99,12 +113,23 @@ class Row:
         return "carbody" in self.classes
 
     @property
+    def amp(self) -> tuple[float, float]:
+        """Leading-wheelset amplitude range [m] of the carbody-hunting points."""
+        return _span([q[1] for q in self.points])
+
+    @property
+    def freq(self) -> tuple[float, float]:
+        """Frequency range [Hz] of the carbody-hunting points."""
+        return _span([q[2] for q in self.points])
+
+    @property
     def below_thesis_range(self) -> bool:
         """Hunting reachable on the thesis' 160 km/h ramp (critical speed <= 160 km/h)."""
         return bool(math.isfinite(self.v_crit) and self.v_crit <= THESIS_VMAX_KMH * KMH + 1e-6)
 
 
-def _span(x: np.ndarray) -> tuple[float, float]:
+def _span(values: Sequence[float]) -> tuple[float, float]:
+    x = np.asarray(values, dtype=float)
     x = x[np.isfinite(x)]
     return (float(x.min()), float(x.max())) if x.size else (math.nan, math.nan)
 
@@ -120,13 +145,17 @@ def rows(results: Mapping[str, RampResult]) -> list[Row]:
         classes = tuple(sorted({c for c in r.attractor if c not in ("none", "failed")}))
         pts = tuple((float(a), float(b), float(c))
                     for a, b, c in zip(r.speed[m], r.ws_amp[m], r.freq[m]))
-        out.append(Row(v, r.critical_speed, _span(r.ws_amp[m]), _span(r.freq[m]), classes,
-                       pts))
+        out.append(Row(v, r.critical_speed, classes, pts))
     return out
 
 
 def _group(rs: Sequence[Row], group: str) -> list[Row]:
     return [r for r in rs if r.variant.group == group]
+
+
+def reference(rs: Sequence[Row]) -> Row | None:
+    """The row of the unchanged reference (the variant without overrides)."""
+    return next((r for r in rs if not r.variant.overrides), None)
 
 
 def _vc(r: Row) -> str:
@@ -177,7 +206,7 @@ def height_text(rs: Sequence[Row], thesis_ramp_found: Mapping[float, bool] | Non
                      " km/h")
     if inertia:
         parts.append(f"h = 1.8 m with the roll inertia of 1.4 m: v_crit {_vc(inertia[0])} km/h")
-    ref, h18 = by_h.get(NOMINAL_H), by_h.get(1.8)
+    ref, h18 = reference(rs), by_h.get(1.8)
     text = "; ".join(parts)
 
     def near(a: Row, b: Row) -> bool:
@@ -208,14 +237,14 @@ def height_text(rs: Sequence[Row], thesis_ramp_found: Mapping[float, bool] | Non
 
 def coupling_text(rs: Sequence[Row]) -> str:
     """Why the previous model has no attractor on the 160 km/h ramp (mu_lsa / a_al scan)."""
-    ref = next((r for r in _group(rs, "h") if r.variant.value == NOMINAL_H), None)
+    ref = reference(rs)
     parts = []
-    for group, unit, nominal in (("mu_lsa", "", 0.4), ("a_al", " m", 0.75)):
+    for group, unit in (("mu_lsa", ""), ("a_al", " m")):
         g = _group(rs, group)
         if g:
-            if ref is not None:
-                g = sorted(g + [Row(Variant(ref.variant.name, group, nominal), ref.v_crit,
-                                    ref.amp, ref.freq, ref.classes)],
+            if ref is not None:  # the reference at this parameter's nominal value
+                at = Variant(ref.variant.name, group, nominal()[group])
+                g = sorted(g + [Row(at, ref.v_crit, ref.classes, ref.points)],
                            key=lambda r: r.variant.value)
             parts.append(_series(g, group, unit))
     prev = _group(rs, "model")
@@ -240,13 +269,13 @@ def coupling_text(rs: Sequence[Row]) -> str:
 def border_text(rs: Sequence[Row]) -> str:
     """One sentence for the fold-sensitivity targets: how far the reference's critical speed
     moves for small changes of the yaw coupling and the roll arm."""
-    ref = next((r for r in _group(rs, "h") if r.variant.value == NOMINAL_H), None)
+    ref = reference(rs)
     if ref is None or not math.isfinite(ref.v_crit):
         return ""
     shifts = []
-    nominal = {"h": NOMINAL_H, "mu_lsa": 0.4, "a_al": 0.75}
-    for group, value in nominal.items():  # the smallest change of each parameter
-        g = [r for r in _group(rs, group) if r.variant.value != value
+    for group in ("h", "mu_lsa", "a_al"):  # the smallest change of each parameter
+        value = nominal()[group]
+        g = [r for r in _group(rs, group) if r is not ref and r.variant.value != value
              and math.isfinite(r.v_crit)]
         if g:
             r = min(g, key=lambda r: abs(r.variant.value - value))
@@ -269,16 +298,16 @@ def plot_existence(rs: Sequence[Row], path: str | os.PathLike) -> None:
               ("arm", "roll moment arm h - h_link [m]"),
               ("mu_lsa", "leaf-spring yaw friction mu_lsa [-]"),
               ("a_al", "lateral-element offset a_al [m]")]
-    nominal = {"h": NOMINAL_H, "arm": NOMINAL_H - NOMINAL_LINK, "mu_lsa": 0.4, "a_al": 0.75}
-    ref = next((r for r in rs if r.variant.group == "h" and r.variant.value == NOMINAL_H), None)
+    nom = nominal()
+    ref = reference(rs)
     top = SCAN_VMAX_KMH + 15.0
     fig, axes = plt.subplots(1, 4, figsize=(16, 4.4), sharey=True)
     for ax, (group, xlabel) in zip(axes, groups):
         pts = [(r.variant.value, r, "s" if group == "arm" else "o") for r in _group(rs, group)]
         if group == "arm":  # the height variants at their arm (link height kept)
-            pts += [(r.variant.value - NOMINAL_LINK, r, "o") for r in _group(rs, "h")]
+            pts += [(r.variant.value - nom["link"], r, "o") for r in _group(rs, "h")]
         elif ref is not None and group != "h":
-            pts.append((nominal[group], ref, "o"))
+            pts.append((nom[group], ref, "o"))
         for x, r, marker in sorted(pts, key=lambda t: t[0]):
             colour = "tab:blue" if marker == "o" else "tab:red"
             found = r.hunts and math.isfinite(r.v_crit)
@@ -289,7 +318,7 @@ def plot_existence(rs: Sequence[Row], path: str | os.PathLike) -> None:
                             xytext=(0, 8), ha="center", fontsize=8, color=colour)
         ax.axhline(THESIS_VMAX_KMH, color="k", ls="--", lw=0.8)
         ax.axhspan(90, 110, color="tab:green", alpha=0.12)
-        ax.axvline(nominal[group], color="gray", ls=":", lw=1)
+        ax.axvline(nom[group], color="gray", ls=":", lw=1)
         ax.set_xlabel(xlabel)
         ax.grid(alpha=0.3)
     axes[1].set_title("circles: h varied; squares: link height varied", fontsize=9)

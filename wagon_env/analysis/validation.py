@@ -25,6 +25,7 @@ from wagon_env.analysis.limit_cycle import (
 )
 
 HIGH_CONICITY = {"contact.combination": "s1002_bv50i30w_1431"}  # lambda_e ~ 0.42, 1431 mm
+MASS_CENTRE = "carbody.mass_centre_height"
 NOMINAL_CONICITY = 0.12  # lambda_e of S1002 / BV50 1:30 / 1435 mm (thesis Fig. 25)
 LIMITED = 5.0            # km/h, "influence limited" (sec. 5.8, 5.9): |dv_crit| at most this
 CONSIDERABLE = 10.0      # km/h, "variation considerable" (Table 7, sec. 5.2)
@@ -56,8 +57,8 @@ RAMPS: list[RampSpec] = [
     RampSpec("laden_up320", "kbps_laden", direction="up", vmax=320.0, min_step=4.0),
     RampSpec("laden_hc_up320", "kbps_laden", HIGH_CONICITY, direction="up", vmax=320.0,
              min_step=4.0),
-    RampSpec("laden_h18_down", "kbps_laden", {"carbody.mass_centre_height": 1.8}),
-    RampSpec("laden_h22_down", "kbps_laden", {"carbody.mass_centre_height": 2.2}),
+    RampSpec("laden_h18_down", "kbps_laden", {MASS_CENTRE: 1.8}),
+    RampSpec("laden_h22_down", "kbps_laden", {MASS_CENTRE: 2.2}),
     RampSpec("laden_new_down", "kbps_laden", {"suspension_cases.longitudinal": "kx4",
                                               "suspension_cases.lateral": "ky1"}),
     RampSpec("laden_worn_down", "kbps_laden", {"suspension_cases.longitudinal": "kx1",
@@ -145,7 +146,7 @@ class Target:
     met: bool | None  # None: could not be evaluated
     why: str = ""
     figure: str = ""
-    difference: str = ""  # simulated minus thesis, where both are numbers ("-" otherwise)
+    difference: str = "-"  # simulated minus thesis, where both are numbers
 
 
 def _diff(x: float, ref: float, unit: str, fmt: str = "{:+.0f}") -> str:
@@ -341,13 +342,14 @@ def evaluate(ramps: Mapping[str, RampResult], curves: Mapping[str, Any] | None =
             if not why and r3 >= 0.7 and np.isfinite(c3.f_xi_eq83):
                 fxi = abs(c3.f_xi_eq83)
                 q_static = c3.Q0
-                why = (f"with mu 0.3 the box displacement still reaches {r3 * 100:.0f} % of "
+                why = (f"with mu {c3.mu:g} the box displacement still reaches {r3 * 100:.0f} % of "
                        "Eq. 82 (the thesis' under-radial kx5 case: 6.5 of 11.25 mm = 58 %); "
                        f"radial steering needs F_xi = {fxi * 1e-3:.1f} kN per wheel (Eq. 83, "
                        f"from the simulated box forces {np.abs(c3.lon_force[:2]).mean() * 1e-3:.1f}"
                        f" kN at {np.abs(c3.lon_stroke[:2]).mean() * 1e3:.1f} mm), "
-                       f"{fxi / (0.3 * q_static) * 100:.0f} % of mu Q0 at mu 0.3 and "
-                       f"{fxi / (0.4 * q_static) * 100:.0f} % at 0.4: the thesis' rule of thumb "
+                       f"{fxi / (c3.mu * q_static) * 100:.0f} % of mu Q0 at mu {c3.mu:g} and "
+                       f"{fxi / (c4.mu * q_static) * 100:.0f} % at {c4.mu:g}: the thesis' rule "
+                       "of thumb "
                        "(sec. 6.1: about 40 % of mu Q0 is usable longitudinally) puts this "
                        "kx3 estimate (Table 3 values lost) on the border, where the thesis' "
                        "kx3 lies beyond it")
@@ -429,6 +431,14 @@ def conicity_function(config: str = "kbps_empty") -> Callable[[float], float] | 
 FLANGE_ANGLE = 0.5  # rad, contact angle beyond which a contact counts as on the flange
 
 
+def conicity_combinations() -> tuple[str, str]:
+    """(high-conicity, reference) profile combinations of the conicity targets."""
+    from wagon_env.vehicle.params import load_config
+
+    return (HIGH_CONICITY["contact.combination"],
+            load_config("kbps_laden")["contact"]["combination"])
+
+
 def contact_facts(combination: str) -> str:
     """Contact angle at the centred wheelset and the lateral offset of flange contact of a
     profile combination (from its contact model), for the "why" of the conicity targets."""
@@ -462,7 +472,8 @@ def klingel_ratios(r: RampResult, conicity: Callable[[float], float] | None, a: 
     lam = np.array([conicity(x) if conicity else NOMINAL_CONICITY for x in r.ws_amp[m]])
     ff = np.array([linear.klingel_free(x, c, b0, r0) for x, c in zip(v, lam)])
     fk = np.array([linear.klingel_stiff(x, c, a, b0, r0) for x, c in zip(v, lam)])
-    return fs, ff, (fs - fk) / (ff - fk)
+    q = np.array([linear.q_klingel(*f) for f in zip(fs, ff, fk)])
+    return fs, ff, q
 
 
 Q_KLINGEL_TOL = 0.10  # -, +-10 %-points on the thesis' mean Q_Klingel (its digits are exact)

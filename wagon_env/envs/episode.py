@@ -22,8 +22,7 @@ import numpy as np
 from wagon_env.config import ConfigError, check_range, load_yaml
 from wagon_env.envs.presets import MAX_SPEED, MIN_TRACK_FEATURE_START
 from wagon_env.sim import layout as L
-from wagon_env.sim import pindex as p
-from wagon_env.vehicle.params import kalker_factor
+from wagon_env.vehicle.params import pack_friction
 
 PARAM_KEYS = ("load_case", "speed", "suspension_longitudinal", "suspension_lateral",
               "contact_combination", "mu", "track", "track_seed", "disturbance_kind",
@@ -288,8 +287,7 @@ class EpisodeFactory:
             sim.speed = params["speed"]
         if params["mu"] is not None:
             sim.config["contact"]["mu"] = params["mu"]
-            sim.P[p.MU] = params["mu"]
-            sim.P[p.KALKER_RED] = kalker_factor(sim.config["contact"])
+            pack_friction(sim.P, sim.config["contact"])
         x_static = sim.reset()
         if params["disturbance_kind"] == "initial_state":
             sim.set_state(initial_offset(sim.x, params["disturbance_amplitude"]))

@@ -98,6 +98,12 @@ def kalker_factor(contact: Mapping[str, Any]) -> float:
     return min(1.0, k * (float(contact["mu"]) / float(ref)))
 
 
+def pack_friction(P: np.ndarray, contact: Mapping[str, Any]) -> None:
+    """Write wheel-rail friction and the Kalker factor that follows it into ``P`` (also
+    after a change of ``contact['mu']``, e.g. by the env's randomisation)."""
+    P[p.MU], P[p.KALKER_RED] = contact["mu"], kalker_factor(contact)
+
+
 def _optional_float(value: Any) -> float | None:
     return None if value is None else float(value)
 
@@ -253,8 +259,7 @@ def pack_parameters(cfg: Mapping[str, Any], speed: float = 0.0) -> np.ndarray:
     P[p.TR_KRY], P[p.TR_CRY] = tr["rail_lateral_stiffness"], tr["rail_lateral_damping"]
     P[p.TR_KRZ], P[p.TR_CRZ] = tr["rail_vertical_stiffness"], tr["rail_vertical_damping"]
     P[p.TR_KSY], P[p.TR_CSY] = tr["sleeper_lateral_stiffness"], tr["sleeper_lateral_damping"]
-    ct = cfg["contact"]
-    P[p.MU], P[p.KALKER_RED] = ct["mu"], kalker_factor(ct)  # G: from the contact model
+    pack_friction(P, cfg["contact"])  # G: from the contact model
     d = cfg["dampers"]
     P[p.D_MODE] = DAMPER_MODES[d["mode"]]
     P[p.D_BASE] = 1.0 if d.get("passive_base", False) else 0.0
