@@ -28,8 +28,29 @@ def _numba_cache_dir() -> str:
     for path in sorted(p for sub in numba_dirs for p in (root / sub).rglob("*.py")):
         st = path.stat()
         digest.update(f"{path.relative_to(root)}:{st.st_size}:{st.st_mtime_ns}".encode())
-    base = os.environ.get("WAGON_ENV_CACHE") or str(Path.home() / ".cache" / "wagon_env")
-    return str(Path(base) / "numba" / digest.hexdigest()[:16])
+    from wagon_env.io import cache_root, unusable_reason, warn_unusable_cache
+
+    folder = cache_root() / "numba" / digest.hexdigest()[:16]
+    if unusable_reason(folder) is None:
+        return str(folder)
+    # an unusable cache folder: numba would silently fall back to __pycache__ beside the
+    # sources (not keyed by the callees); compile into a writable temporary folder instead
+    import tempfile
+
+    fallback = Path(tempfile.gettempdir()) / f"wagon_env-numba-{os.getuid()}" / folder.name
+    if unusable_reason(fallback) is not None:
+        fallback = Path(tempfile.mkdtemp(prefix="wagon_env-numba-"))
+    if unusable_reason(cache_root()) is not None:
+        warn_unusable_cache(cache_root(), str(fallback))
+    else:  # only the numba subfolder is unusable
+        import warnings
+
+        from wagon_env.io import CacheWarning
+
+        warnings.warn(f"numba cache folder {folder} is not usable "
+                      f"({unusable_reason(folder)}); numba compiles into {fallback}",
+                      CacheWarning, stacklevel=2)
+    return str(fallback)
 
 
 if "NUMBA_CACHE_DIR" not in os.environ:

@@ -10,9 +10,9 @@ version) and reuses them afterwards.
 from __future__ import annotations
 
 import hashlib
-import io
 import json
 import os
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -20,8 +20,23 @@ from typing import Any
 import numpy as np
 
 from . import geometry as geo_mod
+from .cache import load_or_build
 from .conicity import conicity_curve, equivalent_conicity
-from .creep import DEFAULT_NX, DEFAULT_NY, build_creep_table, table_grid
+from .creep import (
+    C_NAB,
+    C_NPHI,
+    C_NU,
+    C_NXI,
+    C_OFF_F,
+    C_REDUCTION,
+    C_SIZE,
+    C_VERSION,
+    CREEP_VERSION,
+    DEFAULT_NX,
+    DEFAULT_NY,
+    build_creep_table,
+    table_grid,
+)
 from .hertz import E_STEEL, NU_STEEL, build_hertz_table, e_star_of
 from .kalker import reference_dir
 from .profiles import Profile, make_profile
@@ -203,33 +218,69 @@ def build_geometry(setup: ContactSetup, progress: bool = True) -> dict[str, np.n
     return {"geo": geo, "rigid": rigid, "meta": np.array(json.dumps(meta))}
 
 
-def _cached(kind: str, key: str, builder, cache: Path | None = None) -> dict[str, np.ndarray]:
-    from wagon_env.io import atomic_write, cache_dir
+def geometry_check(setup: ContactSetup) -> Callable[[dict[str, np.ndarray]], str | None]:
+    """Layout check of cached geometry arrays against the setup (sizes, header, metadata)."""
+    dys, rolls = _grids(setup.grid)
+    n_sides = 1 if setup.symmetric else 2
+    size = geo_mod.H_SIZE + n_sides * dys.size * rolls.size * geo_mod.N_POINTS * geo_mod.N_FIELDS
 
-    folder = (cache or cache_dir()) / "contact"
-    path = folder / f"{kind}_{key}.npz"
-    if path.exists():
+    def check(a: dict[str, np.ndarray]) -> str | None:
+        if set(a) != {"geo", "rigid", "meta"}:
+            return f"arrays {sorted(a)}, expected geo, rigid, meta"
+        geo, rigid = a["geo"], a["rigid"]
+        if geo.dtype != np.float64 or geo.shape != (size,):
+            return f"geo has shape {geo.shape} {geo.dtype}, the setup needs ({size},) float64"
+        if rigid.ndim != 2 or rigid.shape[0] != dys.size or rigid.dtype != np.float64:
+            return f"rigid has shape {rigid.shape}, the setup needs ({dys.size}, n)"
+        head = geo[:geo_mod.H_SIZE]
+        if not np.all(np.isfinite(head)) or head[geo_mod.H_VERSION] != geo_mod.GEO_VERSION:
+            return f"geo header version {head[geo_mod.H_VERSION]}, expected {geo_mod.GEO_VERSION}"
+        if (head[geo_mod.H_NDY], head[geo_mod.H_NROLL]) != (dys.size, rolls.size):
+            return "geo header grid differs from the setup's"
         try:
-            with np.load(path, allow_pickle=False) as data:
-                return {k: data[k] for k in data.files}
-        except (OSError, ValueError):
-            pass  # damaged cache file: rebuild
-    arrays = builder()
+            meta = json.loads(str(a["meta"]))
+            float(meta["h0"])
+        except (ValueError, KeyError, TypeError):
+            return "meta is not the JSON of the table metadata"
+        return None
 
-    def writer(fh):
-        buf = io.BytesIO()
-        np.savez(buf, **arrays)
-        fh.write(buf.getvalue())
+    return check
 
-    atomic_write(path, writer)
-    return arrays
+
+def creep_check(setup: ContactSetup) -> Callable[[dict[str, np.ndarray]], str | None]:
+    """Layout check of a cached creep table against the setup's grid (header, size)."""
+    g = setup.creep_grid
+    n_forces = g["n_xi"] ** 2 * g["n_phi"] * g["n_ab"] * 3
+
+    def check(a: dict[str, np.ndarray]) -> str | None:
+        tab = a.get("creep")
+        if set(a) != {"creep"} or tab is None or tab.dtype != np.float64 or tab.ndim != 1:
+            return f"arrays {sorted(a)}, expected one flat float64 'creep'"
+        head = tab[:C_SIZE]
+        if tab.size < C_SIZE or not np.all(np.isfinite(head)):
+            return "creep header missing or not finite"
+        want = {C_VERSION: CREEP_VERSION, C_NXI: g["n_xi"], C_NPHI: g["n_phi"],
+                C_NAB: g["n_ab"], C_NU: setup.nu, C_REDUCTION: setup.kalker_reduction}
+        for slot, value in want.items():
+            if head[slot] != value:
+                return f"creep header slot {slot} = {head[slot]}, the setup needs {value}"
+        if tab.size != int(head[C_OFF_F]) + (n_forces + 1) // 2:
+            return f"creep table has {tab.size} values, the header needs " \
+                   f"{int(head[C_OFF_F]) + (n_forces + 1) // 2}"
+        off = int(head[C_OFF_F])
+        forces = tab[off:].view(np.float32)[:n_forces]
+        if not (np.all(np.isfinite(forces)) and np.all(np.isfinite(tab[C_SIZE:off]))):
+            return "creep table holds non-finite values"
+        return None
+
+    return check
 
 
 def cache_path(kind: str, key: str) -> Path:
     """Where a cached table lives (``kind`` = 'geo' or 'creep')."""
-    from wagon_env.io import cache_dir
+    from wagon_env.io import cache_root
 
-    return cache_dir() / "contact" / f"{kind}_{key}.npz"
+    return cache_root() / "contact" / f"{kind}_{key}.npz"
 
 
 @dataclass
@@ -365,7 +416,8 @@ def load_contact_model(name_or_cfg: str | dict | os.PathLike, progress: bool = T
 
         cfg = load_yaml(name_or_cfg, folder="contact")
     setup = parse_setup(cfg)
-    g = _cached("geo", setup.geo_key(), lambda: build_geometry(setup, progress))
+    g = load_or_build("geo", setup.geo_key(), lambda: build_geometry(setup, progress),
+                      geometry_check(setup), progress=progress)
 
     def build_creep():
         from tqdm import tqdm
@@ -377,7 +429,8 @@ def load_contact_model(name_or_cfg: str | dict | os.PathLike, progress: bool = T
                                     setup.creep_nx, setup.creep_ny, bar)
         return {"creep": tab}
 
-    c = _cached("creep", setup.creep_key(), build_creep)
+    c = load_or_build("creep", setup.creep_key(), build_creep, creep_check(setup),
+                      progress=progress)
     meta = json.loads(str(g["meta"]))
     return ContactModel(setup.name, setup, g["geo"], c["creep"], g["rigid"], meta)
 

@@ -1,0 +1,170 @@
+"""Self-verifying disk cache of the contact tables (npz + manifest, file lock, healing).
+
+A cache file ``<folder>/<kind>_<key>.npz`` holds the table arrays and a ``__manifest__``
+(JSON): format, kind, key and per array dtype, shape, count of non-finite entries and a
+SHA-256 of the bytes, all written at build time. :func:`load_or_build` verifies every item
+(and the caller's own layout check) when loading; any damage -- truncated, empty, flipped
+bytes, foreign keys, NaN blocks, other shapes -- gives a :class:`~wagon_env.io.CacheWarning`
+naming the file, and the table is rebuilt. Builds of the same table by several processes
+take an exclusive ``fcntl.flock`` on ``.<kind>_<key>.lock``: one builds, the others wait and
+load its file. Temp files left by a killed writer are removed by the next process holding
+the lock. An unusable cache folder gives one warning and tables built in memory.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import fcntl
+import hashlib
+import io
+import json
+import os
+import sys
+import warnings
+from collections.abc import Callable, Iterator
+from pathlib import Path
+
+import numpy as np
+
+from wagon_env.io import CacheWarning, atomic_write, cache_dir, temp_pattern
+
+FORMAT = "wagon_env-table-1"
+MANIFEST = "__manifest__"
+
+Arrays = dict[str, np.ndarray]
+
+
+def _describe(arr: np.ndarray) -> dict:
+    nonfinite = (int(np.count_nonzero(~np.isfinite(arr))) if arr.dtype.kind in "fc" else 0)
+    return {"dtype": arr.dtype.str, "shape": list(arr.shape), "nonfinite": nonfinite,
+            "sha256": hashlib.sha256(np.ascontiguousarray(arr).tobytes()).hexdigest()}
+
+
+def manifest(kind: str, key: str, arrays: Arrays) -> str:
+    """JSON manifest of a table (written beside the arrays)."""
+    return json.dumps({"format": FORMAT, "kind": kind, "key": key,
+                       "arrays": {n: _describe(a) for n, a in sorted(arrays.items())}})
+
+
+def read_verified(path: Path, kind: str, key: str,
+                  check: Callable[[Arrays], str | None] | None = None
+                  ) -> tuple[Arrays | None, str]:
+    """(arrays, "") of a valid cache file, else (None, what is wrong with it)."""
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            arrays = {n: data[n] for n in data.files}
+    except Exception as exc:  # noqa: BLE001 - any unreadable file is damage, never a crash
+        return None, f"unreadable ({type(exc).__name__}: {exc})"
+    if MANIFEST not in arrays:
+        return None, "no manifest (written by an older version or another program)"
+    try:
+        man = json.loads(str(arrays.pop(MANIFEST)))
+        fmt, m_kind, m_key, described = man["format"], man["kind"], man["key"], man["arrays"]
+    except (ValueError, KeyError, TypeError) as exc:
+        return None, f"manifest unreadable ({exc})"
+    if fmt != FORMAT:
+        return None, f"format {fmt!r}, expected {FORMAT!r}"
+    if (m_kind, m_key) != (kind, key):
+        return None, f"holds table {m_kind}_{m_key}, not {kind}_{key}"
+    if set(described) != set(arrays):
+        return None, f"arrays {sorted(arrays)} differ from the manifest's {sorted(described)}"
+    for name, arr in arrays.items():
+        want, got = described[name], _describe(arr)
+        for item in ("dtype", "shape", "nonfinite", "sha256"):
+            if got[item] != want[item]:
+                return None, (f"array {name!r}: {item} {got[item]} differs from the "
+                              f"{want[item]} written at build time")
+    problem = check(arrays) if check is not None else None
+    if problem:
+        return None, problem
+    return arrays, ""
+
+
+@contextlib.contextmanager
+def build_lock(path: Path, progress: bool = False) -> Iterator[None]:
+    """Exclusive ``flock`` on the table's lock file while it is built (a no-op where the
+    lock file cannot be created)."""
+    lock = path.parent / f".{path.stem}.lock"
+    try:
+        fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o666)
+    except OSError:
+        yield
+        return
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            if progress:
+                print(f"waiting for another process building {path.name} ...", file=sys.stderr)
+            fcntl.flock(fd, fcntl.LOCK_EX)
+        yield
+    finally:
+        os.close(fd)  # releases the lock
+
+
+def remove_stale_temps(path: Path) -> list[Path]:
+    """Remove temp files of interrupted writes of ``path`` (call with its lock held)."""
+    removed = []
+    for tmp in path.parent.glob(temp_pattern(path)):
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+            removed.append(tmp)
+    if removed:
+        warnings.warn(f"removed {len(removed)} temp file(s) of an interrupted write of {path}",
+                      CacheWarning, stacklevel=3)
+    return removed
+
+
+def _write(path: Path, kind: str, key: str, arrays: Arrays) -> None:
+    def writer(fh) -> None:
+        buf = io.BytesIO()
+        np.savez(buf, **arrays, **{MANIFEST: np.array(manifest(kind, key, arrays))})
+        fh.write(buf.getvalue())
+
+    atomic_write(path, writer)
+
+
+def load_or_build(kind: str, key: str, builder: Callable[[], Arrays],
+                  check: Callable[[Arrays], str | None] | None = None,
+                  folder: Path | None = None, progress: bool = False) -> Arrays:
+    """The verified cached table ``<kind>_<key>``, else ``builder()`` written to the cache.
+
+    ``check(arrays)`` returns what is wrong with the layout (shapes against the setup,
+    header versions) or None. ``folder`` defaults to ``<cache_dir()>/contact``.
+    """
+    if folder is None:
+        root = cache_dir()
+        folder = None if root is None else root / "contact"
+    if folder is None:
+        return builder()  # unusable cache folder, warned about once
+    path = folder / f"{kind}_{key}.npz"
+    warned = False
+    if path.exists():
+        arrays, problem = read_verified(path, kind, key, check)
+        if arrays is not None:
+            return arrays
+        warnings.warn(f"cache file {path} is damaged: {problem}; rebuilding it", CacheWarning,
+                      stacklevel=2)
+        warned = True
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        warnings.warn(f"cache folder {folder} cannot be created ({exc}); table {path.name} "
+                      "is built in memory", CacheWarning, stacklevel=2)
+        return builder()
+    with build_lock(path, progress):
+        if path.exists():  # built by another process while this one waited for the lock
+            arrays, problem = read_verified(path, kind, key, check)
+            if arrays is not None:
+                return arrays
+            if not warned:
+                warnings.warn(f"cache file {path} is damaged: {problem}; rebuilding it",
+                              CacheWarning, stacklevel=2)
+        remove_stale_temps(path)
+        arrays = builder()
+        try:
+            _write(path, kind, key, arrays)
+        except OSError as exc:
+            warnings.warn(f"cannot write cache file {path} ({exc}); the table is kept in "
+                          "memory only", CacheWarning, stacklevel=2)
+    return arrays
