@@ -8,8 +8,10 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import math
 import sys
 from collections.abc import Callable
+from pathlib import Path
 
 # command -> (module, one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -26,6 +28,11 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "select-checkpoint": ("agents.select_checkpoint",
                           "pick a training run's checkpoint on validation seeds"),
 }
+
+#: commands whose ``--out`` names a file; every other ``--out`` is a folder
+FILE_OUTPUTS = {"simulate"}
+#: exit status of a run stopped by a SimulationError (2: bad input)
+EXIT_SIMULATION = 3
 
 
 def _top_parser() -> argparse.ArgumentParser:
@@ -64,10 +71,57 @@ def main(argv: list[str] | None = None) -> int:
     module.add_arguments(parser)
     args = parser.parse_args(argv[1:])
     try:
+        check_common_arguments(name, args)
         return int(module.run(args) or 0)
     except ValueError as exc:  # configuration and input errors: clear message, no traceback
         print(f"wagon-env {name}: error: {exc}", file=sys.stderr)
         return 2
+    except RuntimeError as exc:
+        sim = sys.modules.get("wagon_env.sim.simulator")  # loaded if it raised
+        if sim is None or not isinstance(exc, sim.SimulationError):
+            raise
+        print(simulation_failure(name, args, exc), file=sys.stderr)
+        return EXIT_SIMULATION
+
+
+def check_common_arguments(name: str, args: argparse.Namespace) -> None:
+    """Checks before any work: ``--out`` can be written (a file for ``FILE_OUTPUTS``, else a
+    folder) and ``--duration`` is a finite positive time."""
+    from wagon_env.io import check_output
+
+    out = getattr(args, "out", None)
+    if out is not None:
+        check_output(out, folder=name not in FILE_OUTPUTS, field="--out")
+    duration = getattr(args, "duration", None)
+    if duration is not None and not (math.isfinite(duration) and duration > 0.0):
+        raise ValueError(f"--duration = {duration} s: must be a finite time > 0 s")
+
+
+def partial_path(name: str, out: str | Path | None) -> Path:
+    """Where the outputs recorded before a failure go: ``x.partial.npz`` beside an output
+    file ``x.npz``, ``<folder>/<command>.partial.npz`` in an output folder."""
+    if out is None:
+        return Path(f"{name}.partial.npz")
+    out = Path(out)
+    if name in FILE_OUTPUTS:
+        return out.with_name(out.stem + ".partial.npz")
+    return out / f"{name}.partial.npz"
+
+
+def simulation_failure(name: str, args: argparse.Namespace, exc: Exception) -> str:
+    """One paragraph about a SimulationError; saves its partial result beside the output."""
+    result = getattr(exc, "result", None)
+    if result is None or len(result) == 0:
+        kept = "Nothing had been recorded yet."
+    else:
+        path = partial_path(name, getattr(args, "out", None))
+        try:
+            result.save(path)
+            kept = (f"The {len(result)} output samples recorded up to the failure (t = "
+                    f"{result.time[0]:.3f}-{result.time[-1]:.3f} s) are saved in {path}.")
+        except OSError as err:
+            kept = f"The recorded outputs could not be saved to {path}: {err}."
+    return f"wagon-env {name}: error: {exc} {kept}"
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -43,6 +43,32 @@ def atomic_savefig(fig, path: str | os.PathLike, **kwargs) -> Path:
     return atomic_write(path, lambda fh: fig.savefig(fh, format="png", **kwargs))
 
 
+def check_output(path: str | os.PathLike, folder: bool, field: str = "output") -> Path:
+    """Fail at once (ValueError) if ``path`` cannot become an output file (``folder``
+    False) or folder: a regular file on the way, a folder where a file belongs (or the
+    reverse), or an existing folder that cannot be written. Creates nothing."""
+    path = Path(path)
+    if str(path) == "":
+        raise ValueError(f"{field} is empty: give a file or folder")
+    if path.exists():
+        if folder and not path.is_dir():
+            raise ValueError(f"{field} {path} is an existing file; give a folder")
+        if not folder and path.is_dir():
+            raise ValueError(f"{field} {path} is an existing folder; give a file name")
+    probe = path if folder else path.parent
+    for parent in (probe, *probe.parents):
+        if parent.exists():
+            if not parent.is_dir():
+                raise ValueError(f"{field} {path}: {parent} is a regular file, not a folder")
+            try:
+                tempfile.TemporaryFile(dir=parent).close()
+            except OSError as exc:
+                raise ValueError(f"{field} {path}: cannot write in {parent} "
+                                 f"({exc.strerror or exc})") from None
+            break
+    return path
+
+
 def temp_pattern(path: str | os.PathLike) -> str:
     """Glob pattern of the temp files :func:`atomic_write` creates for ``path``."""
     return f".{Path(path).name}.*.tmp"

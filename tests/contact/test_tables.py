@@ -30,7 +30,8 @@ def test_tables_are_built_with_progress_then_reused(tmp_path, monkeypatch, capsy
     m1 = mod.load_contact_model(SMALL, progress=True)
     err = capsys.readouterr().err
     assert "contact geometry small_test" in err and "creep table" in err  # tqdm bars
-    files = sorted(p.name for p in (tmp_path / "contact").iterdir())
+    files = sorted(p.name for p in (tmp_path / "contact").iterdir()
+                   if not p.name.startswith("."))  # hidden: the build locks
     assert len(files) == 2 and all(f.endswith(".npz") for f in files)
 
     def boom(*_a, **_k):

@@ -36,10 +36,12 @@ def parse_overrides(items: list[str]) -> dict[str, object]:
 def run(args: argparse.Namespace) -> int:
     from wagon_env.sim.simulator import Simulator
 
-    if args.duration <= 0:
-        raise ValueError(f"--duration = {args.duration} must be > 0 s")
     sim = Simulator(args.config, speed=args.speed / 3.6, track=args.track,
                     overrides=parse_overrides(args.set), track_seed=args.seed)
+    sample = sim.record_every * sim.dt
+    if not args.duration >= sample:  # finite and > 0 checked by the dispatcher
+        raise ValueError(f"--duration = {args.duration} s is shorter than one output sample "
+                         f"(simulation.output_interval = {sample:g} s)")
     sim.reset()
     res = sim.run(args.duration, progress=not args.no_progress)
     out = Path(args.out)

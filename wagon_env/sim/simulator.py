@@ -36,7 +36,22 @@ def _ideal_track() -> np.ndarray:
 
 
 class SimulationError(RuntimeError):
-    """The integration diverged or a wheel left the contact tables."""
+    """The integration diverged or a wheel left the contact tables.
+
+    ``str(exc)`` is a one-paragraph message (time, distance, state name and value, likely
+    cause); ``result`` holds every output recorded up to the failure (``None`` where the
+    raiser had none), ``state``/``value`` the offending state entry, ``time`` [s].
+    """
+
+    def __init__(self, message: str, *, time: float = float("nan"), state: str = "",
+                 value: float = float("nan"), cause: str = "",
+                 result: SimulationResult | None = None) -> None:
+        super().__init__(message)
+        self.time = time
+        self.state = state
+        self.value = value
+        self.cause = cause
+        self.result = result
 
 
 class Simulator:
@@ -191,7 +206,7 @@ class Simulator:
         if self._record and count[0]:
             self._chunks.append(rec[:count[0]])
         if status != K.OK:
-            raise SimulationError(self._failure_text(status))
+            raise self._failure(status)
 
     def run(self, duration: float, progress: bool = False, chunk: float = 1.0) -> SimulationResult:
         """Reset-free integration for ``duration`` seconds; returns the result so far."""
@@ -203,14 +218,16 @@ class Simulator:
 
             bar = tqdm(total=n_total, unit="step", desc="simulate", leave=False)
         done = 0
-        while done < n_total:
-            n = min(n_chunk, n_total - done)
-            self.step(n)
-            done += n
+        try:
+            while done < n_total:
+                n = min(n_chunk, n_total - done)
+                self.step(n)
+                done += n
+                if bar is not None:
+                    bar.update(n)
+        finally:
             if bar is not None:
-                bar.update(n)
-        if bar is not None:
-            bar.close()
+                bar.close()
         return self.result()
 
     def result(self) -> SimulationResult:
@@ -238,20 +255,39 @@ class Simulator:
         x[L.CB_Z] = x[L.ws(0, L.WS_Z)]
         return x
 
-    def _failure_text(self, status: int) -> str:
+    def _failure(self, status: int) -> SimulationError:
+        """The SimulationError of a failed step: offending state, likely cause, the outputs
+        recorded so far."""
         names = L.state_names()
         bad = ~np.isfinite(self.x)
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
             what = f"state {names[i]} is {self.x[i]}"
+        elif status == K.RUNAWAY:
+            lat = [L.ws(w, L.WS_Y) for w in range(2)]
+            i = max(lat, key=lambda j: abs(self.x[j]))
+            what = f"state {names[i]} = {self.x[i] * 1e3:.1f} mm"
         else:
             i = int(np.argmax(np.abs(self.x[:L.N_POS])))
             what = f"largest displacement {names[i]} = {self.x[i]:.4g}"
-        kind = {K.NONFINITE: "non-finite state", K.RUNAWAY: "runaway: a wheel left the "
-                "contact range (|wheelset - rail| lateral > "
-                f"{self.P[p.MAX_LAT] * 1e3:.0f} mm)"}.get(status, f"status {status}")
-        return (f"simulation stopped at t = {self.time:.4f} s, s = {self.distance:.2f} m: {kind};"
-                f" {what}")
+        if status == K.NONFINITE:
+            kind = "non-finite state"
+            cause = ("the fixed-step integration diverged: an element faster than dt = "
+                     f"{self.dt:g} s (very stiff spring or damper, e.g. from a --set override) "
+                     "or an extreme speed; check the overrides or lower simulation.dt")
+        elif status == K.RUNAWAY:
+            kind = ("runaway: a wheel left the contact range (|wheelset - rail| lateral > "
+                    f"{self.P[p.MAX_LAT] * 1e3:.0f} mm)")
+            cause = ("the wheelset ran beyond the flange (derailment): hunting or flange "
+                     "climbing at this speed, too little yaw/lateral damping, a very "
+                     "large irregularity or kick, or a runaway limit "
+                     "simulation.max_lateral_displacement below the flange clearance")
+        else:
+            kind, cause = f"integrator status {status}", "unknown integrator status"
+        text = (f"simulation stopped at t = {self.time:.4f} s, s = {self.distance:.2f} m: "
+                f"{kind}; {what}. Likely cause: {cause}.")
+        return SimulationError(text, time=self.time, state=names[i], value=float(self.x[i]),
+                               cause=cause, result=self.result())
 
 
 def simulate(config: str | Mapping[str, Any] = "kbps_laden", *, speed: float | None = None,
