@@ -39,7 +39,7 @@ from .creep import (
 )
 from .hertz import E_STEEL, NU_STEEL, build_hertz_table, e_star_of
 from .kalker import reference_dir
-from .profiles import Profile, make_profile
+from .profiles import Profile, check_width, make_profile
 
 CODE_VERSION = "contact-geo3-creep2"
 
@@ -122,12 +122,13 @@ def parse_setup(cfg: dict, base_dir: Path | None = None) -> ContactSetup:
         rail = cfg["rail"]
     except KeyError as exc:
         raise ValueError(f"contact config {name!r}: missing section {exc}") from None
-    wl = make_profile(wheel.get("left", "S1002"), "wheel", base_dir)
-    wr = make_profile(wheel.get("right", wheel.get("left", "S1002")), "wheel", base_dir)
+    wl = make_profile(wheel.get("left", "S1002"), "wheel", base_dir, "wheel.left")
+    wr = make_profile(wheel.get("right", wheel.get("left", "S1002")), "wheel", base_dir,
+                      "wheel.right")
     rl_spec = rail.get("left", "50E3")
     rr_spec = rail.get("right", rl_spec)
-    rl = make_profile(rl_spec, "rail", base_dir)
-    rr = make_profile(rr_spec, "rail", base_dir)
+    rl = make_profile(rl_spec, "rail", base_dir, "rail.left")
+    rr = make_profile(rr_spec, "rail", base_dir, "rail.right")
 
     def gp(spec):
         if isinstance(spec, dict) and "gauge_point" in spec:
@@ -140,6 +141,9 @@ def parse_setup(cfg: dict, base_dir: Path | None = None) -> ContactSetup:
     for key, (lo, hi) in {"dy_max": (0.025, 0.05), "dy_step": (1e-5, 1e-4),
                           "roll_max": (0.005, 0.05), "roll_step": (1e-4, 5e-3)}.items():
         grid[key] = _check(f"grid.{key}", grid[key], lo, hi, "m" if "dy" in key else "rad")
+    for prof, where in ((wl, "wheel.left"), (wr, "wheel.right"), (rl, "rail.left"),
+                        (rr, "rail.right")):
+        check_width(prof, grid["dy_max"], f"contact config {name!r}: {where}")
     mat = cfg.get("material", {}) or {}
     fr = cfg.get("friction", {}) or {}
     ct = cfg.get("creep_table", {}) or {}

@@ -26,6 +26,8 @@ from pathlib import Path
 import numpy as np
 
 MM = 1.0e-3
+#: a profile file (mm) whose points span less than this many units is taken as metres
+METRES_LIKE = 1.0
 
 # ---------------------------------------------------------------------------------------------
 # S1002 (EN 13715), in mm: F(S), S from the taping line (S > 0 field side), F positive down.
@@ -227,6 +229,7 @@ def read_profile_file(path: str | os.PathLike, kind: str, name: str | None = Non
         raise ValueError(f"profile file {path} does not exist")
     ys: list[float] = []
     zs: list[float] = []
+    lines: list[int] = []
     with open(path, encoding="utf-8", errors="replace") as fh:
         for lineno, line in enumerate(fh, start=1):
             text = line.split("#")[0].split("!")[0].strip()
@@ -246,22 +249,64 @@ def read_profile_file(path: str | os.PathLike, kind: str, name: str | None = Non
                                  f"{ys[-1]:g}); the profile must be monotonic in y")
             ys.append(yv)
             zs.append(zv)
+            lines.append(lineno)
     if len(ys) < 10:
         raise ValueError(f"{path}: only {len(ys)} points; need at least 10")
     y = np.asarray(ys)
     z = np.asarray(zs)
+    extent = max(y[-1] - y[0], float(np.ptp(z)))
+    if scale == MM and extent < METRES_LIKE:
+        raise ValueError(f"{path}:{lines[0]}-{lines[-1]}: the points span only {extent:g} "
+                         f"(y {y[0]:g} to {y[-1]:g}): the coordinates look like metres; "
+                         "profile files are in millimetres (multiply by 1000)")
     s = len(y) * (1e-4) ** 2 if smoothing is None else smoothing * len(y)
     spl = UnivariateSpline(y, z, k=5, s=s)
     yy = np.arange(y[0], y[-1] + 1e-9, step / scale)
     z0 = spl(yy)
     d1 = spl.derivative(1)(yy)
     d2 = spl.derivative(2)(yy) / scale
+    meta = {"file": str(path), "lines": (lines[0], lines[-1])}
+    if kind == "wheel":
+        meta["flange_back"] = float(y[0] * scale)
     return Profile(name or path.stem, kind, yy * scale, z0 * scale, np.arctan(d1),
-                   _curvature(d1, d2), source=f"file {path.name}",
-                   meta={"flange_back": float(y[0] * scale)} if kind == "wheel" else {})
+                   _curvature(d1, d2), source=f"file {path.name}", meta=meta)
 
 
-def make_profile(spec: dict | str, kind: str, base_dir: Path | None = None) -> Profile:
+def check_width(profile: Profile, dy_max: float, field: str) -> None:
+    """Reject a profile narrower than the contact range of tables reaching ``dy_max`` [m].
+
+    The contact point on the wheel moves with the wheelset, over about ``2 dy_max``; on the
+    rail head it stays within the tread-to-gauge-corner band, taken as ``dy_max``. A
+    profile from a file is named with its file and lines.
+    """
+    need = (2.0 if profile.kind == "wheel" else 1.0) * dy_max
+    width = float(profile.y[-1] - profile.y[0])
+    if width < need:
+        where = profile.meta.get("file")
+        if where:
+            first, last = profile.meta["lines"]
+            where = f"{where}:{first}-{last}"
+        else:
+            where = profile.source or profile.name
+        raise ValueError(f"{field} ({where}): the {profile.kind} profile is {width * 1e3:.1f} "
+                         f"mm wide, narrower than the contact range of the tables "
+                         f"({need * 1e3:.0f} mm for grid.dy_max = {dy_max * 1e3:.0f} mm)")
+
+
+def _positive_mm(spec: dict, key: str, n: int, field: str) -> tuple[float, ...]:
+    """``spec[key]``: ``n`` finite positive lengths in mm (arc radii, arc ends)."""
+    raw = spec[key]
+    try:
+        vals = tuple(float(v) for v in raw)
+    except (TypeError, ValueError):
+        raise ValueError(f"{field}.{key} = {raw!r}: give {n} numbers in mm") from None
+    if len(vals) != n or not all(np.isfinite(v) and v > 0.0 for v in vals):
+        raise ValueError(f"{field}.{key} = {raw!r}: give {n} finite lengths > 0 mm")
+    return vals
+
+
+def make_profile(spec: dict | str, kind: str, base_dir: Path | None = None,
+                 field: str = "profile") -> Profile:
     """Build a profile from a config entry: a name (``S1002``, ``50E3``...) or a mapping.
 
     Mapping keys: ``name``; ``file`` (path, relative to ``base_dir``); for rails
@@ -280,7 +325,11 @@ def make_profile(spec: dict | str, kind: str, base_dir: Path | None = None) -> P
             raise ValueError(f"unknown wheel profile {name!r}; use S1002 or give a file")
         return s1002()
     kw = {}
-    for key in ("radii", "x_arcs", "gauge_side_radii"):
+    for key, n in (("radii", 3), ("x_arcs", 2), ("gauge_side_radii", 3)):
         if key in spec:
-            kw[key] = tuple(float(v) for v in spec[key])
+            kw[key] = _positive_mm(spec, key, n, field)
+    x_arcs = kw.get("x_arcs")
+    if x_arcs is not None and not x_arcs[0] < x_arcs[1]:
+        raise ValueError(f"{field}.x_arcs = {list(x_arcs)}: the first arc must end before the "
+                         "second (x1 < x2, mm)")
     return rail_head(name, **kw)
