@@ -107,17 +107,66 @@ def parse_scenario(name: str) -> tuple[str, dict[str, Any]]:
     return preset, options
 
 
-def make_policy(spec: str, control_period: float = 0.01) -> Any:
-    """A controller name (``agents.controllers.CONTROLLERS``), ``reference`` or a model zip."""
-    from agents.controllers import make_controller
+def make_policy(spec: str, control_period: float = 0.01, normalize: bool = True) -> Any:
+    """A controller name (``agents.controllers.CONTROLLERS``), ``reference`` or a model zip
+    (with its VecNormalize statistics; ``normalize=False``: on raw observations)."""
+    from agents.controllers import CONTROLLERS, make_controller
 
-    if spec == "reference":
-        spec = str(REFERENCE_MODEL)
-    if spec.endswith(".zip"):
-        from agents.train import load_policy
+    if spec in CONTROLLERS:
+        return make_controller(spec, control_period=control_period)
+    return load_model_policy(spec, normalize)
 
-        return load_policy(spec)
-    return make_controller(spec, control_period=control_period)
+
+def check_policy_spec(spec: str, normalize: bool = True) -> Path | None:
+    """Fail (ValueError naming the path) before any run on a policy that cannot be evaluated
+    as asked: unknown name, a folder, a missing zip, or a model without the VecNormalize
+    statistics it was trained with (unless ``normalize`` is False). Returns the model path
+    (None for a controller)."""
+    from agents.controllers import CONTROLLERS
+    from agents.train import vecnormalize_path_for
+
+    if spec in CONTROLLERS:
+        return None
+    path = REFERENCE_MODEL if spec == "reference" else Path(spec)
+    if path.is_dir():
+        inside = path / "model.zip"
+        hint = f"; did you mean {inside}?" if inside.is_file() else ""
+        raise ValueError(f"--policies: {spec!r} is a folder, not a model zip{hint}")
+    if not spec.endswith(".zip") and spec != "reference":
+        raise ValueError(f"--policies: {spec!r} is not one of {', '.join(CONTROLLERS)}, "
+                         "reference or a model .zip")
+    if not path.is_file():
+        raise ValueError(f"--policies: model {str(path)!r} does not exist")
+    norm = vecnormalize_path_for(path)
+    if normalize and not norm.is_file():
+        raise ValueError(f"--policies: {str(path)!r} has no VecNormalize statistics ({norm} "
+                         "is missing): it would see raw observations it was not trained on. "
+                         "Give --no-normalize to evaluate it on raw observations anyway")
+    return path
+
+
+def load_model_policy(spec: str | Path, normalize: bool = True) -> Any:
+    """A checked model zip (see :func:`check_policy_spec`) as a policy on raw observations;
+    a VecNormalize whose observation shape differs from the model's is an error."""
+    from agents.train import load_policy, vecnormalize_path_for
+
+    path = check_policy_spec(str(spec), normalize)
+    try:
+        policy = load_policy(path)
+    except Exception as exc:  # noqa: BLE001 - a broken zip or pickle: name the file
+        raise ValueError(f"--policies: cannot load {str(path)!r} or its "
+                         f"{vecnormalize_path_for(path).name} ({type(exc).__name__}: {exc})"
+                         ) from None
+    if not normalize:
+        policy.vecnorm = None
+    elif policy.vecnorm is not None:
+        got = tuple(np.shape(policy.vecnorm.obs_rms.mean))
+        want = tuple(policy.model.observation_space.shape)
+        if got != want:
+            raise ValueError(f"--policies: {vecnormalize_path_for(path)} normalises observations "
+                             f"of shape {got}, but the model {str(path)!r} reads shape {want}: "
+                             "statistics of another observation layout")
+    return policy
 
 
 def policy_name(spec: str) -> str:
@@ -318,8 +367,8 @@ def critical_speed(policy: Any, preset: str, options: Mapping[str, Any] | None =
 
 def evaluate(policies: Sequence[str], scenarios: Sequence[str], *, episodes: int = 2,
              seed: int = 0, env_kwargs: Mapping[str, Any] | None = None,
-             ramp: Mapping[str, Any] | None = None, progress: bool = False
-             ) -> list[dict[str, Any]]:
+             ramp: Mapping[str, Any] | None = None, progress: bool = False,
+             normalize: bool = True) -> list[dict[str, Any]]:
     """One result row (``COLUMNS``) per (policy, scenario); ``ramp``: keyword arguments of
     :func:`critical_speed` (``None``: no ramp, critical speed NaN). Rows carry the ramp
     arrays under ``"ramp"``."""
@@ -337,7 +386,8 @@ def evaluate(policies: Sequence[str], scenarios: Sequence[str], *, episodes: int
             bar.set_postfix_str(f"{scenario} {policy_name(spec)}")
             kw = _merge(env_kwargs or {}, policy_env_overrides(spec))
             env = gymnasium.make("wagon_env/WagonDamping-v0", preset=preset, **kw)
-            policy = make_policy(spec, control_period=env.unwrapped.control_period)
+            policy = make_policy(spec, control_period=env.unwrapped.control_period,
+                                 normalize=normalize)
             eps = run_on_seeds(env, policy, options, HELD_OUT_SEED + seed, episodes, seed)
             env.close()
             row = {"policy": policy_name(spec), "scenario": scenario, **metrics(eps),
@@ -442,6 +492,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         "reference | path/to/model.zip")
     parser.add_argument("--model", action="append", default=[],
                         help="trained model zip to add to the policies (repeatable)")
+    parser.add_argument("--no-normalize", action="store_true",
+                        help="evaluate model zips on raw observations (no vecnormalize.pkl)")
     parser.add_argument("--scenarios", nargs="+", default=list(DEFAULT_SCENARIOS))
     parser.add_argument("--episodes", type=int, default=3)
     parser.add_argument("--seed", type=int, default=0)
@@ -458,16 +510,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """``wagon-env evaluate``."""
-    from agents.controllers import CONTROLLERS
-
     for spec in [*args.policies, *args.model]:
-        if spec not in (*CONTROLLERS, "reference") and not spec.endswith(".zip"):
-            raise SystemExit(f"--policies: {spec!r} is not one of {', '.join(CONTROLLERS)}, "
-                             "reference or a model .zip")
-        if spec.endswith(".zip") and not Path(spec).exists():
-            raise SystemExit(f"--policies: model {spec!r} does not exist")
-        if spec == "reference" and not REFERENCE_MODEL.exists():
-            raise SystemExit(f"--policies: the reference policy {REFERENCE_MODEL} is missing")
+        check_policy_spec(spec, normalize=not args.no_normalize)
     for name in args.scenarios:
         parse_scenario(name)  # fail before any run
     if args.episodes < 1:
@@ -478,7 +522,8 @@ def run(args: argparse.Namespace) -> int:
     kw = {} if args.duration is None else {"episode": {"duration": args.duration}}
     ramp = None if args.no_ramp else {"step_kmh": args.ramp_step, "hold": args.ramp_hold}
     rows = evaluate([*args.policies, *args.model], args.scenarios, episodes=args.episodes,
-                    seed=args.seed, env_kwargs=kw, ramp=ramp, progress=not args.no_progress)
+                    seed=args.seed, env_kwargs=kw, ramp=ramp, progress=not args.no_progress,
+                    normalize=not args.no_normalize)
     for p in write_results(rows, args.out)[:2]:
         print(f"wrote {p}")
     return 0
