@@ -16,7 +16,6 @@ from __future__ import annotations
 import contextlib
 import fcntl
 import hashlib
-import io
 import json
 import os
 import sys
@@ -115,13 +114,10 @@ def remove_stale_temps(path: Path) -> list[Path]:
     return removed
 
 
-def _write(path: Path, kind: str, key: str, arrays: Arrays) -> None:
-    def writer(fh) -> None:
-        buf = io.BytesIO()
-        np.savez(buf, **arrays, **{MANIFEST: np.array(manifest(kind, key, arrays))})
-        fh.write(buf.getvalue())
-
-    atomic_write(path, writer)
+def write_table(path: Path, kind: str, key: str, arrays: Arrays) -> None:
+    """Write ``arrays`` and their manifest to ``path`` atomically."""
+    man = np.array(manifest(kind, key, arrays))
+    atomic_write(path, lambda fh: np.savez(fh, **arrays, **{MANIFEST: man}))
 
 
 def load_or_build(kind: str, key: str, builder: Callable[[], Arrays],
@@ -163,7 +159,7 @@ def load_or_build(kind: str, key: str, builder: Callable[[], Arrays],
         remove_stale_temps(path)
         arrays = builder()
         try:
-            _write(path, kind, key, arrays)
+            write_table(path, kind, key, arrays)
         except OSError as exc:
             warnings.warn(f"cannot write cache file {path} ({exc}); the table is kept in "
                           "memory only", CacheWarning, stacklevel=2)
