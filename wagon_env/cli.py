@@ -52,7 +52,9 @@ def run_module(prog: str, doc: str | None,
     parser = argparse.ArgumentParser(prog=prog, description=doc,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     add_arguments(parser)
-    return int(run(parser.parse_args(argv)) or 0)
+    module = prog.split()[-1]
+    name = next((cmd for cmd, (mod, _) in COMMANDS.items() if mod == module), module)
+    return run_checked(name, run, parser.parse_args(argv))
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -69,10 +71,16 @@ def main(argv: list[str] | None = None) -> int:
     module = importlib.import_module(module_name)
     parser = argparse.ArgumentParser(prog=f"wagon-env {name}", description=text)
     module.add_arguments(parser)
-    args = parser.parse_args(argv[1:])
+    return run_checked(name, module.run, parser.parse_args(argv[1:]))
+
+
+def run_checked(name: str, run: Callable[[argparse.Namespace], int],
+                args: argparse.Namespace) -> int:
+    """Run a command after :func:`check_common_arguments`: bad input (ValueError) exits 2
+    with one line, a SimulationError exits 3 with one paragraph and its partial outputs."""
     try:
         check_common_arguments(name, args)
-        return int(module.run(args) or 0)
+        return int(run(args) or 0)
     except ValueError as exc:  # configuration and input errors: clear message, no traceback
         print(f"wagon-env {name}: error: {exc}", file=sys.stderr)
         return 2

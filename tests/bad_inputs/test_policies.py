@@ -122,3 +122,11 @@ def test_reference_policy_passes_the_checks():
     obs = np.zeros(policy.model.observation_space.shape, dtype=np.float32)
     action, _ = policy.predict(obs)
     assert action.shape == policy.model.action_space.shape
+
+
+def test_python_m_entry_gives_the_same_clear_error(bare_model, tmp_path, capsys):
+    import agents.evaluate as ev
+
+    assert ev.main(["--policies", str(bare_model.parent), "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("wagon-env evaluate: error: --policies: ") and "is a folder" in err
