@@ -164,7 +164,8 @@ def test_damaged_geometry_table_end_to_end(tmp_path, monkeypatch):
     arrays["geo"] = arrays["geo"].copy()
     arrays["geo"][100:200] = np.nan
     np.savez(geo_path, **arrays)
-    with pytest.warns(CacheWarning, match=rf"{geo_path.name} is damaged: array 'geo'"):
+    damaged = rf"{geo_path.name} is damaged or stale: array 'geo'"
+    with pytest.warns(CacheWarning, match=damaged):
         healed = load_contact_model(SMALL, progress=False)
     assert np.array_equal(healed.geo, clean_model.geo, equal_nan=True)
     assert np.array_equal(healed.rigid, clean_model.rigid, equal_nan=True)

@@ -139,8 +139,8 @@ def load_or_build(kind: str, key: str, builder: Callable[[], Arrays],
         arrays, problem = read_verified(path, kind, key, check)
         if arrays is not None:
             return arrays
-        warnings.warn(f"cache file {path} is damaged: {problem}; rebuilding it", CacheWarning,
-                      stacklevel=2)
+        warnings.warn(f"cache file {path} is damaged or stale: {problem}; rebuilding it",
+                      CacheWarning, stacklevel=2)
         warned = True
     try:
         folder.mkdir(parents=True, exist_ok=True)
@@ -154,7 +154,7 @@ def load_or_build(kind: str, key: str, builder: Callable[[], Arrays],
             if arrays is not None:
                 return arrays
             if not warned:
-                warnings.warn(f"cache file {path} is damaged: {problem}; rebuilding it",
+                warnings.warn(f"cache file {path} is damaged or stale: {problem}; rebuilding it",
                               CacheWarning, stacklevel=2)
         remove_stale_temps(path)
         arrays = builder()
