@@ -149,3 +149,21 @@ def test_other_runtime_errors_are_not_swallowed(monkeypatch, tmp_path):
     monkeypatch.setattr(mod, "run", fail)
     with pytest.raises(RuntimeError, match="a bug"):
         main(["simulate", "--out", str(tmp_path / "x.npz")])
+
+
+def test_no_static_equilibrium_is_a_simulation_error_without_traceback(tmp_path, capsys,
+                                                                       monkeypatch):
+    from wagon_env.sim import simulator
+
+    def diverge(*_a, **_k):
+        raise RuntimeError("static equilibrium did not converge: max residual acceleration "
+                           "3.2e+01 m/s^2")
+
+    monkeypatch.setattr(simulator, "static_equilibrium", diverge)
+    out = tmp_path / "x.npz"
+    assert main(["simulate", "--out", str(out), "--no-progress"]) == EXIT_SIMULATION
+    err = _err(capsys)
+    assert ("wagon-env simulate: error: no static equilibrium at rest: static equilibrium did "
+            "not converge: max residual acceleration 3.2e+01 m/s^2. Likely cause:") in err
+    assert "Nothing had been recorded yet." in err
+    assert not out.exists() and not out.with_name("x.partial.npz").exists()

@@ -137,8 +137,16 @@ class Simulator:
         if self._x_static is None:
             # at rest on the ideal track: the same start for every irregularity seed
             mem = np.zeros(memory_size())
-            self._x_static = static_equilibrium(self.P, mem, self.contact.geo, self.contact.creep,
-                                                _ideal_track(), self._initial_guess())
+            try:
+                self._x_static = static_equilibrium(self.P, mem, self.contact.geo,
+                                                    self.contact.creep, _ideal_track(),
+                                                    self._initial_guess())
+            except RuntimeError as exc:
+                cause = ("the parameters leave the wagon without a rest position (a very soft, "
+                         "zero or negative stiffness, a load beyond the suspension travel, "
+                         "e.g. from a --set override)")
+                raise SimulationError(f"no static equilibrium at rest: {exc}. Likely cause: "
+                                      f"{cause}.", time=0.0, cause=cause) from None
             self._mem_static = mem
         self.x[:] = self._x_static
         self.mem[:] = self._mem_static
