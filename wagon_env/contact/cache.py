@@ -158,6 +158,10 @@ def load_or_build(kind: str, key: str, builder: Callable[[], Arrays],
                               CacheWarning, stacklevel=2)
         remove_stale_temps(path)
         arrays = builder()
+        problem = check(arrays) if check is not None else None
+        if problem:  # the check and the builder disagree: a bug, not damage
+            raise RuntimeError(f"freshly built table {path.name} fails its layout check: "
+                               f"{problem}")
         try:
             write_table(path, kind, key, arrays)
         except OSError as exc:
