@@ -76,8 +76,12 @@ def temp_pattern(path: str | os.PathLike) -> str:
 
 def file_mode() -> int:
     """Mode of a newly created file under the process umask (0644 with umask 022)."""
-    mask = os.umask(0o022)
-    os.umask(mask)
+    try:  # Linux: read without changing it (os.umask would, briefly, for every thread)
+        with open("/proc/self/status", encoding="ascii") as fh:
+            mask = next(int(line.split()[1], 8) for line in fh if line.startswith("Umask:"))
+    except (OSError, StopIteration, ValueError, IndexError):
+        mask = os.umask(0o022)
+        os.umask(mask)
     return 0o666 & ~mask
 
 

@@ -291,6 +291,23 @@ def test_unusable_cache_folder_builds_in_memory_with_one_warning(where, tmp_path
     assert np.array_equal(first["creep"], clean) and np.array_equal(second["creep"], clean)
 
 
+def test_read_only_cache_root_still_serves_its_tables(tmp_path, monkeypatch, clean):
+    """As a read-only mount looks to root: the probe fails, the existing file is read."""
+    folder = tmp_path / "contact"
+    folder.mkdir()
+    cache.write_table(folder / f"creep_{KEY}.npz", "creep", KEY, {"creep": clean})
+    monkeypatch.setenv("WAGON_ENV_CACHE", str(tmp_path))
+    monkeypatch.setattr(cache, "unusable_reason", lambda _f: "OSError: Read-only file system")
+    counter = Counter()
+    with pytest.warns(CacheWarning) as rec:
+        served = cache.load_or_build("creep", KEY, counter, creep_check(SETUP))
+        missing = cache.load_or_build("creep", "y" * 20, counter)
+    assert len(rec) == 1 and f"cache folder {tmp_path} is not usable" in str(rec[0].message)
+    assert counter.calls == 1 and np.array_equal(served["creep"], clean)
+    assert np.array_equal(missing["creep"], clean)
+    assert sorted(p.name for p in folder.iterdir()) == [f"creep_{KEY}.npz"]  # nothing written
+
+
 @pytest.mark.skipif(os.geteuid() == 0, reason="root writes into read-only folders")
 def test_read_only_cache_folder_loads_its_tables_and_builds_missing_in_memory(tmp_path,
                                                                               clean):

@@ -25,7 +25,14 @@ from pathlib import Path
 
 import numpy as np
 
-from wagon_env.io import CacheWarning, atomic_write, cache_dir, temp_pattern
+from wagon_env.io import (
+    CacheWarning,
+    atomic_write,
+    cache_root,
+    temp_pattern,
+    unusable_reason,
+    warn_unusable_cache,
+)
 
 FORMAT = "wagon_env-table-1"
 MANIFEST = "__manifest__"
@@ -120,19 +127,32 @@ def write_table(path: Path, kind: str, key: str, arrays: Arrays) -> None:
     atomic_write(path, lambda fh: np.savez(fh, **arrays, **{MANIFEST: man}))
 
 
+def _build(builder: Callable[[], Arrays], check: Callable[[Arrays], str | None] | None,
+           path: Path) -> Arrays:
+    arrays = builder()
+    problem = check(arrays) if check is not None else None
+    if problem:  # the check and the builder disagree: a bug, not damage
+        raise RuntimeError(f"freshly built table {path.name} fails its layout check: {problem}")
+    return arrays
+
+
 def load_or_build(kind: str, key: str, builder: Callable[[], Arrays],
                   check: Callable[[Arrays], str | None] | None = None,
                   folder: Path | None = None, progress: bool = False) -> Arrays:
     """The verified cached table ``<kind>_<key>``, else ``builder()`` written to the cache.
 
     ``check(arrays)`` returns what is wrong with the layout (shapes against the setup,
-    header versions) or None. ``folder`` defaults to ``<cache_dir()>/contact``.
+    header versions) or None. ``folder`` defaults to ``<cache_root()>/contact``; where the
+    cache root cannot be written (one warning), tables found there are still read and
+    missing ones are built in memory.
     """
+    writable = True
     if folder is None:
-        root = cache_dir()
-        folder = None if root is None else root / "contact"
-    if folder is None:
-        return builder()  # unusable cache folder, warned about once
+        root = cache_root()
+        folder = root / "contact"
+        if unusable_reason(root) is not None:
+            warn_unusable_cache(root)
+            writable = False
     path = folder / f"{kind}_{key}.npz"
     warned = False
     if path.exists():
@@ -142,26 +162,24 @@ def load_or_build(kind: str, key: str, builder: Callable[[], Arrays],
         warnings.warn(f"cache file {path} is damaged or stale: {problem}; rebuilding it",
                       CacheWarning, stacklevel=2)
         warned = True
+    if not writable:
+        return _build(builder, check, path)
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         warnings.warn(f"cache folder {folder} cannot be created ({exc}); table {path.name} "
                       "is built in memory", CacheWarning, stacklevel=2)
-        return builder()
+        return _build(builder, check, path)
     with build_lock(path, progress):
         if path.exists():  # built by another process while this one waited for the lock
             arrays, problem = read_verified(path, kind, key, check)
             if arrays is not None:
                 return arrays
             if not warned:
-                warnings.warn(f"cache file {path} is damaged or stale: {problem}; rebuilding it",
-                              CacheWarning, stacklevel=2)
+                warnings.warn(f"cache file {path} is damaged or stale: {problem}; rebuilding "
+                              "it", CacheWarning, stacklevel=2)
         remove_stale_temps(path)
-        arrays = builder()
-        problem = check(arrays) if check is not None else None
-        if problem:  # the check and the builder disagree: a bug, not damage
-            raise RuntimeError(f"freshly built table {path.name} fails its layout check: "
-                               f"{problem}")
+        arrays = _build(builder, check, path)
         try:
             write_table(path, kind, key, arrays)
         except OSError as exc:
