@@ -43,7 +43,12 @@ Arrays = dict[str, np.ndarray]
 def _describe(arr: np.ndarray) -> dict:
     nonfinite = (int(np.count_nonzero(~np.isfinite(arr))) if arr.dtype.kind in "fc" else 0)
     return {"dtype": arr.dtype.str, "shape": list(arr.shape), "nonfinite": nonfinite,
-            "sha256": hashlib.sha256(np.ascontiguousarray(arr).tobytes()).hexdigest()}
+            "sha256": hashlib.sha256(_raw_bytes(arr)).hexdigest()}
+
+
+def _raw_bytes(arr: np.ndarray) -> np.ndarray:
+    """The bytes of ``arr`` as a flat uint8 view (no copy for contiguous arrays)."""
+    return np.ascontiguousarray(arr).reshape(-1).view(np.uint8)
 
 
 def manifest(kind: str, key: str, arrays: Arrays) -> str:
