@@ -78,3 +78,47 @@ def plot_track(track: Track, path: str | os.PathLike) -> Path:
     out = atomic_savefig(fig, path)
     plt.close(fig)
     return out
+
+
+def plot_route(track: Track, path: str | os.PathLike) -> Path:
+    """Write a PNG of a route: plan view, curvature, cant and the speed window per section
+    (km/h) with the route's running speed, against distance."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from wagon_env.track.routes import plan_view
+
+    s = track.s
+    pv = plan_view(s, track.design.kappa)
+    route = track.route
+    fig, ax = plt.subplots(4, 1, figsize=(10, 11), constrained_layout=True,
+                           gridspec_kw={"height_ratios": [1.4, 1, 1, 1.2]})
+    ax[0].plot(pv.x * 1e-3, pv.y * 1e-3, color="k")
+    ax[0].set_aspect("equal", adjustable="datalim")
+    ax[0].set_xlabel("x [km]")
+    ax[0].set_ylabel("y [km]")
+    ax[0].set_title("plan view (start at the origin, heading +x)", fontsize=9)
+    ax[1].plot(s, track.design.kappa * 1e3, color="k")
+    ax[1].set_ylabel("curvature [1/km]  (+ left)")
+    ax[2].plot(s, track.design.cant * 1e3, color="k")
+    ax[2].set_ylabel("cant h [mm]  (signed like the curve)")
+    for w in route.windows:
+        ax[3].fill_between([w.start, w.end], [w.v_min * 3.6] * 2, [w.v_max * 3.6] * 2,
+                           color="tab:green", alpha=0.25, lw=0)
+        ax[3].plot([w.start, w.end], [w.v_max * 3.6] * 2, color="tab:green")
+    ax[3].plot([], [], color="tab:green", label="allowed speed window (cant deficiency, "
+               f"excess, cant rate; I_lim {route.limits.cant_deficiency * 1e3:.0f} mm)")
+    if route.speed is not None:
+        ax[3].axhline(route.speed * 3.6, color="tab:red", ls="--",
+                      label=f"running speed {route.speed * 3.6:.1f} km/h")
+    ax[3].set_ylabel("speed [km/h]")
+    ax[3].legend(loc="lower right", fontsize=8)
+    for a in ax[1:]:
+        a.set_xlabel("s [m]")
+        a.grid(alpha=0.3)
+    fig.suptitle(f"route '{track.name}': {track.spec['description']}", fontsize=10)
+    out = atomic_savefig(fig, path)
+    plt.close(fig)
+    return out

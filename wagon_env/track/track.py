@@ -45,6 +45,7 @@ from wagon_env.track.irregularities import (
     taper_window,
     target_sigmas,
 )
+from wagon_env.track.routes import RouteSpec, expand_generator, parse_route
 
 LAYOUT_VERSION = 1.0
 HDR_VERSION, HDR_S0, HDR_DS, HDR_N, HDR_NCH, HDR_SEND, HDR_BASE = 0, 1, 2, 3, 4, 5, 6
@@ -138,7 +139,8 @@ def pack_track(s0: float, ds: float, rails: np.ndarray, kappa: np.ndarray, phi: 
 
 
 # --------------------------------------------------------------------------- config
-_TOP_KEYS = {"name", "description", "ds", "s0", "design", "irregularities", "kicks"}
+_TOP_KEYS = {"name", "description", "ds", "s0", "design", "irregularities", "kicks", "route",
+             "generator"}
 _IRR_KEYS = {"quality", "speed_band", "seed", "wavelength_min", "wavelength_max",
              "taper_length", "start", "end", "sigma", "cross_level_ratio", "gauge_ratio"}
 _SIGMA_KEYS = {"alignment", "level", "cross_level", "gauge"}
@@ -160,6 +162,8 @@ def validate_track_config(cfg: Mapping[str, Any]) -> dict[str, Any]:
     Raises ``ConfigError`` (a ValueError) naming the field, the value and the allowed range.
     """
     _check_keys("track", cfg, _TOP_KEYS)
+    if "generator" in cfg:  # a random route: draw its sections (routes.py)
+        cfg = expand_generator(cfg)
     out: dict[str, Any] = {"name": str(cfg.get("name", "track")),
                            "description": str(cfg.get("description", ""))}
     out["ds"] = check_range("ds", cfg.get("ds", 0.25), 0.01, 1.0, "m")
@@ -172,6 +176,7 @@ def validate_track_config(cfg: Mapping[str, Any]) -> dict[str, Any]:
         raise ConfigError(f"design length = {length:g} m is shorter than 2 ds")
     s0, s_end = out["s0"], out["s0"] + length
     out["length"] = length
+    out["route"] = parse_route(cfg.get("route"), sections, s0)
 
     irr = cfg.get("irregularities")
     if irr is not None:
@@ -254,6 +259,11 @@ class Track:
         irr = self.spec["irregularities"]
         return None if irr is None else int(irr["seed"])
 
+    @property
+    def route(self) -> RouteSpec:
+        """Speed limits of the track (routes.py): limits, route speed, per-section windows."""
+        return self.spec["route"]
+
     def at(self, s: float) -> np.ndarray:
         """``track_at`` at one position; returns the N_OUT values (see ``OUT_NAMES``)."""
         out = np.empty(N_OUT)
@@ -268,6 +278,8 @@ def build_track(cfg: Mapping[str, Any] | str | os.PathLike, seed: int | None = N
     before anything is generated.
     """
     raw = load_yaml(cfg, folder="tracks") if isinstance(cfg, str | os.PathLike) else dict(cfg)
+    if isinstance(raw.get("generator"), Mapping):  # random route: the seed draws it too
+        raw = expand_generator(raw, seed)
     if seed is not None and raw.get("irregularities") is not None:
         raw = {**raw, "irregularities": {**raw["irregularities"], "seed": seed}}
     spec = validate_track_config(raw)
