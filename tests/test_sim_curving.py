@@ -27,8 +27,9 @@ def test_outer_side_guiding_force_and_sum_y_follow_the_curvature() -> None:
     left = C.guiding_force(rows, 1 / 400)
     np.testing.assert_allclose(left, 30e3)
     np.testing.assert_array_equal(C.outer_sides(1 / 400, rows), 1)
-    # the same forces in a right curve: outer = left wheel, pushing it inward = -1 kN
-    np.testing.assert_allclose(C.guiding_force(rows, -1 / 400), -1e3)
+    # the same forces in a right curve: outer = left wheel, +1 kN pushes it outward (+y)
+    np.testing.assert_allclose(C.guiding_force(rows, -1 / 400), 1e3)
+    np.testing.assert_array_equal(C.outer_sides(-1 / 400, rows), 0)
     # tangent: the flanging wheel (larger outward Y) is the right one
     np.testing.assert_array_equal(C.outer_sides(0.0, rows), 1)
     np.testing.assert_allclose(C.sum_y(rows, 1 / 400), [[29e3, 10e3]] * 3)
@@ -60,29 +61,23 @@ def test_curvatures_at_carbody_and_wheelsets() -> None:
 
 
 @pytest.fixture(scope="module")
-def r400_short():
-    """The thesis R400 case (golden.CURVE: laden, 92 km/h, mu 0.4, 150 mm cant, 120 m
-    transition) with the tangent and circular curve shortened to keep the test short."""
+def r400():
+    """The thesis R400 case of the validation study (golden.CURVE: laden, 92 km/h, mu 0.4,
+    150 mm cant, 100 mm cant deficiency, 120 m transition, ideal track)."""
     from wagon_env.analysis import curving, golden
-    from wagon_env.config import load_yaml
 
-    raw = load_yaml("r400_curve", folder="tracks")
-    raw["design"]["sections"][0]["length"] = 20.0
-    raw["design"]["sections"][2]["length"] = 140.0
-    case = curving.CurveCase("r400_short", golden.CURVE.config, golden.CURVE.speed, raw,
-                             golden.CURVE.overrides, dampers=golden.CURVE.dampers)
-    run = curving.run_curve(case)
+    run = curving.run_curve(golden.CURVE)
     assert not run.summary.failure
-    return run, build_track(raw)
+    return run, build_track(golden.CURVE.track)
 
 
-def test_curving_quantities_reproduce_the_r400_study(r400_short) -> None:
+def test_curving_quantities_reproduce_the_r400_study(r400) -> None:
     """Same run: the study's curve averages (energy dissipation per wheel, Y of the outer
     wheels, radial ratio from the box displacements) against the per-sample functions
     averaged over the same window, within 2 %."""
     from wagon_env.analysis.curving import SETTLE
 
-    run, track = r400_short
+    run, track = r400
     res, geo, summ = run.result, run.geometry, run.summary
     q = C.curving_quantities(res.data, track.array, A)
     s = res["distance"]
@@ -100,14 +95,14 @@ def test_curving_quantities_reproduce_the_r400_study(r400_short) -> None:
     assert q.sum_y[m, 0].mean() > 0 and q.y_over_q[m, 1].mean() > 0
 
 
-def test_wear_number_is_non_negative_and_normalised_by_the_r400_reference(r400_short) -> None:
-    run, track = r400_short
+def test_wear_number_is_non_negative_and_normalised_by_the_r400_reference(r400) -> None:
+    run, track = r400
     q = C.curving_quantities(run.result.data, track.array, A)
     assert q.wear.min() >= 0.0  # dissipation: creep forces oppose the creepages
     s = run.result["distance"]
     m = s >= run.geometry.curve_start + 30.0
     lead_outer = q.wear[m, 2 * q.leading + 1].mean()
-    # the reference is this case's leading-outer-wheel T*gamma (the full-length run):
-    # the shortened run sits within 3 % of it, the inner wheels far below
+    # the reference is this case's leading-outer-wheel T*gamma: a model change that moves
+    # it by more than 3 % must restate WEAR_REFERENCE (and its docs); inner wheels far below
     assert lead_outer / C.WEAR_REFERENCE == pytest.approx(1.0, abs=0.03)
     assert q.wear[m, 0].mean() / C.WEAR_REFERENCE < 0.5

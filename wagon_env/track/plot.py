@@ -114,7 +114,8 @@ def plot_route(track: Track, path: str | os.PathLike) -> Path:
         ax[3].axhline(route.speed * 3.6, color="tab:red", ls="--",
                       label=f"running speed {route.speed * 3.6:.1f} km/h")
     ax[3].set_ylabel("speed [km/h]")
-    ax[3].legend(loc="lower right", fontsize=8)
+    ax[3].set_ylim(0.0, 1.35 * max(w.v_max for w in route.windows) * 3.6)
+    ax[3].legend(loc="upper right", fontsize=8, ncol=2)
     for a in ax[1:]:
         a.set_xlabel("s [m]")
         a.grid(alpha=0.3)
@@ -122,3 +123,27 @@ def plot_route(track: Track, path: str | os.PathLike) -> Path:
     out = atomic_savefig(fig, path)
     plt.close(fig)
     return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m wagon_env.track.plot TRACK [--seed N] --out PNG [--route]``."""
+    import argparse
+
+    from wagon_env.track.track import build_track
+
+    parser = argparse.ArgumentParser(prog="python -m wagon_env.track.plot",
+                                     description="PNG of a track config (configs/tracks)")
+    parser.add_argument("track", help="track config name or path")
+    parser.add_argument("--seed", type=int, default=None, help="irregularity / route seed")
+    parser.add_argument("--out", required=True, help="PNG path")
+    parser.add_argument("--route", action="store_true",
+                        help="route view: plan, curvature, cant, speed window [km/h]")
+    args = parser.parse_args(argv)
+    track = build_track(args.track, seed=args.seed)
+    out = (plot_route if args.route else plot_track)(track, args.out)
+    print(f"wrote {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
