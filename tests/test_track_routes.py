@@ -225,3 +225,5 @@ def test_simulator_runs_on_a_route() -> None:
     assert np.isfinite(res.data).all() and res["distance"][-1] == pytest.approx(
         0.5 * 80 / 3.6, abs=0.2)
     assert res.meta["track"] == "route_small_radius" and res.meta["track_seed"] == 2
+    # irregularities start ahead of the leading wheelset: no impact from the static start
+    assert res["Q"].max() < 1.2 * sim.static_outputs()["Q"].max()

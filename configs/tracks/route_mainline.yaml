@@ -37,4 +37,6 @@ irregularities:
   seed: 1                # numpy Generator seed; build_track(..., seed=) overrides
   wavelength_min: 3.0    # m, EN 14363 band D1 lower limit
   wavelength_max: 150.0  # m, long-wave limit (EN 13848 D3 ~ 70-150 m)
+  start: 10.0            # m, irregularities start ahead of the leading wheelset (+4.5 m): the
+                         # static equilibrium (ideal track) holds at the start, no impact
   taper_length: 20.0     # m, cosine run-in/run-out at both ends

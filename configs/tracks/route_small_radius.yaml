@@ -34,4 +34,6 @@ irregularities:
   seed: 1
   wavelength_min: 3.0    # m
   wavelength_max: 150.0  # m
+  start: 10.0            # m, irregularities start ahead of the leading wheelset (+4.5 m): the
+                         # static equilibrium (ideal track) holds at the start, no impact
   taper_length: 20.0     # m
