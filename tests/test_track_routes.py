@@ -227,3 +227,15 @@ def test_simulator_runs_on_a_route() -> None:
     assert res.meta["track"] == "route_small_radius" and res.meta["track_seed"] == 2
     # irregularities start ahead of the leading wheelset: no impact from the static start
     assert res["Q"].max() < 1.2 * sim.static_outputs()["Q"].max()
+
+
+def test_zones_of_the_small_radius_route() -> None:
+    track = build_track("route_small_radius")  # R450 at 250-500 m, R300 at 800-1100 m
+    z = routes.section_zones(track.spec["sections"], np.array([0.0, 200.0, 300.0, 900.0,
+                                                               1200.0, 5000.0]))
+    assert list(z) == ["tangent", "transition", "small_radius", "very_small_radius",
+                       "transition", "tangent"]
+    assert routes.curve_zone(-600.0) == "large_radius"
+    assert routes.curve_zone(599.9) == "small_radius"
+    assert routes.curve_zone(250.0) == "very_small_radius"
+    assert routes.curve_zone(200.0) == "below_zones"

@@ -168,11 +168,9 @@ def section_limits(sections: Sequence[Section], limits: RouteLimits = RouteLimit
     return out
 
 
-def speed_window(sections: Sequence[Section], limits: RouteLimits = RouteLimits()
-                 ) -> tuple[float, float]:
-    """One constant speed [m/s] allowed on the whole route: (max v_min, min v_max)."""
-    lim = section_limits(sections, limits)
-    return max(x.v_min for x in lim), min(x.v_max for x in lim)
+def common_window(windows: Sequence[SectionLimit]) -> tuple[float, float]:
+    """The constant speeds [m/s] every section allows: (max v_min, min v_max)."""
+    return max(w.v_min for w in windows), min(w.v_max for w in windows)
 
 
 def speed_limit_profile(sections: Sequence[Section], s: np.ndarray,
@@ -183,6 +181,40 @@ def speed_limit_profile(sections: Sequence[Section], s: np.ndarray,
     for x in section_limits(sections, limits, s0):
         v[(s >= x.start) & (s < x.end)] = x.v_max
     return v
+
+
+# --------------------------------------------------------------------------- zones
+#: EN 14363-style test zones of issue 18 by curve radius [m]: (name, R_min, R_max); the
+#: circular curves are classified, transitions are "transition", tangents "tangent".
+CURVE_ZONES = (("large_radius", 600.0, math.inf), ("small_radius", 400.0, 600.0),
+               ("very_small_radius", 250.0, 400.0))
+
+
+def curve_zone(radius: float) -> str:
+    """Zone name of a circular curve of radius ``radius`` [m] (sign ignored); below 250 m
+    "below_zones" (outside the EN 14363 zones)."""
+    r = abs(radius)
+    for name, lo, hi in CURVE_ZONES:
+        if lo <= r < hi:
+            return name
+    return "below_zones"
+
+
+def section_zones(sections: Sequence[Section], s: np.ndarray, s0: float = 0.0) -> np.ndarray:
+    """Zone name at positions ``s`` (object array): "tangent", "transition" or the curve
+    zone; beyond the last section the last section's zone (the design is held there)."""
+    s = np.asarray(s, dtype=float)
+    out = np.empty(s.shape, dtype=object)
+    start = s0
+    names = []
+    for sec in sections:
+        name = curve_zone(1.0 / sec.kappa1) if sec.kind == "curve" else sec.kind
+        names.append(name)
+        out[(s >= start) & (s < start + sec.length)] = name
+        start += sec.length
+    out[s < s0] = names[0]
+    out[s >= start] = names[-1]
+    return out
 
 
 # --------------------------------------------------------------------------- geometry
@@ -332,7 +364,7 @@ class RouteSpec:
     @property
     def speed_window(self) -> tuple[float, float]:
         """(max v_min, min v_max) [m/s]: the constant speeds allowed on the whole route."""
-        return max(w.v_min for w in self.windows), min(w.v_max for w in self.windows)
+        return common_window(self.windows)
 
 
 def parse_route(raw: Mapping[str, Any] | None, sections: Sequence[Section], s0: float = 0.0,
@@ -343,7 +375,7 @@ def parse_route(raw: Mapping[str, Any] | None, sections: Sequence[Section], s0: 
     windows = tuple(section_limits(sections, limits, s0))
     speed = None if raw is None else raw.get("speed")
     if speed is not None:
-        lo, hi = max(w.v_min for w in windows), min(w.v_max for w in windows)
+        lo, hi = common_window(windows)
         speed = check_range(f"{field}.speed", speed, lo, hi, "m/s (the speed window of the "
                             "route's curves and transitions)")
     return RouteSpec(limits, speed, windows)
