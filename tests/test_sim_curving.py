@@ -30,8 +30,12 @@ def test_outer_side_guiding_force_and_sum_y_follow_the_curvature() -> None:
     # the same forces in a right curve: outer = left wheel, +1 kN pushes it outward (+y)
     np.testing.assert_allclose(C.guiding_force(rows, -1 / 400), 1e3)
     np.testing.assert_array_equal(C.outer_sides(-1 / 400, rows), 0)
-    # tangent: the flanging wheel (larger outward Y) is the right one
+    # tangent: the flanging wheel (larger outward Y) of the leading wheelset
     np.testing.assert_array_equal(C.outer_sides(0.0, rows), 1)
+    np.testing.assert_array_equal(C.outer_sides(0.0, rows, leading=1), 1)
+    back = _rows(Y=[1e3, -30e3, 9e3, -2e3])  # wheelset 2 leads (negative speed), flanges left
+    np.testing.assert_array_equal(C.outer_sides(0.0, back, leading=1), 0)
+    np.testing.assert_allclose(C.guiding_force(back, 0.0, leading=1), 9e3)
     np.testing.assert_allclose(C.sum_y(rows, 1 / 400), [[29e3, 10e3]] * 3)
     np.testing.assert_allclose(C.sum_y(rows, -1 / 400), [[-29e3, -10e3]] * 3)
     np.testing.assert_allclose(C.y_over_q(rows)[0], [0.01, 0.25, -0.02, 8 / 120])

@@ -54,11 +54,14 @@ def wear_numbers(rows: np.ndarray) -> np.ndarray:
     return _block(rows, "e_diss")
 
 
-def outer_sides(kappa_lead: np.ndarray | float, rows: np.ndarray) -> np.ndarray:
-    """Side index (0 left, 1 right) of the outer rail at the leading wheelset, per sample."""
+def outer_sides(kappa_lead: np.ndarray | float, rows: np.ndarray, leading: int = 0
+                ) -> np.ndarray:
+    """Side index (0 left, 1 right) of the outer rail at the leading wheelset, per sample
+    (on tangent: the leading wheelset's wheel with the larger outward Y)."""
     y = _block(rows, "Y")
     kap = np.broadcast_to(np.asarray(kappa_lead, dtype=float), y.shape[:-1])
-    flanging = np.where(-y[..., 1] > y[..., 0], 1, 0)  # outward Y: left +Y, right -Y
+    yl, yr = y[..., 2 * leading], y[..., 2 * leading + 1]
+    flanging = np.where(-yr > yl, 1, 0)  # outward Y: left +Y, right -Y
     return np.where(kap > 0.0, 1, np.where(kap < 0.0, 0, flanging))
 
 
@@ -77,7 +80,7 @@ def y_over_q(rows: np.ndarray, q_min: float = 1.0) -> np.ndarray:
 def guiding_force(rows: np.ndarray, kappa_lead: np.ndarray | float, leading: int = 0
                   ) -> np.ndarray:
     """Y [N] of the leading outer wheel, positive when pushing the outer rail outward."""
-    side = outer_sides(kappa_lead, rows)
+    side = outer_sides(kappa_lead, rows, leading)
     yo = outward_y(rows)
     lead = yo[..., 2 * leading:2 * leading + 2]
     return np.take_along_axis(lead, side[..., None], axis=-1)[..., 0]
@@ -153,4 +156,4 @@ def curving_quantities(rows: np.ndarray, track_array: np.ndarray, a: float,
         sum_y=sum_y(rows, k_lead), y_over_q=y_over_q(rows), ws_yaw=_block(rows, "ws_yaw"),
         radial_ratio=radial_ratio(rows, kap[:, 0], kap[:, 1:], a),
         radial_yaw=a * 0.5 * (kap[:, 0] + k_lead) * (1.0 if leading == 0 else -1.0),
-        outer=outer_sides(k_lead, rows), leading=leading)
+        outer=outer_sides(k_lead, rows, leading), leading=leading)
