@@ -32,6 +32,8 @@ from wagon_env.config import ConfigError, check_choice, check_range
 from wagon_env.track.design import GRAVITY, TRACK_BASE, Section
 
 # --------------------------------------------------------------------------- limits
+# The standard values below are quoted from memory of EN 13803 / EN 14363, not checked against
+# the standard texts (no copy at hand): each is a config parameter (``route``/``generator``).
 #: Cant-deficiency limit I_lim [m] for freight wagons: 130 mm, the cant deficiency at which
 #: EN 14363:2016 (sec. 7, test conditions / TSI WAG) assesses freight wagons; EN 13803
 #: allows up to 150 mm for some vehicles, the upper end of the allowed range here.
