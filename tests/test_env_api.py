@@ -301,7 +301,7 @@ def test_randomised_episode_parameters_reach_the_simulator(random_env: WagonDamp
                                "contact_combination")}
     for seed in range(12):
         _, info = random_env.reset(seed=seed)
-        ep = info["episode"]
+        ep = info["episode_params"]
         cfg = random_env.sim.config
         assert cfg["name"] == ep["load_case"]
         assert cfg["suspension_cases"]["longitudinal"] == ep["suspension_longitudinal"]
@@ -358,7 +358,7 @@ def test_pickle_round_trip_reproduces_the_trajectory(random_env: WagonDampingEnv
     assert all(np.array_equal(x, y) for x, y in zip(a, b))
     np.testing.assert_array_equal(random_env.sim.state, clone.sim.state)
     # the pickled generator continues the same episode draws
-    assert random_env.reset()[1]["episode"] == clone.reset()[1]["episode"]
+    assert random_env.reset()[1]["episode_params"] == clone.reset()[1]["episode_params"]
 
 
 def test_full_state_observation() -> None:
@@ -435,13 +435,13 @@ def test_parameters_without_static_equilibrium_are_redrawn(monkeypatch: pytest.M
     monkeypatch.setattr(e.factory, "simulator", flaky)
     with pytest.warns(UserWarning, match="redrawn"):
         _, info = e.reset(seed=3)
-    assert info["episode"]["redraws"] == 2
+    assert info["episode_params"]["redraws"] == 2
     ref = WagonDampingEnv("laden_120", **SHORT)
     ref.reset(seed=3)
     ref.reset()
     _, ref_info = ref.reset()  # the third draw of the same generator
-    ref_info["episode"]["redraws"] = 2
-    assert info["episode"] == ref_info["episode"]
+    ref_info["episode_params"]["redraws"] = 2
+    assert info["episode_params"] == ref_info["episode_params"]
 
     def never(params):
         raise RuntimeError("static equilibrium did not converge (test)")

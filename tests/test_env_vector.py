@@ -38,7 +38,7 @@ def test_vector_env_matches_single_envs_bit_for_bit() -> None:
     for i, e in enumerate(envs):
         o, info = e.reset(seed=40 + i)
         np.testing.assert_array_equal(obs[i], o)
-        assert infos["episode"]["speed"][i] == info["episode"]["speed"]
+        assert infos["episode_params"]["speed"][i] == info["episode_params"]["speed"]
     rng = np.random.default_rng(3)
     done = [False] * N
     n_resets = 0

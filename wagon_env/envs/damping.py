@@ -137,7 +137,7 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
         if self._renderer is not None:
             self._renderer.reset()
             self._renderer.add(sim, row[0], self._action[0])
-        info = {"episode": dict(params), "time": sim.time, "distance": sim.distance,
+        info = {"episode_params": dict(params), "time": sim.time, "distance": sim.distance,
                 "speed": speed, "max_steps": self._max_steps}
         return obs.copy(), info
 

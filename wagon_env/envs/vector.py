@@ -166,7 +166,7 @@ class WagonDampingVectorEnv(VectorEnv):
         row = sim.measure()[None, :]
         self._last_obs[i] = self._observe(sl, row, np.zeros((1, 2)))[0]
         self.episodes[i] = params
-        return {"episode": dict(params), "time": sim.time, "distance": sim.distance,
+        return {"episode_params": dict(params), "time": sim.time, "distance": sim.distance,
                 "speed": speed, "max_steps": int(self._max_steps[i])}
 
     # ------------------------------------------------------------------ step
