@@ -148,7 +148,7 @@ def run_episode(env: Any, policy: Any, seed: int, options: Mapping[str, Any] | N
     """One episode; per-step samples of the evaluation signals and the rewards."""
     from wagon_env.sim import layout as L
     from wagon_env.sim import outputs as O
-    from wagon_env.sim import pindex as p
+    from wagon_env.vehicle import pindex as p
 
     obs, _ = env.reset(seed=seed, options=dict(options or {}))
     base = env.unwrapped

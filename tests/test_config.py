@@ -21,7 +21,7 @@ def test_check_range_names_field_value_and_range():
 
 
 def test_kalker_factor_follows_mu_as_the_thesis_states():
-    from wagon_env.sim import pindex as p
+    from wagon_env.vehicle import pindex as p
     from wagon_env.vehicle.params import kalker_factor, load_config, pack_parameters
 
     def factor(name, **ov):

@@ -23,8 +23,8 @@ from wagon_env.envs.observations import force_reference
 from wagon_env.envs.rewards import TERMS, RewardModel
 from wagon_env.sim import layout as L
 from wagon_env.sim import outputs as O
-from wagon_env.sim import pindex as p
 from wagon_env.suspension.dampers import DA_FMAX
+from wagon_env.vehicle import pindex as p
 
 # Derailment criteria relaxed where a test needs episodes that run their full length whatever
 # the wheel-rail dynamics do (the criteria themselves are tested on their own below).

@@ -12,8 +12,8 @@ import pytest
 from wagon_env.analysis import existence as E
 from wagon_env.analysis.limit_cycle import KMH, run_ramp
 from wagon_env.config import ConfigError
-from wagon_env.sim import pindex as p
 from wagon_env.suspension.horizontal import HP_SIZE
+from wagon_env.vehicle import pindex as p
 from wagon_env.vehicle.params import load_config, pack_parameters
 
 

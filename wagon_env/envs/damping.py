@@ -28,7 +28,7 @@ from wagon_env.envs import observations as obs_mod
 from wagon_env.envs.episode import EpisodeFactory
 from wagon_env.envs.presets import load_preset
 from wagon_env.envs.rewards import NONE, NUMERICAL, REASONS, TERMS, RewardModel
-from wagon_env.sim import pindex as p
+from wagon_env.vehicle import pindex as p
 
 INFO_TERMS = tuple(f"reward_{t}" for t in TERMS)
 DIAGNOSTICS = ("y_over_q_max", "sum_y_max", "q_min_ratio", "ws_y_max", "cb_acc_y_max")

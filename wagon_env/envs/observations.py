@@ -34,8 +34,8 @@ import numpy as np
 
 from wagon_env.sim import layout as L
 from wagon_env.sim import outputs as O
-from wagon_env.sim import pindex as p
 from wagon_env.suspension.dampers import DA_CMAX, DA_FMAX
+from wagon_env.vehicle import pindex as p
 
 SENSOR_NAMES: tuple[str, ...] = (
     "cb_acc_y_0", "cb_acc_y_1", "cb_yaw_rate", "box_acc_y_0", "box_acc_y_1",

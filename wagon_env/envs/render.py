@@ -19,7 +19,7 @@ import numpy as np
 from wagon_env.envs.observations import force_reference
 from wagon_env.sim import layout as L
 from wagon_env.sim import outputs as O
-from wagon_env.sim import pindex as p
+from wagon_env.vehicle import pindex as p
 
 MAGNIFY = 50.0
 TRACE_SECONDS = 4.0

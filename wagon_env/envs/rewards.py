@@ -34,7 +34,7 @@ import numpy as np
 
 from wagon_env.sim import layout as L
 from wagon_env.sim import outputs as O
-from wagon_env.sim import pindex as p
+from wagon_env.vehicle import pindex as p
 
 TERMS = ("hunting", "carbody_acc", "track_force", "effort", "termination")
 REASONS = ("", "y_over_q", "wheel_lift", "flange_climb", "numerical")

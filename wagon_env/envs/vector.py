@@ -27,7 +27,7 @@ from gymnasium.vector.utils import batch_space
 from wagon_env.envs import observations as obs_mod
 from wagon_env.envs.damping import DIAGNOSTICS, INFO_TERMS, configure, episode_steps
 from wagon_env.envs.rewards import NONE, NUMERICAL, REASONS
-from wagon_env.sim import pindex as p
+from wagon_env.vehicle import pindex as p
 
 _REASONS = np.array(REASONS, dtype=object)
 

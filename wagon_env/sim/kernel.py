@@ -34,7 +34,6 @@ from wagon_env.contact.geometry import (
     wheel_contact_geometry,
 )
 from wagon_env.sim import outputs as O
-from wagon_env.sim import pindex as p
 from wagon_env.sim.layout import (
     CB_BEND,
     CB_PITCH,
@@ -138,10 +137,9 @@ from wagon_env.track.track import OUT_YR as TK_YR
 from wagon_env.track.track import OUT_ZL as TK_ZL
 from wagon_env.track.track import OUT_ZR as TK_ZR
 from wagon_env.track.track import track_at as track_lookup
+from wagon_env.vehicle import pindex as p
+from wagon_env.vehicle.pindex import MEM_WS
 
-# friction memory per wheelset: horizontal suspension, then the two vertical leaf springs
-MEM_WS = HM_SIZE + 2 * CM_SIZE
-N_MEMORY = 2 * MEM_WS
 N_SBUF = HQ_SIZE + HO_SIZE + 12 + HW_SIZE
 
 # status codes of the integrator

@@ -19,9 +19,9 @@ from wagon_env.config import ConfigError
 from wagon_env.sim import kernel as K
 from wagon_env.sim import layout as L
 from wagon_env.sim import outputs as O
-from wagon_env.sim import pindex as p
 from wagon_env.sim.result import SimulationResult
 from wagon_env.sim.static import static_equilibrium
+from wagon_env.vehicle import pindex as p
 from wagon_env.vehicle.params import load_config, pack_parameters
 from wagon_env.vehicle.parts import ContactArrays, build_contact, memory_size
 

@@ -12,7 +12,7 @@ import numpy as np
 from wagon_env.sim import kernel as K
 from wagon_env.sim import layout as L
 from wagon_env.sim import outputs as O
-from wagon_env.sim import pindex as p
+from wagon_env.vehicle import pindex as p
 
 
 def _accelerations(x, P, mem, geo, creep, track, bufs) -> np.ndarray:

@@ -14,7 +14,6 @@ from typing import Any
 import numpy as np
 
 from wagon_env.config import ConfigError, check_choice, check_range, load_yaml, set_path
-from wagon_env.sim import pindex as p
 from wagon_env.suspension.cases import (
     CASE_NAMES_X,
     CASE_NAMES_Y,
@@ -26,6 +25,7 @@ from wagon_env.suspension.cases import (
 )
 from wagon_env.suspension.dampers import DA_SIZE, DP_SIZE
 from wagon_env.suspension.horizontal import HP_SIZE
+from wagon_env.vehicle import pindex as p
 
 GRAVITY = 9.81  # m/s^2
 
@@ -212,7 +212,7 @@ def suspension_cases(cfg: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def pack_parameters(cfg: Mapping[str, Any], speed: float = 0.0) -> np.ndarray:
-    """Fill the flat parameter vector (index names in ``wagon_env.sim.pindex``)."""
+    """Fill the flat parameter vector (index names in ``wagon_env.vehicle.pindex``)."""
     P = np.zeros(p.N_PARAMS)
     geo = cfg["geometry"]
     susp = suspension_cases(cfg)

@@ -16,6 +16,7 @@ from wagon_env.contact.geometry import (
     N_POINTS,
     wheel_contact_geometry,
 )
+from wagon_env.vehicle.pindex import N_MEMORY
 
 
 @dataclass
@@ -42,6 +43,4 @@ def build_contact(cfg: Mapping[str, Any], progress: bool = True) -> ContactArray
 
 def memory_size() -> int:
     """Length of the friction-memory array of the whole wagon."""
-    from wagon_env.sim.kernel import N_MEMORY
-
     return N_MEMORY
