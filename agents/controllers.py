@@ -1,18 +1,10 @@
 """Classical controllers of the damping env behind an SB3-policy-like interface.
 
-Every controller has ``predict(obs, state=None, episode_start=None, deterministic=True)
--> (action, state)`` and accepts one observation (shape ``(n_obs,)``) or a batch
-(``(n_envs, n_obs)``); the action has the matching shape ``(6,)`` or ``(n_envs, 6)``, in
-[-1, 1]. They read the ``sensors`` observation (``wagon_env/envs/observations.py``):
-
-===  =======================================  ======================
-idx  signal                                   scale (obs = raw/scale)
-===  =======================================  ======================
-0-1  carbody floor lateral acc. above ws 0,1  1.5 m/s^2
-2    carbody yaw rate                         0.015 rad/s
-11+j lateral damper stroke rate, box j        0.1 m/s
-15+w yaw damper stroke rate, ws w             0.03 m/s
-===  =======================================  ======================
+Every controller follows ``agents.policies`` (``predict``, one observation or a batch) and is
+registered there next to its class, with what it needs from the env. They read the
+``sensors`` observation by block name (``wagon_env.envs.layouts.SENSORS``: ``cb_acc_y``
+floor lateral accelerations above the wheelsets, ``cb_yaw_rate``, ``damper_rate`` stroke
+rates, obs = raw / scale).
 
 Sign conventions (``wagon_env/suspension/dampers.py``, ``sim/kernel.py``): action u gives
 the force F = u F_max of the actuator, which acts with +F on the carbody along the lateral
@@ -26,21 +18,27 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import yaml
 
-from wagon_env.envs.observations import SENSOR_SCALES
+from agents.lqr import LQRPolicy
+from agents.policies import REGISTRY, State, batch_obs, register_controller
+from wagon_env.config import CONFIG_ROOT
+from wagon_env.envs.layouts import LATERAL, N_ACTIONS, SENSORS, YAW
+from wagon_env.sim.layout import N_WS
+from wagon_env.suspension.cases import load_suspension_cases
 
-#: observation scales of the signals used here (the env's, see the table above)
-ACC_SCALE = float(SENSOR_SCALES[0])  # m/s^2, floor lateral acceleration
-YAW_RATE_SCALE = float(SENSOR_SCALES[2])  # rad/s, carbody yaw rate
-LAT_RATE_SCALE = float(SENSOR_SCALES[11])  # m/s, lateral damper stroke rates (obs 11-14)
-YAW_RATE_SCALE_STROKE = float(SENSOR_SCALES[15])  # m/s, yaw damper stroke rates (obs 15-16)
+#: sensor blocks read here and their observation scales (the env's)
+ACC = SENSORS.slice("cb_acc_y")  # floor lateral accelerations above ws 0, 1
+YAW_RATE = SENSORS.index("cb_yaw_rate")
+RATES = SENSORS.slice("damper_rate")  # stroke rates of the dampers, in action order
+ACC_SCALE = float(SENSORS.scales(["cb_acc_y"])[0])  # m/s^2
+YAW_RATE_SCALE = float(SENSORS.scales(["cb_yaw_rate"])[0])  # rad/s
+RATE_SCALES = SENSORS.scales(["damper_rate"])  # m/s, per damper
 
 
 def actuator_force_limits() -> tuple[float, float]:
     """(lateral, yaw) actuator force limits F_max [N] of ``configs/suspension.yaml``
     (validated, cached by the suspension module)."""
-    from wagon_env.suspension.cases import load_suspension_cases
-
     d = load_suspension_cases()["dampers"]
     return float(d["lateral"]["f_max"]), float(d["yaw"]["f_max"])
 
@@ -54,18 +52,6 @@ def _force_limits(lateral: float | None, yaw: float | None) -> tuple[float, floa
     return float(lateral), float(yaw)
 
 
-State = Any
-
-
-def _batch(obs: np.ndarray) -> tuple[np.ndarray, bool]:
-    arr = np.asarray(obs, dtype=np.float64)
-    if arr.ndim == 1:
-        return arr[None, :], True
-    if arr.ndim != 2:
-        raise ValueError(f"observation of shape {arr.shape}: expected (n_obs,) or (n, n_obs)")
-    return arr, False
-
-
 class PassivePolicy:
     """Zero action: no supplementary damping in ``active`` mode, the passive Kbps viscous
     dampers alone in ``active+passive`` mode, the mid-range coefficient in semi-active."""
@@ -73,24 +59,25 @@ class PassivePolicy:
     def predict(self, obs: np.ndarray, state: State = None,
                 episode_start: np.ndarray | None = None, deterministic: bool = True
                 ) -> tuple[np.ndarray, State]:
-        arr, single = _batch(obs)
-        action = np.zeros((arr.shape[0], 6), dtype=np.float32)
+        arr, single = batch_obs(obs)
+        action = np.zeros((arr.shape[0], N_ACTIONS), dtype=np.float32)
         return (action[0] if single else action), state
 
 
 class LinearFeedbackPolicy:
-    """Static output feedback u = clip(K obs, -1, 1), K of shape (6, n_obs) [1 / obs unit]."""
+    """Static output feedback u = clip(K obs, -1, 1), K of shape (N_ACTIONS, n_obs) [1 / obs
+    unit]."""
 
     def __init__(self, gain: np.ndarray) -> None:
         gain = np.asarray(gain, dtype=np.float64)
-        if gain.ndim != 2 or gain.shape[0] != 6:
-            raise ValueError(f"gain of shape {gain.shape}: expected (6, n_obs)")
+        if gain.ndim != 2 or gain.shape[0] != N_ACTIONS:
+            raise ValueError(f"gain of shape {gain.shape}: expected ({N_ACTIONS}, n_obs)")
         self.gain = gain
 
     def predict(self, obs: np.ndarray, state: State = None,
                 episode_start: np.ndarray | None = None, deterministic: bool = True
                 ) -> tuple[np.ndarray, State]:
-        arr, single = _batch(obs)
+        arr, single = batch_obs(obs)
         if arr.shape[1] != self.gain.shape[1]:
             raise ValueError(f"observation has {arr.shape[1]} entries, gain expects "
                              f"{self.gain.shape[1]}")
@@ -102,10 +89,10 @@ class SkyhookPolicy:
     """Skyhook damping of the carbody lateral and yaw motion from the sensor observation.
 
     Lateral: the carbody lateral velocity above wheelset w is estimated by a leaky
-    integrator of the floor acceleration obs[w] (x 1.5 m/s^2),
+    integrator of the floor acceleration (block ``cb_acc_y``, x 1.5 m/s^2),
     v_k = exp(-T / tau) v_{k-1} + T a_k, i.e. an integrator with a first-order high-pass
     of corner 1 / (2 pi tau) that removes the drift; the two lateral actuators of wheelset w
-    (boxes 2w, 2w+1) command F = -c_lat v / 2 each. Yaw: the gyro obs[2] (x 0.015 rad/s)
+    (boxes 2w, 2w+1) command F = -c_lat v / 2 each. Yaw: the gyro (``cb_yaw_rate``, x 0.015 rad/s)
     gives the yaw-damper command F = -c_yaw psi_dot on both wheelsets. The integrator states
     (n_envs, 2) travel in ``state``; ``episode_start`` resets them.
     """
@@ -124,27 +111,28 @@ class SkyhookPolicy:
     def predict(self, obs: np.ndarray, state: State = None,
                 episode_start: np.ndarray | None = None, deterministic: bool = True
                 ) -> tuple[np.ndarray, State]:
-        arr, single = _batch(obs)
+        arr, single = batch_obs(obs)
         n = arr.shape[0]
-        v = np.zeros((n, 2)) if state is None else np.array(state, dtype=np.float64)
-        v = v.reshape(n, 2)
+        v = np.zeros((n, N_WS)) if state is None else np.array(state, dtype=np.float64)
+        v = v.reshape(n, N_WS)
         if episode_start is not None:
             v[np.asarray(episode_start, dtype=bool).reshape(n)] = 0.0
-        acc = arr[:, 0:2] * ACC_SCALE
+        acc = arr[:, ACC] * ACC_SCALE
         v = self.decay * v + self.control_period * acc
-        yaw_rate = arr[:, 2] * YAW_RATE_SCALE
-        action = np.empty((n, 6))
+        yaw_rate = arr[:, YAW_RATE] * YAW_RATE_SCALE
+        action = np.empty((n, N_ACTIONS))
         u_lat = -0.5 * self.c_lateral * v / self.f_max_lateral
-        action[:, 0:2] = u_lat[:, 0:1]
-        action[:, 2:4] = u_lat[:, 1:2]
-        action[:, 4:6] = (-self.c_yaw * yaw_rate / self.f_max_yaw)[:, None]
+        lateral = action[:, LATERAL]  # a view; box 2w + side belongs to wheelset w
+        for w in range(N_WS):
+            lateral[:, 2 * w:2 * w + 2] = u_lat[:, w:w + 1]
+        action[:, YAW] = (-self.c_yaw * yaw_rate / self.f_max_yaw)[:, None]
         action = np.clip(action, -1.0, 1.0).astype(np.float32)
         return (action[0] if single else action), (v[0] if single else v)
 
 
 class ViscousPolicy:
     """Viscous dampers realised by the actuators: F_j = c_j v_j from the measured stroke
-    rates (obs 11-16), through the actuator lag and force limit of the env.
+    rates (block ``damper_rate``), through the actuator lag and force limit of the env.
 
     The force acts along the stroke coordinate (+ on the carbody, - on the wheelset), so
     F = +c v opposes the stroke rate exactly like the passive damper ``c(v) v`` of
@@ -160,24 +148,21 @@ class ViscousPolicy:
         self.c_lateral = float(c_lateral)  # N s/m, per axlebox damper
         self.c_yaw = float(c_yaw)  # N s/m, per yaw damper (stroke = lever x yaw angle)
         f_max_lateral, f_max_yaw = _force_limits(f_max_lateral, f_max_yaw)
-        self.gain = np.array([c_lateral * LAT_RATE_SCALE / f_max_lateral] * 4
-                             + [c_yaw * YAW_RATE_SCALE_STROKE / f_max_yaw] * 2)
+        self.gain = np.empty(N_ACTIONS)
+        self.gain[LATERAL] = c_lateral * RATE_SCALES[LATERAL][0] / f_max_lateral
+        self.gain[YAW] = c_yaw * RATE_SCALES[YAW][0] / f_max_yaw
 
     def predict(self, obs: np.ndarray, state: State = None,
                 episode_start: np.ndarray | None = None, deterministic: bool = True
                 ) -> tuple[np.ndarray, State]:
-        arr, single = _batch(obs)
-        action = np.clip(arr[:, 11:17] * self.gain, -1.0, 1.0).astype(np.float32)
+        arr, single = batch_obs(obs)
+        action = np.clip(arr[:, RATES] * self.gain, -1.0, 1.0).astype(np.float32)
         return (action[0] if single else action), state
 
 
 def best_viscous_setting(path: str | Path | None = None) -> dict[str, float]:
     """The best passive setting of the sweep (``python -m agents.passive_sweep``), read from
     ``configs/agents/viscous_best.yml``."""
-    import yaml
-
-    from wagon_env.config import CONFIG_ROOT
-
     p = Path(path) if path is not None else CONFIG_ROOT / "agents" / "viscous_best.yml"
     if not p.exists():
         raise FileNotFoundError(f"{p}: run 'python -m agents.passive_sweep' first")
@@ -185,26 +170,35 @@ def best_viscous_setting(path: str | Path | None = None) -> dict[str, float]:
     return {"c_lateral": float(data["c_lateral"]), "c_yaw": float(data["c_yaw"])}
 
 
-CONTROLLERS = ("passive", "kbps", "viscous", "viscous-best", "skyhook", "lqr")
+register_controller("passive", lambda period: PassivePolicy(),
+                    "zero action: no supplementary damping")
+register_controller("kbps", lambda period: PassivePolicy(),
+                    "the test's passive viscous dampers alone (zero action)",
+                    env_kwargs={"damper_mode": "active+passive"})
+register_controller("viscous", lambda period: ViscousPolicy(),
+                    "Kbps viscous damper values through the actuators")
+register_controller("viscous-best", lambda period: ViscousPolicy(**best_viscous_setting()),
+                    "best viscous setting of python -m agents.passive_sweep")
+register_controller("skyhook", lambda period: SkyhookPolicy(control_period=period),
+                    "skyhook damping of the carbody lateral and yaw motion")
+register_controller("lqr", lambda period: LQRPolicy(),
+                    "full-state LQR on the linearised laden wagon at 120 km/h (agents/lqr.py)",
+                    env_kwargs={"observation": "full"})
+
+CONTROLLERS = tuple(REGISTRY)
 
 
 def make_controller(name: str, control_period: float = 0.01) -> Any:
-    """Controller by name (``CONTROLLERS``): ``passive`` (zero action), ``kbps`` (zero action
-    on the env's ``active+passive`` mode: the test's passive dampers alone, see
-    ``agents.evaluate.policy_env_overrides``), ``viscous`` (Kbps values through the
-    actuators), ``viscous-best`` (best setting of the sweep), ``skyhook`` or ``lqr``
-    (full-state LQR designed for the laden wagon at 120 km/h, ``agents/lqr.py``; needs the
-    env's ``full`` observation)."""
-    if name in ("passive", "kbps"):
-        return PassivePolicy()
-    if name == "viscous":
-        return ViscousPolicy()
-    if name == "viscous-best":
-        return ViscousPolicy(**best_viscous_setting())
-    if name == "skyhook":
-        return SkyhookPolicy(control_period=control_period)
-    if name == "lqr":
-        from agents.lqr import LQRPolicy
+    """Controller by registered name (``CONTROLLERS``); run it on an env made with
+    :func:`controller_env_kwargs` (e.g. ``kbps`` on the ``active+passive`` damper mode,
+    ``lqr`` on the ``full`` observation)."""
+    if name not in REGISTRY:
+        raise ValueError(f"unknown controller {name!r}: one of {', '.join(CONTROLLERS)}")
+    return REGISTRY[name].factory(control_period)
 
-        return LQRPolicy()
-    raise ValueError(f"unknown controller {name!r}: one of {', '.join(CONTROLLERS)}")
+
+def controller_env_kwargs(name: str) -> dict[str, Any]:
+    """Env keyword arguments the registered controller ``name`` needs (a copy)."""
+    if name not in REGISTRY:
+        raise ValueError(f"unknown controller {name!r}: one of {', '.join(CONTROLLERS)}")
+    return dict(REGISTRY[name].env_kwargs)

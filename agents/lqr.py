@@ -25,6 +25,9 @@ from typing import Any
 
 import numpy as np
 
+from agents.policies import batch_obs
+from wagon_env.envs.layouts import FULL
+
 #: state weights in scaled units (see ``wagon_env.envs.observations.full_state_scale``)
 DEFAULT_WEIGHTS: dict[str, float] = {
     "wheelset.y": 1.0,        # lateral wheelset displacement (5 mm scale): hunting
@@ -120,7 +123,9 @@ def closed_loop_growth(A: np.ndarray, B: np.ndarray, scale: np.ndarray,
 
 
 class LQRPolicy:
-    """u = clip(-K obs[:80], -1, 1) on the env's ``full`` observation (see module doc)."""
+    """u = clip(-K obs[state], -1, 1) on the env's ``full`` observation (block ``state`` of
+    ``wagon_env.envs.layouts.FULL``; see module doc). Registered in ``agents.controllers``
+    with the ``full`` observation it needs."""
 
     def __init__(self, config: str = "kbps_laden", speed: float = 120.0 / 3.6,
                  r: float = 0.1, weights: Mapping[str, float] | None = None,
@@ -132,12 +137,10 @@ class LQRPolicy:
 
     def predict(self, obs: np.ndarray, state: Any = None, episode_start: Any = None,
                 deterministic: bool = True) -> tuple[np.ndarray, Any]:
-        from agents.controllers import _batch
-
-        arr, single = _batch(obs)
-        n = self.gain.shape[1]
-        if arr.shape[1] < n:
-            raise ValueError(f"LQR needs the full-state observation ({n} + 7 values), got "
+        arr, single = batch_obs(obs)
+        if arr.shape[1] != FULL.size:
+            raise ValueError(f"LQR needs the full-state observation ({FULL.size} values), got "
                              f"{arr.shape[1]}: make the env with observation='full'")
-        action = np.clip(-arr[:, :n] @ self.gain.T, -1.0, 1.0).astype(np.float32)
+        state_obs = arr[:, FULL.slice("state")]
+        action = np.clip(-state_obs @ self.gain.T, -1.0, 1.0).astype(np.float32)
         return (action[0] if single else action), state

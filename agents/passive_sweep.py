@@ -6,8 +6,8 @@
 Each setting (c_lateral per axlebox damper, c_yaw per yaw linkage) runs as
 :class:`agents.controllers.ViscousPolicy` (a viscous damper realised by the actuators, with
 their lag and force limits) for ``--episodes`` episodes of the scenario on the validation
-irregularity seeds (``agents.evaluate.VALIDATION_SEED`` + i, inside the training range; the
-evaluation uses held-out seeds >= 900000). The score (``agents.evaluate.target_score``) is
+irregularity seeds (``agents.scenarios.VALIDATION_SEED`` + i, inside the training range; the
+evaluation uses held-out seeds >= 900000). The score (``agents.metrics.target_score``) is
 the mean of the two target ratios of issue 7 against the wagon without supplementary
 dampers: rms carbody lateral acceleration and maximum leading-wheelset lateral amplitude
 (lower is better). Writes ``<out>/passive_sweep.csv`` and ``passive_sweep.png`` (score map)
@@ -34,7 +34,7 @@ def sweep(c_lateral: Sequence[float] = C_LATERAL, c_yaw: Sequence[float] = C_YAW
     from tqdm import tqdm
 
     from agents.controllers import ViscousPolicy
-    from agents.evaluate import score_on_validation_seeds
+    from agents.metrics import score_on_validation_seeds
 
     kw = {} if duration is None else {"episode": {"duration": duration}}
     grid = [(cl, cy) for cl in c_lateral for cy in c_yaw]

@@ -5,8 +5,8 @@
 
 Every ``checkpoints/rl_model_<n>_steps.zip`` of the run (with its VecNormalize file) runs
 ``--episodes`` episodes of ``--scenario`` on the validation irregularity seeds
-``agents.evaluate.VALIDATION_SEED`` + i (inside the training range 0-499999, disjoint from
-the held-out evaluation seeds >= 900000). Score (``agents.evaluate.target_score``) = mean of
+``agents.scenarios.VALIDATION_SEED`` + i (inside the training range 0-499999, disjoint from
+the held-out evaluation seeds >= 900000). Score (``agents.metrics.target_score``) = mean of
 (rms carbody lateral acceleration, max leading-wheelset amplitude), each relative to the
 passive wagon on the same seeds; the lowest wins. ``--copy-to`` copies the
 winner as ``model.zip`` + ``vecnormalize.pkl``. Prints one line per checkpoint.
@@ -29,7 +29,7 @@ def _steps(path: Path) -> int:
 def score_checkpoints(run_dir: str | Path, scenario: str = "laden_120_kx3ky3_low",
                       episodes: int = 4) -> list[dict[str, Any]]:
     """Rows (steps, path, rms_carbody_lat_acc, max_wheelset_lat_amp, score), by steps."""
-    from agents.evaluate import score_on_validation_seeds
+    from agents.metrics import score_on_validation_seeds
     from agents.train import load_policy
 
     ckpts = sorted(Path(run_dir, "checkpoints").glob("rl_model_*_steps.zip"), key=_steps)

@@ -10,7 +10,9 @@ import numpy as np
 import pytest
 
 import wagon_env  # noqa: F401  (registers the env ids)
+from agents import episodes, metrics, scenarios
 from agents import evaluate as ev
+from agents import writers
 from agents.controllers import (
     LinearFeedbackPolicy,
     PassivePolicy,
@@ -30,7 +32,7 @@ def test_passive_policy_reproduces_zero_action_rewards() -> None:
         _, r, term, trunc, _ = env.step(np.zeros(6, dtype=np.float32))
         ref.append(r)
         done = term or trunc
-    out = ev.run_episode(env, PassivePolicy(), seed=3)
+    out = episodes.run_episode(env, PassivePolicy(), seed=3)
     assert len(ref) == 50
     np.testing.assert_array_equal(out["rewards"], np.array(ref))
     assert np.all(out["F"] == 0.0)  # no actuator force without a command
@@ -87,7 +89,7 @@ def test_viscous_policy_opposes_the_stroke_rate_like_a_damper() -> None:
         ViscousPolicy(c_lateral=-1.0)
     # in the loop it absorbs power: mean F v > 0 over an episode
     env = gymnasium.make("wagon_env/WagonDamping-v0", preset="test_100", **SHORT)
-    out = ev.run_episode(env, pol, seed=1)
+    out = episodes.run_episode(env, pol, seed=1)
     from wagon_env.sim import outputs as O
 
     assert out["F"].shape[1] == 6 and np.abs(out["F"]).max() > 0.0
@@ -102,7 +104,7 @@ def test_training_seeds_are_disjoint_from_the_evaluation_seeds() -> None:
 
     for preset in ("train_laden", "train_random"):
         lo, hi = load_preset(preset)["randomise"]["track_seed"]
-        assert hi < ev.HELD_OUT_SEED, preset
+        assert hi < scenarios.HELD_OUT_SEED, preset
 
 
 def test_env_set_speed_keeps_the_state_and_updates_the_speed_signal() -> None:
@@ -121,28 +123,28 @@ def test_env_set_speed_keeps_the_state_and_updates_the_speed_signal() -> None:
 
 
 def test_critical_speed_ramp_with_the_controller_in_the_loop() -> None:
-    ramp = ev.critical_speed(PassivePolicy(), "laden_120", step_kmh=40.0, hold=3.0,
+    ramp = episodes.critical_speed(PassivePolicy(), "laden_120", step_kmh=40.0, hold=3.0,
                              v_start_kmh=160.0, v_stop_kmh=80.0)
     np.testing.assert_allclose(ramp["speed"] * 3.6, [160.0, 120.0, 80.0])
     amp = ramp["amplitude"]
     assert amp[0] > 2.0e-3  # the laden wagon hunts at 160 km/h after the kick
     assert amp[2] < amp[0]  # ... and the oscillation shrinks on the way down
-    assert ramp["critical_speed"] in ramp["speed"][amp > ev.SURVIVAL_AMPLITUDE]
+    assert ramp["critical_speed"] in ramp["speed"][amp > episodes.SURVIVAL_AMPLITUDE]
     with pytest.raises(ValueError, match="ramp"):
-        ev.ramp_speeds(50.0, 160.0)
+        episodes.ramp_speeds(50.0, 160.0)
 
 
 def test_parse_scenario() -> None:
-    preset, opts = ev.parse_scenario("laden_120_kx3ky2_high")
+    preset, opts = scenarios.parse_scenario("laden_120_kx3ky2_high")
     assert preset == "laden_120"
     assert opts == {"suspension_longitudinal": "kx3", "suspension_lateral": "ky2",
                     "contact_combination": "s1002_bv50i30w_1431"}
     with pytest.raises(ValueError):
-        ev.parse_scenario("laden_120_low")
-    preset, opts = ev.parse_scenario("empty_140_kx1ky5_low")  # load + speed, no such preset
+        scenarios.parse_scenario("laden_120_low")
+    preset, opts = scenarios.parse_scenario("empty_140_kx1ky5_low")  # load + speed, no such preset
     assert preset == "empty_100" and opts["speed"] == pytest.approx(140.0 / 3.6)
     with pytest.raises(ValueError, match="neither an env preset"):
-        ev.parse_scenario("freight_120_kx3ky3_low")
+        scenarios.parse_scenario("freight_120_kx3ky3_low")
 
 
 def test_evaluation_writes_csv(tmp_path) -> None:
@@ -151,7 +153,7 @@ def test_evaluation_writes_csv(tmp_path) -> None:
     assert rc == 0
     with open(tmp_path / "evaluation.csv", newline="") as f:
         rows = list(csv.DictReader(f))
-    assert tuple(rows[0]) == ev.COLUMNS
+    assert tuple(rows[0]) == writers.COLUMNS
     assert [r["policy"] for r in rows] == ["passive", "skyhook"]
     passive, sky = rows
     assert float(passive["rms_actuator_force"]) == 0.0
@@ -240,7 +242,7 @@ def test_lqr_designed_on_the_linearised_model() -> None:
         pol.predict(np.zeros(30))
     env = gymnasium.make("wagon_env/WagonDamping-v0", preset="laden_120", observation="full",
                          **SHORT)
-    out = ev.run_episode(env, pol, seed=0)
+    out = episodes.run_episode(env, pol, seed=0)
     assert len(out["rewards"]) == 50 and np.abs(out["F"]).max() > 0.0
 
 
@@ -250,9 +252,9 @@ def test_committed_reference_policy_loads_and_damps_the_laden_hunting() -> None:
     assert ev.REFERENCE_MODEL.exists()
     env = gymnasium.make("wagon_env/WagonDamping-v0", preset="laden_120",
                          episode={"duration": 6.0})
-    opts = {"track_seed": ev.HELD_OUT_SEED}
-    passive = ev.metrics([ev.run_episode(env, PassivePolicy(), 0, opts)])
-    ref = ev.metrics([ev.run_episode(env, ev.make_policy("reference"), 0, opts)])
+    opts = {"track_seed": scenarios.HELD_OUT_SEED}
+    passive = metrics.metrics([episodes.run_episode(env, PassivePolicy(), 0, opts)])
+    ref = metrics.metrics([episodes.run_episode(env, ev.make_policy("reference"), 0, opts)])
     assert ref["rms_carbody_lat_acc"] < 0.7 * passive["rms_carbody_lat_acc"]
     assert ref["rms_actuator_force"] > 0.0
     assert ev.policy_name(str(ev.REFERENCE_MODEL)) == "reference"
@@ -260,7 +262,7 @@ def test_committed_reference_policy_loads_and_damps_the_laden_hunting() -> None:
 
 def test_validation_seed_scoring_is_relative_to_the_passive_wagon() -> None:
     from agents.controllers import PassivePolicy
-    from agents.evaluate import score_on_validation_seeds
+    from agents.metrics import score_on_validation_seeds
     from agents.passive_sweep import sweep
 
     kw = {"episode": {"duration": 0.5}}

@@ -52,7 +52,7 @@ def test_vector_env_matches_single_envs_bit_for_bit() -> None:
             if done[i]:
                 n_resets += 1
                 assert not infos.get("_reward_hunting", np.zeros(N, bool))[i]
-                assert infos["_episode"][i]
+                assert infos["_episode_params"][i]
             else:
                 for key in INFO_TERMS + ("time", "distance", "y_over_q_max"):
                     assert infos[key][i] == info[key]
@@ -94,7 +94,7 @@ def test_disabled_autoreset_needs_a_reset_mask() -> None:
     with pytest.raises(RuntimeError, match="reset_mask"):
         venv.step(np.zeros((2, 6)))
     obs, infos = venv.reset(options={"reset_mask": np.array([True, False])})
-    assert infos["_episode"].tolist() == [True, False]
+    assert infos["_episode_params"].tolist() == [True, False]
     with pytest.raises(RuntimeError, match=r"\[1\]"):
         venv.step(np.zeros((2, 6)))
 

@@ -26,12 +26,20 @@ from gymnasium import spaces
 
 from wagon_env.envs import observations as obs_mod
 from wagon_env.envs.episode import EpisodeFactory
+from wagon_env.envs.layouts import ACTIONS, observation_layout
 from wagon_env.envs.presets import load_preset
-from wagon_env.envs.rewards import NONE, NUMERICAL, REASONS, TERMS, RewardModel
+from wagon_env.envs.rewards import (
+    DIAGNOSTICS,
+    INFO_TERMS,
+    NONE,
+    NUMERICAL,
+    REASONS,
+    TERM_INDEX,
+    TERMS,
+    RewardModel,
+)
+from wagon_env.sim import layout as L
 from wagon_env.vehicle import pindex as p
-
-INFO_TERMS = tuple(f"reward_{t}" for t in TERMS)
-DIAGNOSTICS = ("y_over_q_max", "sum_y_max", "q_min_ratio", "ws_y_max", "cb_acc_y_max")
 
 
 def episode_steps(duration: float, distance: float | None, speed: float, period: float) -> int:
@@ -46,8 +54,10 @@ def configure(env: Any, preset: str | os.PathLike | Mapping[str, Any],
               kwargs: Mapping[str, Any], overrides: Mapping[str, Any] | None,
               record: bool = False) -> tuple[spaces.Box, spaces.Box]:
     """Set what the single and the vector env derive from a preset on ``env`` (preset,
-    episode factory, reward model, control period, observation set and its bounds) and return
-    one wagon's action and observation spaces."""
+    episode factory, reward model, control period, observation set and its bounds, the entry
+    names ``observation_names`` / ``action_names`` and ``observation_structure``, block name ->
+    entry count, of ``wagon_env.envs.layouts``) and return one wagon's action and observation
+    spaces."""
     env.preset = load_preset(preset, kwargs, overrides)
     env.factory = EpisodeFactory(env.preset, record=record)
     env.model = RewardModel(env.preset["reward"], env.preset["termination"])
@@ -55,14 +65,19 @@ def configure(env: Any, preset: str | os.PathLike | Mapping[str, Any],
     env.control_period = float(env.preset["control_period"])
     env.n_substeps = env.factory.substeps
     env.full = env.preset["observation"] == "full"
-    low, high, env.observation_names = obs_mod.bounds_and_names(env.full)
+    layout = observation_layout(env.full)
+    env.observation_names = layout.names
+    env.observation_structure = layout.structure()
+    env.action_names = ACTIONS.names
+    low, high = obs_mod.bounds(env.full)
     env._low64, env._high64 = low.astype(np.float64), high.astype(np.float64)
-    return (spaces.Box(-1.0, 1.0, (6,), dtype=np.float32),
+    return (spaces.Box(-1.0, 1.0, (ACTIONS.size,), dtype=np.float32),
             spaces.Box(low, high, dtype=np.float32))
 
 
 class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
-    """Gymnasium env: 6 damper commands in [-1, 1] -> wagon running on a (random) track.
+    """Gymnasium env: damper commands in [-1, 1] (``layouts.ACTIONS``: 4 lateral + 2 yaw) ->
+    wagon running on a (random) track.
 
     Parameters
     ----------
@@ -126,13 +141,13 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
                                         self.control_period)
         self._k = 0
         self._done = False
-        self._action = np.zeros((1, 6))
+        self._action = np.zeros((1, ACTIONS.size))
         self._v_prev = sim.x[obs_mod.WS_VY][None, :]
-        self._yq_count = np.zeros((1, 4), dtype=np.int64)
-        self._lift_count = np.zeros((1, 4), dtype=np.int64)
+        self._yq_count = np.zeros((1, L.N_WHEEL), dtype=np.int64)
+        self._lift_count = np.zeros((1, L.N_WHEEL), dtype=np.int64)
         row = sim.measure()[None, :]
         self.last_row = row[0]
-        obs = self._observe(row, sim.x[None, :], np.zeros((1, 2)))
+        obs = self._observe(row, sim.x[None, :], np.zeros((1, L.N_WS)))
         self._last_obs = obs
         if self._renderer is not None:
             self._renderer.reset()
@@ -179,7 +194,7 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
         terminated = code != NONE
         truncated = (not terminated) and self._k >= self._max_steps
         if terminated:
-            terms[0, -1] = self._max_steps - self._k + 1
+            terms[0, TERM_INDEX["termination"]] = self._max_steps - self._k + 1
         reward = float(self.model.reward(terms)[0])
         self._done = terminated or truncated
         self._last_obs = obs
@@ -226,15 +241,17 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
 
     # ------------------------------------------------------------------ helpers
     def _check_action(self, action: Any) -> tuple[np.ndarray, bool]:
-        """Validate an action: shape (6,), finite; outside [-1, 1] it is clipped (or raises
-        with ``action_bounds: raise``). Returns a new float64 array and the clip flag."""
+        """Validate an action: shape (ACTIONS.size,), finite; outside [-1, 1] it is clipped
+        (or raises with ``action_bounds: raise``). Returns a new float64 array and the clip
+        flag."""
+        n = ACTIONS.size
         try:
             a = np.array(action, dtype=np.float64)
         except (TypeError, ValueError) as exc:
-            raise ValueError(f"action must be 6 numbers in [-1, 1], got {action!r}") from exc
-        if a.shape != (6,):
-            raise ValueError(f"action must have shape (6,) (4 lateral + 2 yaw dampers), got "
-                             f"shape {a.shape}")
+            raise ValueError(f"action must be {n} numbers in [-1, 1], got {action!r}") from exc
+        if a.shape != (n,):
+            raise ValueError(f"action must have shape ({n},) ({', '.join(ACTIONS.names)}), "
+                             f"got shape {a.shape}")
         if not np.all(np.isfinite(a)):
             raise ValueError(f"action must be finite, got {a}")
         clipped = bool(np.any(a < -1.0) or np.any(a > 1.0))

@@ -2,7 +2,8 @@
 
 ``sensors`` (default): what a test wagon could carry, each signal divided by a reference
 magnitude (typical peak values of the passive laden/empty Kbps on QN2 track, 100-160 km/h)
-and clipped to [-5, 5] (speed to [0, 5], the last action to [-1, 1]):
+and clipped to [-5, 5] (speed to [0, 5], the last action to [-1, 1]); the indices, names,
+units and scales are those of ``wagon_env.envs.layouts.SENSORS``:
 
 ====  =========================================  ==========================================
 idx   signal                                     scale (clip at 5 x scale)
@@ -32,72 +33,63 @@ from __future__ import annotations
 
 import numpy as np
 
+from wagon_env.envs.layouts import FULL, LATERAL, N_ACTIONS, SENSORS, SPEED_SCALE, YAW
 from wagon_env.sim import layout as L
 from wagon_env.sim import outputs as O
 from wagon_env.suspension.dampers import DA_CMAX, DA_FMAX
 from wagon_env.vehicle import pindex as p
 
-SENSOR_NAMES: tuple[str, ...] = (
-    "cb_acc_y_0", "cb_acc_y_1", "cb_yaw_rate", "box_acc_y_0", "box_acc_y_1",
-    *(f"damper_stroke_{j}" for j in range(6)), *(f"damper_rate_{j}" for j in range(6)),
-    *(f"damper_force_{j}" for j in range(6)), "speed", *(f"action_{j}" for j in range(6)))
-N_SENSORS = len(SENSOR_NAMES)
-SPEED_SCALE = 100.0 / 3.6  # m/s
 SENSOR_CLIP = 5.0
 FULL_CLIP = 10.0
-#: reference magnitudes of the sensor signals 0-16 (the table above), raw units
-SENSOR_SCALES = np.array([1.5, 1.5, 0.015, 3.0, 3.0] + [0.008] * 4 + [0.002] * 2
-                        + [0.1] * 4 + [0.03] * 2)
-_I_ACT = N_SENSORS - 6
-_I_SPEED = _I_ACT - 1
-_I_FORCE = 17
-WS_VY = np.array([L.vel(L.ws(0, L.WS_Y)), L.vel(L.ws(1, L.WS_Y))])
-_ROW_IDX = np.concatenate([np.arange(O.O_ACC_Y, O.O_ACC_Y + 2),
-                           np.arange(O.O_DAMP_S, O.O_DAMP_S + 6),
-                           np.arange(O.O_DAMP_V, O.O_DAMP_V + 6),
-                           np.arange(O.O_DAMP_F, O.O_DAMP_F + 6)])
+#: state indices of the wheelset lateral velocities (the axlebox accelerometers' signal)
+WS_VY = np.array([L.vel(L.ws(w, L.WS_Y)) for w in range(L.N_WS)])
+#: sensor blocks read straight from the output sample: (sensor block, output slice)
+_FROM_OUTPUTS = (("cb_acc_y", O.S_ACC_Y), ("damper_stroke", O.S_DAMP_S),
+                 ("damper_rate", O.S_DAMP_V), ("damper_force", O.S_DAMP_F))
+_FIXED = ("cb_acc_y", "cb_yaw_rate", "box_acc_y", "damper_stroke", "damper_rate")
 
 
 def force_reference(P: np.ndarray) -> np.ndarray:
-    """(N, 6) actuator force limits of the dampers (lateral x4, yaw x2) [N]."""
-    lat, yaw = p.DLA0 + DA_FMAX, p.DYA0 + DA_FMAX
-    return np.concatenate([np.repeat(P[:, lat:lat + 1], 4, axis=1),
-                           np.repeat(P[:, yaw:yaw + 1], 2, axis=1)], axis=1)
+    """(N, N_ACTIONS) actuator force limits of the dampers (lateral, then yaw) [N]."""
+    out = np.empty((P.shape[0], N_ACTIONS))
+    out[:, LATERAL] = P[:, p.DLA0 + DA_FMAX, None]
+    out[:, YAW] = P[:, p.DYA0 + DA_FMAX, None]
+    return out
 
 
 def sensor_bounds() -> tuple[np.ndarray, np.ndarray]:
     """Low and high bounds of the sensor observation (float32)."""
-    high = np.full(N_SENSORS, SENSOR_CLIP, dtype=np.float32)
+    high = np.full(SENSORS.size, SENSOR_CLIP, dtype=np.float32)
     low = -high
-    low[_I_SPEED] = 0.0
-    low[_I_ACT:] = -1.0
-    high[_I_ACT:] = 1.0
+    low[SENSORS.index("speed")] = 0.0
+    low[SENSORS.slice("action")] = -1.0
+    high[SENSORS.slice("action")] = 1.0
     return low, high
 
 
 def sensor_inverse_scale(P: np.ndarray) -> np.ndarray:
-    """(N, N_SENSORS) factors that turn the raw signals into the scaled observation."""
+    """(N, SENSORS.size) factors that turn the raw signals into the scaled observation."""
     n = P.shape[0]
-    inv = np.empty((n, N_SENSORS))
-    inv[:, :_I_FORCE] = 1.0 / SENSOR_SCALES
-    inv[:, _I_FORCE:_I_SPEED] = 1.0 / force_reference(P)
-    inv[:, _I_SPEED] = 1.0 / SPEED_SCALE
-    inv[:, _I_ACT:] = 1.0
+    inv = np.empty((n, SENSORS.size))
+    fixed = slice(SENSORS.slice(_FIXED[0]).start, SENSORS.slice(_FIXED[-1]).stop)
+    inv[:, fixed] = 1.0 / SENSORS.scales(_FIXED)
+    inv[:, SENSORS.slice("damper_force")] = 1.0 / force_reference(P)
+    inv[:, SENSORS.index("speed")] = 1.0 / SPEED_SCALE
+    inv[:, SENSORS.slice("action")] = 1.0
     return inv
 
 
 def sensor_observation(rows: np.ndarray, x: np.ndarray, box_acc: np.ndarray, P: np.ndarray,
                        action: np.ndarray, inv_scale: np.ndarray, low: np.ndarray,
                        high: np.ndarray) -> np.ndarray:
-    """(N, N_SENSORS) float32 sensor observation (a new array)."""
-    raw = np.empty((rows.shape[0], N_SENSORS))
-    sel = rows[:, _ROW_IDX]
-    raw[:, 0:2] = sel[:, 0:2]
-    raw[:, 2] = x[:, L.vel(L.CB_YAW)]
-    raw[:, 3:5] = box_acc
-    raw[:, 5:_I_SPEED] = sel[:, 2:]
-    raw[:, _I_SPEED] = P[:, p.SPEED]
-    raw[:, _I_ACT:] = action
+    """(N, SENSORS.size) float32 sensor observation (a new array)."""
+    raw = np.empty((rows.shape[0], SENSORS.size))
+    for block, out_slice in _FROM_OUTPUTS:
+        raw[:, SENSORS.slice(block)] = rows[:, out_slice]
+    raw[:, SENSORS.index("cb_yaw_rate")] = x[:, L.vel(L.CB_YAW)]
+    raw[:, SENSORS.slice("box_acc_y")] = box_acc
+    raw[:, SENSORS.index("speed")] = P[:, p.SPEED]
+    raw[:, SENSORS.slice("action")] = action
     raw *= inv_scale
     np.clip(raw, low, high, out=raw)
     return raw.astype(np.float32)
@@ -121,42 +113,38 @@ def full_state_scale(P: np.ndarray) -> np.ndarray:
     semi = P[:, p.D_MODE] == p.DAMPER_SEMI
     lat = np.where(semi, P[:, p.DLA0 + DA_CMAX], P[:, p.DLA0 + DA_FMAX])
     yaw = np.where(semi, P[:, p.DYA0 + DA_CMAX], P[:, p.DYA0 + DA_FMAX])
-    scale[:, L.D0:L.D0 + 4] = lat[:, None]
-    scale[:, L.D0 + 4:] = yaw[:, None]
+    dampers = scale[:, L.D0:L.D0 + L.N_DAMPER]  # a view
+    dampers[:, LATERAL] = lat[:, None]
+    dampers[:, YAW] = yaw[:, None]
     return scale
 
 
 def full_bounds() -> tuple[np.ndarray, np.ndarray]:
-    n = L.N_STATE + 7
-    high = np.full(n, FULL_CLIP, dtype=np.float32)
+    """Low and high bounds of the full-state observation (float32)."""
+    high = np.full(FULL.size, FULL_CLIP, dtype=np.float32)
     low = -high
-    low[L.N_STATE] = 0.0
-    high[L.N_STATE] = SENSOR_CLIP
-    low[L.N_STATE + 1:] = -1.0
-    high[L.N_STATE + 1:] = 1.0
+    low[FULL.index("speed")] = 0.0
+    high[FULL.index("speed")] = SENSOR_CLIP
+    low[FULL.slice("action")] = -1.0
+    high[FULL.slice("action")] = 1.0
     return low, high
 
 
 def full_observation(x: np.ndarray, x_static: np.ndarray, inv_scale: np.ndarray,
                      P: np.ndarray, action: np.ndarray, low: np.ndarray, high: np.ndarray
                      ) -> np.ndarray:
-    """(N, N_STATE + 7) float32 full-state observation (a new array)."""
-    raw = np.empty((x.shape[0], L.N_STATE + 7))
-    np.multiply(x - x_static, inv_scale, out=raw[:, :L.N_STATE])
-    raw[:, L.N_STATE] = P[:, p.SPEED] / SPEED_SCALE
-    raw[:, L.N_STATE + 1:] = action
+    """(N, FULL.size) float32 full-state observation (a new array)."""
+    raw = np.empty((x.shape[0], FULL.size))
+    np.multiply(x - x_static, inv_scale, out=raw[:, FULL.slice("state")])
+    raw[:, FULL.index("speed")] = P[:, p.SPEED] / SPEED_SCALE
+    raw[:, FULL.slice("action")] = action
     np.clip(raw, low, high, out=raw)
     return raw.astype(np.float32)
 
 
-def full_names() -> tuple[str, ...]:
-    return (*L.state_names(), "speed", *(f"action_{j}" for j in range(6)))
-
-
-def bounds_and_names(full: bool) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
-    """Low, high bounds (float32) and entry names of the ``full`` or ``sensors`` set."""
-    low, high = full_bounds() if full else sensor_bounds()
-    return low, high, full_names() if full else SENSOR_NAMES
+def bounds(full: bool) -> tuple[np.ndarray, np.ndarray]:
+    """Low, high bounds (float32) of the ``full`` or ``sensors`` set."""
+    return full_bounds() if full else sensor_bounds()
 
 
 def inverse_scale(P: np.ndarray, full: bool) -> np.ndarray:

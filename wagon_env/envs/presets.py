@@ -16,13 +16,12 @@ from collections.abc import Mapping
 from typing import Any
 
 from wagon_env.config import ConfigError, check_choice, check_range, deep_merge, load_yaml, set_path
+from wagon_env.envs.rewards import TERMS, WEIGHT_RANGE, reward_defaults, reward_settings
 
 DAMPER_MODES = ("active", "semi-active", "active+passive")
 OBSERVATIONS = ("sensors", "full")
 ACTION_BOUNDS = ("clip", "raise")
 DISTURBANCES = ("kick", "initial_state", "none")
-EFFORTS = ("force", "power")
-REWARD_TERMS = ("hunting", "carbody_acc", "track_force", "effort", "termination")
 MAX_SPEED = 400.0 / 3.6  # m/s, the simulator's limit
 # kicks and irregularities must start ahead of the leading wheelset (at +a <= 7 m, the
 # semi-wheelbase limit of the wagon configs) so that the static equilibrium is on ideal track
@@ -50,16 +49,7 @@ DEFAULTS: dict[str, Any] = {
     "disturbance": {"kind": "kick", "amplitude": 0.006, "random_sign": False,
                     "position": 20.0, "length": 20.0},
     "wagon_overrides": {},
-    "reward": {
-        "weights": {"hunting": 1.0, "carbody_acc": 1.0, "track_force": 1.0, "effort": 0.1,
-                    "termination": 1.0},
-        "hunting_reference": 0.007,
-        "carbody_acc_reference": 1.3,
-        "prudhomme_alpha": 0.85,
-        "effort": "force",
-        "velocity_reference": 0.1,
-        "term_clip": 100.0,
-    },
+    "reward": reward_defaults(),  # from the term declarations (envs/rewards.py)
     "termination": {
         "y_over_q_limit": 0.8,
         "y_over_q_distance": 2.0,
@@ -217,20 +207,12 @@ def validate_preset(cfg: Mapping[str, Any]) -> dict[str, Any]:
     weights = rw["weights"]
     _unknown("reward.weights", weights, DEFAULTS["reward"]["weights"])
     weights = {**DEFAULTS["reward"]["weights"], **weights}
-    out["reward"] = {
-        "weights": {k: check_range(f"reward.weights.{k}", weights[k], 0.0, 1.0e6)
-                    for k in REWARD_TERMS},
-        "hunting_reference": check_range("reward.hunting_reference", rw["hunting_reference"],
-                                         1e-4, 0.05, "m"),
-        "carbody_acc_reference": check_range("reward.carbody_acc_reference",
-                                             rw["carbody_acc_reference"], 0.01, 20.0, "m/s^2"),
-        "prudhomme_alpha": check_range("reward.prudhomme_alpha", rw["prudhomme_alpha"],
-                                       0.1, 2.0, "-"),
-        "effort": check_choice("reward.effort", rw["effort"], EFFORTS),
-        "velocity_reference": check_range("reward.velocity_reference",
-                                          rw["velocity_reference"], 1e-3, 10.0, "m/s"),
-        "term_clip": check_range("reward.term_clip", rw["term_clip"], 1.0, 1.0e6, "-"),
-    }
+    out["reward"] = {"weights": {k: check_range(f"reward.weights.{k}", weights[k], *WEIGHT_RANGE)
+                                 for k in TERMS}}
+    for st in reward_settings():
+        field = f"reward.{st.key}"
+        out["reward"][st.key] = (check_choice(field, rw[st.key], st.choices) if st.choices else
+                                 check_range(field, rw[st.key], st.low, st.high, st.unit))
 
     te = cfg["termination"]
     _unknown("termination", te, DEFAULTS["termination"])

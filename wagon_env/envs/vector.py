@@ -23,11 +23,17 @@ import numpy as np
 from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
+from numba.typed import List
 
 from wagon_env.envs import observations as obs_mod
-from wagon_env.envs.damping import DIAGNOSTICS, INFO_TERMS, configure, episode_steps
-from wagon_env.envs.rewards import NONE, NUMERICAL, REASONS
+from wagon_env.envs.damping import configure, episode_steps
+from wagon_env.envs.layouts import ACTIONS
+from wagon_env.envs.rewards import DIAGNOSTICS, INFO_TERMS, NONE, NUMERICAL, REASONS, TERM_INDEX
+from wagon_env.sim import layout as L
+from wagon_env.sim import outputs as O
+from wagon_env.sim.batch import step_batch
 from wagon_env.vehicle import pindex as p
+from wagon_env.vehicle.parts import memory_size
 
 _REASONS = np.array(REASONS, dtype=object)
 
@@ -46,12 +52,6 @@ class WagonDampingVectorEnv(VectorEnv):
                  "laden_120", *, render_mode: str | None = None,
                  autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
                  overrides: Mapping[str, Any] | None = None, **kwargs: Any) -> None:
-        from numba.typed import List
-
-        from wagon_env.sim import layout as L
-        from wagon_env.sim import outputs as O
-        from wagon_env.vehicle.parts import memory_size
-
         if not isinstance(num_envs, int) or isinstance(num_envs, bool) or num_envs < 1:
             raise ValueError(f"num_envs = {num_envs!r} must be a positive integer")
         if render_mode is not None:
@@ -70,7 +70,7 @@ class WagonDampingVectorEnv(VectorEnv):
         self._clock = np.zeros((n, 3))
         self._P = np.zeros((n, p.N_PARAMS))
         self._mem = np.zeros((n, memory_size()))
-        self._cmd = np.zeros((n, 6))
+        self._cmd = np.zeros((n, ACTIONS.size))
         self._rows = np.zeros((n, O.N_OUT))
         self._status = np.zeros(n, dtype=np.int64)
         self._geo = List()
@@ -80,10 +80,10 @@ class WagonDampingVectorEnv(VectorEnv):
         d_obs = self.single_observation_space.shape[0]
         self._inv_scale = np.ones((n, L.N_STATE if self.full else d_obs))
         self._last_obs = np.zeros((n, d_obs), dtype=np.float32)
-        self._action = np.zeros((n, 6))
-        self._v_prev = np.zeros((n, 2))
-        self._yq_count = np.zeros((n, 4), dtype=np.int64)
-        self._lift_count = np.zeros((n, 4), dtype=np.int64)
+        self._action = np.zeros((n, ACTIONS.size))
+        self._v_prev = np.zeros((n, L.N_WS))
+        self._yq_count = np.zeros((n, L.N_WHEEL), dtype=np.int64)
+        self._lift_count = np.zeros((n, L.N_WHEEL), dtype=np.int64)
         self._k = np.zeros(n, dtype=np.int64)
         self._max_steps = np.ones(n, dtype=np.int64)
         self._ds = np.ones(n)
@@ -164,7 +164,7 @@ class WagonDampingVectorEnv(VectorEnv):
         self._yq_count[i] = 0
         self._lift_count[i] = 0
         row = sim.measure()[None, :]
-        self._last_obs[i] = self._observe(sl, row, np.zeros((1, 2)))[0]
+        self._last_obs[i] = self._observe(sl, row, np.zeros((1, L.N_WS)))[0]
         self.episodes[i] = params
         return {"episode_params": dict(params), "time": sim.time, "distance": sim.distance,
                 "speed": speed, "max_steps": int(self._max_steps[i])}
@@ -172,8 +172,6 @@ class WagonDampingVectorEnv(VectorEnv):
     # ------------------------------------------------------------------ step
     def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
                                           dict[str, Any]]:
-        from wagon_env.sim.batch import step_batch
-
         n = self.num_envs
         if not self._started.all():
             raise RuntimeError("call reset() before step()")
@@ -230,7 +228,7 @@ class WagonDampingVectorEnv(VectorEnv):
             k = self._k[sel]
             term = code != NONE
             trunc = ~term & (k >= self._max_steps[sel])
-            terms[term, -1] = (self._max_steps[sel] - k + 1)[term]
+            terms[term, TERM_INDEX["termination"]] = (self._max_steps[sel] - k + 1)[term]
             rewards[sel] = self.model.reward(terms)
             terminated[sel] = term
             truncated[sel] = trunc
@@ -290,9 +288,11 @@ class WagonDampingVectorEnv(VectorEnv):
         try:
             a = np.array(actions, dtype=np.float64)
         except (TypeError, ValueError) as exc:
-            raise ValueError(f"actions must be numbers of shape ({self.num_envs}, 6)") from exc
-        if a.shape != (self.num_envs, 6):
-            raise ValueError(f"actions must have shape ({self.num_envs}, 6), got {a.shape}")
+            raise ValueError(f"actions must be numbers of shape ({self.num_envs}, "
+                             f"{ACTIONS.size})") from exc
+        if a.shape != (self.num_envs, ACTIONS.size):
+            raise ValueError(f"actions must have shape ({self.num_envs}, {ACTIONS.size}), got "
+                             f"{a.shape}")
         if not np.all(np.isfinite(a)):
             bad = np.flatnonzero(~np.isfinite(a).all(axis=1)).tolist()
             raise ValueError(f"actions must be finite; sub-envs {bad} got NaN or inf")

@@ -8,6 +8,8 @@ positive); Q the vertical force of the wheel on the rail (downward positive).
 
 from __future__ import annotations
 
+import numpy as np
+
 _fields: list[tuple[str, int, str]] = [
     ("time", 1, "s"),
     ("distance", 1, "m"),
@@ -41,6 +43,7 @@ _fields: list[tuple[str, int, str]] = [
     ("damper_power", 6, "W"),      # power absorbed by the damper (>= 0 for a dissipative damper)
 ]
 
+#: name -> (offset, count, unit) of every output field
 FIELDS: dict[str, tuple[int, int, str]] = {}
 _i = 0
 for _name, _n, _unit in _fields:
@@ -52,3 +55,32 @@ N_OUT = _i
  O_Q, O_EDISS, O_CREEPX, O_CREEPY, O_FLANGE_N, O_RAIL_DY, O_SLAT_F, O_SLAT_S, O_SLON_F, O_SLON_S,
  O_SVERT_F, O_SVERT_S, O_LSA_M, O_DAMP_F, O_DAMP_S, O_DAMP_V, O_DAMP_P) = (
     FIELDS[n][0] for n, _, _ in _fields)
+#: name -> slice of every output field, e.g. ``row[SLICES["rail_dy"]]``
+SLICES: dict[str, slice] = {n: slice(i, i + k) for n, (i, k, _) in FIELDS.items()}
+(S_TIME, S_DIST, S_WS_Y, S_WS_YAW, S_WS_ROLL, S_ACC_Y, S_ACC_Z, S_CB_Y, S_CB_YAW, S_CB_ROLL, S_Y,
+ S_Q, S_EDISS, S_CREEPX, S_CREEPY, S_FLANGE_N, S_RAIL_DY, S_SLAT_F, S_SLAT_S, S_SLON_F, S_SLON_S,
+ S_SVERT_F, S_SVERT_S, S_LSA_M, S_DAMP_F, S_DAMP_S, S_DAMP_V, S_DAMP_P) = SLICES.values()
+
+
+#: sign that makes Y positive outward (towards the field side) per wheel: left +y, right -y
+OUTWARD = np.tile([1.0, -1.0], FIELDS["Y"][1] // 2)
+
+
+# --- signals derived from the outputs, shared by rewards, diagnostics, evaluation, analysis:
+# each works on one row (n_out,) or on rows (..., n_out)
+def wheelset_lateral(rows: np.ndarray) -> np.ndarray:
+    """(..., 2) wheelset lateral displacement relative to the (moved) rails: the mean of the
+    two wheels' ``rail_dy`` [m]."""
+    rdy = rows[..., S_RAIL_DY]
+    return 0.5 * (rdy[..., 0::2] + rdy[..., 1::2])
+
+
+def y_over_q(rows: np.ndarray) -> np.ndarray:
+    """(..., 4) Y/Q per wheel, Y outward positive, Q floored at 1 N [-]."""
+    return rows[..., S_Y] * OUTWARD / np.maximum(rows[..., S_Q], 1.0)
+
+
+def sum_y(rows: np.ndarray) -> np.ndarray:
+    """(..., 2) sum of the two wheels' lateral forces per wheelset (track shift force) [N]."""
+    y = rows[..., S_Y]
+    return y[..., 0::2] + y[..., 1::2]

@@ -1,0 +1,58 @@
+"""What every policy shares: the SB3-like ``predict`` convention and the controller registry.
+
+A policy has ``predict(obs, state=None, episode_start=None, deterministic=True) ->
+(action, state)`` and accepts one observation (shape ``(n_obs,)``) or a batch (``(n_envs,
+n_obs)``); the action has the matching shape ``(N_ACTIONS,)`` or ``(n_envs, N_ACTIONS)``, in
+[-1, 1] (``wagon_env.envs.layouts.ACTIONS``).
+
+A controller is registered next to its class with :func:`register_controller`: its name, a
+factory ``(control_period) -> policy`` and what it needs from the env (``env_kwargs``:
+observation mode, damper mode or any other preset key, passed to ``gymnasium.make``).
+``agents.controllers.make_controller`` and the evaluation read the registry. This module
+imports no controller, so controller modules import it without a cycle.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+State = Any
+
+
+@dataclass(frozen=True)
+class ControllerSpec:
+    """A registered controller: ``factory(control_period) -> policy`` and the env keyword
+    arguments it needs (``{}``: the preset as it is)."""
+
+    name: str
+    factory: Callable[[float], Any]
+    env_kwargs: Mapping[str, Any] = field(default_factory=dict)
+    description: str = ""
+
+
+#: name -> spec, in registration order
+REGISTRY: dict[str, ControllerSpec] = {}
+
+
+def register_controller(name: str, factory: Callable[[float], Any], description: str,
+                        env_kwargs: Mapping[str, Any] | None = None) -> ControllerSpec:
+    """Register a controller (once per name)."""
+    if name in REGISTRY:
+        raise ValueError(f"controller {name!r} registered twice")
+    spec = ControllerSpec(name, factory, dict(env_kwargs or {}), description)
+    REGISTRY[name] = spec
+    return spec
+
+
+def batch_obs(obs: np.ndarray) -> tuple[np.ndarray, bool]:
+    """(batch (n, n_obs) float64, True if ``obs`` was a single observation)."""
+    arr = np.asarray(obs, dtype=np.float64)
+    if arr.ndim == 1:
+        return arr[None, :], True
+    if arr.ndim != 2:
+        raise ValueError(f"observation of shape {arr.shape}: expected (n_obs,) or (n, n_obs)")
+    return arr, False

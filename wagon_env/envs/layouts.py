@@ -1,0 +1,149 @@
+"""Named layouts of the env's vectors: the sensor and full-state observations and the action.
+
+Every index the env, the rewards and the controllers use is taken from these layouts by
+name; no other module writes a layout size. A layout is a sequence of blocks; a block has a
+name, a count, a unit and the reference magnitude the raw signal is divided by (``None``:
+set per episode, e.g. the actuator force limits). Entry names are ``<block>_<k>`` for blocks
+of several entries (or the names a block lists), ``<block>`` otherwise.
+
+The physical layouts they point into are ``wagon_env.sim.layout`` (state vector) and
+``wagon_env.sim.outputs`` (recorded outputs); the damper numbering is theirs: dampers 0-3
+lateral (one per axlebox, box = 2 * wheelset + side, side 0 left), 4-5 yaw (per wheelset).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from wagon_env.sim import layout as L
+
+N_LATERAL_DAMPERS = L.N_BOX  # one per axlebox
+N_YAW_DAMPERS = L.N_WS  # one per wheelset
+N_ACTIONS = L.N_DAMPER
+assert N_LATERAL_DAMPERS + N_YAW_DAMPERS == N_ACTIONS
+SPEED_SCALE = 100.0 / 3.6  # m/s
+
+
+@dataclass(frozen=True)
+class Block:
+    """``count`` consecutive entries of one signal."""
+
+    name: str
+    count: int
+    unit: str
+    #: reference magnitude(s) [unit]: one value, one per entry, or None (set per episode)
+    scale: float | tuple[float, ...] | None
+    description: str
+    entries: tuple[str, ...] = ()  # explicit entry names (default: name_k)
+
+    def entry_names(self) -> tuple[str, ...]:
+        if self.entries:
+            return self.entries
+        return (self.name,) if self.count == 1 else tuple(f"{self.name}_{k}"
+                                                          for k in range(self.count))
+
+
+class NamedLayout:
+    """Blocks laid out one after another; ``slice(name)``, ``index(name)`` by block name."""
+
+    def __init__(self, blocks: Sequence[Block]) -> None:
+        self.blocks = tuple(blocks)
+        self._slices: dict[str, slice] = {}
+        i = 0
+        for b in self.blocks:
+            if b.name in self._slices:
+                raise ValueError(f"layout block {b.name!r} declared twice")
+            if b.entries and len(b.entries) != b.count:
+                raise ValueError(f"layout block {b.name!r}: {len(b.entries)} names for "
+                                 f"{b.count} entries")
+            self._slices[b.name] = slice(i, i + b.count)
+            i += b.count
+        self.size = i
+        self.names: tuple[str, ...] = tuple(n for b in self.blocks for n in b.entry_names())
+
+    def slice(self, name: str) -> slice:
+        """Slice of block ``name``."""
+        try:
+            return self._slices[name]
+        except KeyError:
+            raise KeyError(f"no block {name!r}; blocks: {list(self._slices)}") from None
+
+    def index(self, name: str) -> int:
+        """Index of the single-entry block ``name``."""
+        s = self.slice(name)
+        if s.stop - s.start != 1:
+            raise KeyError(f"block {name!r} has {s.stop - s.start} entries: use slice()")
+        return s.start
+
+    def structure(self) -> dict[str, int]:
+        """Block name -> number of entries, in order (Gymnasium's ``observation_structure``)."""
+        return {b.name: b.count for b in self.blocks}
+
+    def units(self) -> tuple[str, ...]:
+        """Unit of every entry."""
+        return tuple(b.unit for b in self.blocks for _ in range(b.count))
+
+    def scales(self, blocks: Sequence[str]) -> np.ndarray:
+        """Reference magnitudes of the entries of ``blocks`` (fixed scales only), in order."""
+        out = []
+        for name in blocks:
+            b = self.blocks[list(self._slices).index(name)]
+            if b.scale is None:
+                raise ValueError(f"block {name!r} has a per-episode scale")
+            out += list(b.scale) if isinstance(b.scale, tuple) else [b.scale] * b.count
+        return np.array(out, dtype=np.float64)
+
+
+_LAT_YAW = (N_LATERAL_DAMPERS, N_YAW_DAMPERS)
+
+
+def _per_damper(lateral: float, yaw: float) -> tuple[float, ...]:
+    return (lateral,) * _LAT_YAW[0] + (yaw,) * _LAT_YAW[1]
+
+
+#: the six damper commands in [-1, 1]; command u gives the actuator force u F_max
+ACTIONS = NamedLayout([
+    Block("lateral_damper", N_LATERAL_DAMPERS, "-", 1.0,
+          "lateral damper command at box j (x F_max of the lateral actuator)"),
+    Block("yaw_damper", N_YAW_DAMPERS, "-", 1.0,
+          "yaw damper command at wheelset w (x F_max of the yaw actuator)"),
+])
+
+#: the ``sensors`` observation: what a test wagon could carry, each signal divided by its
+#: reference magnitude (typical peaks of the passive laden/empty Kbps on QN2 track,
+#: 100-160 km/h)
+SENSORS = NamedLayout([
+    Block("cb_acc_y", L.N_WS, "m/s^2", 1.5, "carbody floor lateral acceleration above ws w"),
+    Block("cb_yaw_rate", 1, "rad/s", 0.015, "carbody yaw rate (gyro)"),
+    Block("box_acc_y", L.N_WS, "m/s^2", 3.0,
+          "axlebox lateral acceleration of ws w (mean over the control period)"),
+    Block("damper_stroke", N_ACTIONS, "m", _per_damper(0.008, 0.002),
+          "damper strokes: lateral 8 mm, yaw 2 mm"),
+    Block("damper_rate", N_ACTIONS, "m/s", _per_damper(0.1, 0.03),
+          "damper stroke rates: lateral 0.1 m/s, yaw 0.03 m/s"),
+    Block("damper_force", N_ACTIONS, "N", None,
+          "damper forces (load cells) / actuator force limit of each damper"),
+    Block("speed", 1, "m/s", SPEED_SCALE, "running speed / 100 km/h"),
+    Block("action", N_ACTIONS, "-", 1.0, "last action (already in [-1, 1])"),
+])
+
+#: the ``full`` observation: the whole state minus the static equilibrium, per-coordinate
+#: scaled (``observations.full_state_scale``), then speed and last action
+FULL = NamedLayout([
+    Block("state", L.N_STATE, "SI", None, "simulator state minus the static equilibrium",
+          tuple(L.state_names())),
+    Block("speed", 1, "m/s", SPEED_SCALE, "running speed / 100 km/h"),
+    Block("action", N_ACTIONS, "-", 1.0, "last action"),
+])
+
+#: damper sub-slices shared by the actions and the per-damper observation blocks
+LATERAL = slice(0, N_LATERAL_DAMPERS)
+YAW = slice(N_LATERAL_DAMPERS, N_ACTIONS)
+
+
+def observation_layout(full: bool) -> NamedLayout:
+    """The layout of the ``full`` or the ``sensors`` observation."""
+    return FULL if full else SENSORS
