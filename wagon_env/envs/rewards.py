@@ -70,6 +70,7 @@ class RewardTerm:
 
     name: str
     weight: float
+    definition: str
     reference: str
     compute: TermFunction | None
     settings: tuple[Setting, ...] = ()
@@ -112,16 +113,26 @@ def _effort(rows: np.ndarray, x: np.ndarray, const: Mapping[str, np.ndarray],
 
 #: the reward terms, in the order of the reward sum and of ``info["reward_<term>"]``
 REWARD_TERMS: tuple[RewardTerm, ...] = (
-    RewardTerm("hunting", 1.0, "flange clearance y_ref", _hunting,
+    RewardTerm("hunting", 1.0, "mean over wheelsets of (y_ws / y_ref)^2, y_ws the wheelset "
+               "lateral position relative to the irregular track centre line",
+               "y_ref = 7 mm, flange clearance of S1002 on 1435 mm", _hunting,
                (Setting("hunting_reference", 0.007, 1e-4, 0.05, "m"),)),
-    RewardTerm("carbody_acc", 1.0, "EN 14363 rms limit a_ref", _carbody_acc,
+    RewardTerm("carbody_acc", 1.0, "mean over the two floor points of (a_y / a_ref)^2",
+               "a_ref = 1.3 m/s^2, EN 14363 rms limit for freight (the episode mean of the "
+               "term is (rms / limit)^2)", _carbody_acc,
                (Setting("carbody_acc_reference", 1.3, 0.01, 20.0, "m/s^2"),)),
-    RewardTerm("track_force", 1.0, "Prud'homme limit alpha (10 kN + P / 3)", _track_force,
+    RewardTerm("track_force", 1.0, "mean over wheelsets of (sum Y / sum Y_lim)^2",
+               "Prud'homme: sum Y_lim = alpha (10 kN + P/3), P = 2 Q0 static axle load, "
+               "alpha = 0.85 (EN 14363, freight)", _track_force,
                (Setting("prudhomme_alpha", 0.85, 0.1, 2.0, "-"),)),
-    RewardTerm("effort", 0.1, "actuator force limit F_max (x v_ref for power)", _effort,
+    RewardTerm("effort", 0.1, "`force`: mean over dampers of (F_act / F_max)^2; `power`: "
+               "mean of abs(F_act v) / (F_max v_ref)",
+               "F_max the actuator force limit, v_ref = 0.1 m/s; F_act: actuator force state "
+               "(active) or damper force (semi-active)", _effort,
                (Setting("effort", "force", choices=("force", "power")),
                 Setting("velocity_reference", 0.1, 1e-3, 10.0, "m/s"))),
-    RewardTerm("termination", 1.0, "control steps left in the episode", None),
+    RewardTerm("termination", 1.0, "1 + control steps left, on the step that terminates "
+               "(set by the env)", "stopping early never pays", None),
 )
 #: settings of the reward block that belong to no single term
 COMMON_SETTINGS = (Setting("term_clip", 100.0, 1.0, 1.0e6, "-"),)
@@ -143,13 +154,12 @@ def reward_defaults() -> dict[str, Any]:
 
 
 def terms_table() -> str:
-    """Markdown table of the reward terms (docs/model/env.md)."""
-    lines = ["| term | normalising reference | default weight | settings |",
-             "|---|---|---|---|"]
+    """Markdown table of the reward terms (docs/model/env.md holds a copy, tested)."""
+    lines = ["| term | definition | normalising reference | default weight | settings |",
+             "|---|---|---|---|---|"]
     for t in REWARD_TERMS:
-        sets = ", ".join(f"`{s.key}` = {s.default!r}" + (f" {s.unit}" if s.unit != "-" else "")
-                         for s in t.settings) or "-"
-        lines.append(f"| `{t.name}` | {t.reference} | {t.weight:g} | {sets} |")
+        sets = ", ".join(f"`{s.key}`" for s in t.settings) or "-"
+        lines.append(f"| {t.name} | {t.definition} | {t.reference} | {t.weight:g} | {sets} |")
     return "\n".join(lines)
 
 
