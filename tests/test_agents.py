@@ -10,9 +10,8 @@ import numpy as np
 import pytest
 
 import wagon_env  # noqa: F401  (registers the env ids)
-from agents import episodes, metrics, scenarios
+from agents import episodes, metrics, scenarios, writers
 from agents import evaluate as ev
-from agents import writers
 from agents.controllers import (
     LinearFeedbackPolicy,
     PassivePolicy,

@@ -20,9 +20,9 @@ from typing import Any
 import numpy as np
 
 from wagon_env.config import ConfigError, check_range, load_yaml
-from wagon_env.envs.presets import MAX_SPEED, MIN_TRACK_FEATURE_START
+from wagon_env.envs.presets import MIN_TRACK_FEATURE_START
 from wagon_env.sim import layout as L
-from wagon_env.vehicle.params import pack_friction
+from wagon_env.vehicle.params import check_speed, pack_friction
 
 PARAM_KEYS = ("load_case", "speed", "suspension_longitudinal", "suspension_lateral",
               "contact_combination", "mu", "track", "track_seed", "disturbance_kind",
@@ -167,7 +167,7 @@ class EpisodeFactory:
             raise ValueError(f"reset options: unknown keys {unknown}; allowed {list(PARAM_KEYS)}")
         for key, value in options.items():
             if key == "speed":
-                value = check_range("options.speed", value, 0.1, MAX_SPEED, "m/s")
+                value = check_speed(value, "options.speed")
             elif key == "mu":
                 value = check_range("options.mu", value, 0.05, 0.8, "-")
             elif key == "track_seed":

@@ -12,17 +12,17 @@ from __future__ import annotations
 import copy
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
 from wagon_env.config import ConfigError, check_choice, check_range, deep_merge, load_yaml, set_path
 from wagon_env.envs.rewards import TERMS, WEIGHT_RANGE, reward_defaults, reward_settings
+from wagon_env.vehicle.params import MAX_SPEED, check_speed
 
 DAMPER_MODES = ("active", "semi-active", "active+passive")
 OBSERVATIONS = ("sensors", "full")
 ACTION_BOUNDS = ("clip", "raise")
 DISTURBANCES = ("kick", "initial_state", "none")
-MAX_SPEED = 400.0 / 3.6  # m/s, the simulator's limit
 # kicks and irregularities must start ahead of the leading wheelset (at +a <= 7 m, the
 # semi-wheelbase limit of the wagon configs) so that the static equilibrium is on ideal track
 MIN_TRACK_FEATURE_START = 10.0  # m
@@ -68,20 +68,26 @@ def _unknown(field: str, given: Mapping[str, Any], allowed: Mapping[str, Any]) -
         raise ConfigError(f"{field}: unknown keys {extra}; allowed {sorted(allowed)}")
 
 
-def _interval(field: str, value: Any, lo: float, hi: float, unit: str) -> tuple[float, float]:
-    """A scalar (fixed) or a [low, high] pair, both inside [lo, hi]."""
+def _interval(field: str, value: Any, lo: float, hi: float, unit: str,
+              check: Callable[[Any, str], float] | None = None) -> tuple[float, float]:
+    """A scalar (fixed) or a [low, high] pair, both inside [lo, hi] (or passing
+    ``check(value, field)``)."""
+    if check is None:
+        def check(v: Any, f: str) -> float:
+            return check_range(f, v, lo, hi, unit)
+
     if isinstance(value, Mapping):
         _unknown(field, value, {"low": 0, "high": 0})
         value = [value.get("low"), value.get("high")]
     if isinstance(value, list | tuple):
         if len(value) != 2:
             raise ConfigError(f"{field} = {value!r} must be a number or a [low, high] pair")
-        a = check_range(f"{field}[0]", value[0], lo, hi, unit)
-        b = check_range(f"{field}[1]", value[1], lo, hi, unit)
+        a = check(value[0], f"{field}[0]")
+        b = check(value[1], f"{field}[1]")
         if a > b:
             raise ConfigError(f"{field} = {value!r}: low must not exceed high")
         return (a, b)
-    x = check_range(field, value, lo, hi, unit)
+    x = check(value, field)
     return (x, x)
 
 
@@ -167,7 +173,7 @@ def validate_preset(cfg: Mapping[str, Any]) -> dict[str, Any]:
     _unknown("randomise", rnd, DEFAULTS["randomise"])
     r: dict[str, Any] = {}
     r["load_case"] = _names("randomise.load_case", rnd["load_case"], allow_none=False)
-    r["speed"] = _interval("randomise.speed", rnd["speed"], 0.1, MAX_SPEED, "m/s")
+    r["speed"] = _interval("randomise.speed", rnd["speed"], 0.0, MAX_SPEED, "m/s", check_speed)
     for key in ("suspension_longitudinal", "suspension_lateral", "contact_combination"):
         r[key] = _names(f"randomise.{key}", rnd[key])
     r["mu"] = None if rnd["mu"] is None else _interval("randomise.mu", rnd["mu"], 0.05, 0.8, "-")

@@ -15,14 +15,13 @@ from typing import Any
 
 import numpy as np
 
-from wagon_env.config import ConfigError
 from wagon_env.sim import kernel as K
 from wagon_env.sim import layout as L
 from wagon_env.sim import outputs as O
 from wagon_env.sim.result import SimulationResult
 from wagon_env.sim.static import static_equilibrium
 from wagon_env.vehicle import pindex as p
-from wagon_env.vehicle.params import load_config, pack_parameters
+from wagon_env.vehicle.params import check_speed, load_config, pack_parameters
 from wagon_env.vehicle.parts import ContactArrays, build_contact, memory_size
 
 
@@ -63,16 +62,12 @@ class Simulator:
         self.record_every = max(1, int(round(float(sim_cfg["output_interval"]) / self.dt)))
         if speed is None:
             speed = float(self.config.get("run", {}).get("speed", 100.0 / 3.6))
-        if not (0.0 < speed <= 400.0 / 3.6):
-            raise ConfigError(f"speed = {speed!r} m/s is outside the allowed range (0, 111.1] m/s"
-                              " (0-400 km/h)")
+        speed = check_speed(speed)
         self._track_spec = track
         self._track_seed = track_seed
         self.track = build_track(track, seed=track_seed)
         self.contact = build_contact(self.config) if contact is None else contact
-        self.P = pack_parameters(self.config, speed)
-        self.P[p.R0] = self.contact.r0
-        self.P[p.G_SHEAR] = self.contact.model.G
+        self.P = pack_parameters(self.config, speed, self.contact)
         self._record = record
         self.x = np.zeros(L.N_STATE)
         self.mem = np.zeros(memory_size())
@@ -90,9 +85,7 @@ class Simulator:
 
     @speed.setter
     def speed(self, value: float) -> None:
-        if not (0.0 < value <= 400.0 / 3.6):
-            raise ValueError(f"speed = {value!r} m/s is outside (0, 111.1] m/s")
-        self.P[p.SPEED] = value
+        self.P[p.SPEED] = check_speed(value)
 
     @property
     def state(self) -> np.ndarray:

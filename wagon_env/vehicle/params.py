@@ -26,8 +26,17 @@ from wagon_env.suspension.cases import (
 from wagon_env.suspension.dampers import DA_SIZE, DP_SIZE
 from wagon_env.suspension.horizontal import HP_SIZE
 from wagon_env.vehicle import pindex as p
+from wagon_env.vehicle.parts import ContactArrays, contact_constants
 
 GRAVITY = 9.81  # m/s^2
+#: highest running speed the model admits [m/s] (400 km/h); the lowest is > 0
+MAX_SPEED = 400.0 / 3.6
+
+
+def check_speed(value: Any, field: str = "speed") -> float:
+    """The one validator of a running speed [m/s]: a number in (0, MAX_SPEED]; raises
+    ConfigError (a ValueError) naming ``field``, the value and the range."""
+    return check_range(field, value, 0.0, MAX_SPEED, "m/s (0-400 km/h)", lo_open=True)
 
 # (dotted field, low, high, unit): validated before any run starts
 RANGES: list[tuple[str, float, float, str]] = [
@@ -211,10 +220,18 @@ def suspension_cases(cfg: Mapping[str, Any]) -> dict[str, Any]:
     return load_suspension_cases(str(cfg["suspension_cases"].get("file", "suspension")))
 
 
-def pack_parameters(cfg: Mapping[str, Any], speed: float = 0.0) -> np.ndarray:
-    """Fill the flat parameter vector (index names in ``wagon_env.vehicle.pindex``)."""
+def pack_parameters(cfg: Mapping[str, Any], speed: float = 0.0,
+                    contact: ContactArrays | None = None) -> np.ndarray:
+    """Fill the flat parameter vector (index names in ``wagon_env.vehicle.pindex``), every
+    entry from one source: the wheel radius and the shear modulus from the contact
+    combination (``contact``, the built tables, or its setup), the rest from ``cfg``."""
     P = np.zeros(p.N_PARAMS)
     geo = cfg["geometry"]
+    r0, g_shear = contact_constants(cfg, contact)
+    if abs(float(geo["wheel_radius"]) - r0) > 1e-9:
+        raise ConfigError(f"geometry.wheel_radius = {geo['wheel_radius']} m differs from the "
+                          f"nominal rolling radius {r0} m of contact combination "
+                          f"{cfg['contact']['combination']!r}: they must agree")
     susp = suspension_cases(cfg)
     sgeo = susp["geometry"]
     cb = carbody_properties(cfg)
@@ -223,10 +240,10 @@ def pack_parameters(cfg: Mapping[str, Any], speed: float = 0.0) -> np.ndarray:
     P[p.SPEED] = speed
     P[p.A] = geo["semi_wheelbase"]
     P[p.BL] = sgeo["b_l"]
-    P[p.R0] = geo["wheel_radius"]
+    P[p.R0] = r0
     P[p.H_CG] = cfg["carbody"]["mass_centre_height"]
     P[p.H_LINK] = geo["link_height"]
-    P[p.H_BOX] = geo["wheel_radius"] + sgeo["h_box"]
+    P[p.H_BOX] = r0 + sgeo["h_box"]
     P[p.H_FLOOR] = geo["floor_height"]
     P[p.H_LDAMP] = geo["lateral_damper_height"]
     P[p.YAW_LEVER] = susp["dampers"]["yaw"]["lever"] * sgeo["b_l"]
@@ -259,7 +276,8 @@ def pack_parameters(cfg: Mapping[str, Any], speed: float = 0.0) -> np.ndarray:
     P[p.TR_KRY], P[p.TR_CRY] = tr["rail_lateral_stiffness"], tr["rail_lateral_damping"]
     P[p.TR_KRZ], P[p.TR_CRZ] = tr["rail_vertical_stiffness"], tr["rail_vertical_damping"]
     P[p.TR_KSY], P[p.TR_CSY] = tr["sleeper_lateral_stiffness"], tr["sleeper_lateral_damping"]
-    pack_friction(P, cfg["contact"])  # G: from the contact model
+    pack_friction(P, cfg["contact"])
+    P[p.G_SHEAR] = g_shear
     d = cfg["dampers"]
     P[p.D_MODE] = DAMPER_MODES[d["mode"]]
     P[p.D_BASE] = 1.0 if d.get("passive_base", False) else 0.0

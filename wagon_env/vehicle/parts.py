@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from wagon_env.config import load_yaml
 from wagon_env.contact import load_contact_model
 from wagon_env.contact.geometry import (
     G_ANGLE,
@@ -16,6 +17,7 @@ from wagon_env.contact.geometry import (
     N_POINTS,
     wheel_contact_geometry,
 )
+from wagon_env.contact.model import parse_setup
 from wagon_env.vehicle.pindex import N_MEMORY
 
 
@@ -39,6 +41,17 @@ def build_contact(cfg: Mapping[str, Any], progress: bool = True) -> ContactArray
     wheel_contact_geometry(model.geo, 1.0, 0.0, 0.0, out)
     return ContactArrays(model.geo, model.creep, model.r0, model.b0, float(out[0, G_KHERTZ]),
                          float(out[0, G_ANGLE]), model)
+
+
+def contact_constants(cfg: Mapping[str, Any], contact: ContactArrays | None = None
+                      ) -> tuple[float, float]:
+    """(nominal rolling radius r0 [m], shear modulus G [Pa]) of the wagon's contact
+    combination: the one source of both for the parameter vector. From the built tables when
+    given, else from the validated contact setup (profiles read, no tables built)."""
+    if contact is not None:
+        return float(contact.r0), float(contact.model.G)
+    setup = parse_setup(load_yaml(cfg["contact"]["combination"], folder="contact"))
+    return 0.5 * (setup.radius_left + setup.radius_right), float(setup.G)
 
 
 def memory_size() -> int:
