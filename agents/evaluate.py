@@ -116,8 +116,7 @@ def evaluate(policies: Sequence[str], scenarios: Sequence[str], *, episodes: int
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Arguments of ``wagon-env evaluate``."""
     parser.add_argument("--policies", nargs="+", default=list(DEFAULT_POLICIES),
-                        help="passive | kbps | viscous | viscous-best | skyhook | lqr | "
-                        "reference | path/to/model.zip")
+                        help=" | ".join((*CONTROLLERS, "reference", "path/to/model.zip")))
     parser.add_argument("--model", action="append", default=[],
                         help="trained model zip to add to the policies (repeatable)")
     parser.add_argument("--scenarios", nargs="+", default=list(DEFAULT_SCENARIOS))

@@ -22,6 +22,14 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import yaml
+from tqdm import tqdm
+
+from agents.controllers import ViscousPolicy
+from agents.metrics import score_on_validation_seeds
+from wagon_env.cli import run_module
+from wagon_env.config import CONFIG_ROOT
+from wagon_env.io import atomic_savefig, atomic_write_text
 
 C_LATERAL = (0.0, 10.0e3, 30.0e3, 60.0e3, 120.0e3)  # N s/m per axlebox damper
 C_YAW = (0.0, 30.0e3, 100.0e3, 200.0e3, 400.0e3)  # N s/m per yaw damper
@@ -31,11 +39,6 @@ def sweep(c_lateral: Sequence[float] = C_LATERAL, c_yaw: Sequence[float] = C_YAW
           scenario: str = "laden_120_kx3ky3_low", episodes: int = 2,
           duration: float | None = None, progress: bool = True) -> list[dict[str, Any]]:
     """Rows (c_lateral, c_yaw, rms_carbody_lat_acc, max_wheelset_lat_amp, score)."""
-    from tqdm import tqdm
-
-    from agents.controllers import ViscousPolicy
-    from agents.metrics import score_on_validation_seeds
-
     kw = {} if duration is None else {"episode": {"duration": duration}}
     grid = [(cl, cy) for cl in c_lateral for cy in c_yaw]
     candidates = ((g, ViscousPolicy(*g)) for g in tqdm(grid, desc="passive sweep",
@@ -55,9 +58,6 @@ def write(rows: Sequence[dict[str, Any]], out: str | Path, best_path: str | Path
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    import yaml
-
-    from wagon_env.io import atomic_savefig, atomic_write_text
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -98,7 +98,6 @@ def write(rows: Sequence[dict[str, Any]], out: str | Path, best_path: str | Path
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Arguments of ``wagon-env passive-sweep``."""
-    from wagon_env.config import CONFIG_ROOT
 
     parser.add_argument("--scenario", default="laden_120_kx3ky3_low")
     parser.add_argument("--episodes", type=int, default=2)
@@ -123,8 +122,6 @@ def run(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from wagon_env.cli import run_module
-
     return run_module("python -m agents.passive_sweep", __doc__, add_arguments, run, argv)
 
 

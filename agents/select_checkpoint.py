@@ -20,6 +20,11 @@ import shutil
 from pathlib import Path
 from typing import Any
 
+from agents.metrics import score_on_validation_seeds
+from agents.train import load_policy, vecnormalize_path_for
+from wagon_env.cli import run_module
+from wagon_env.io import atomic_write
+
 
 def _steps(path: Path) -> int:
     """Training steps of a checkpoint ``rl_model_<n>_steps.zip``."""
@@ -29,8 +34,6 @@ def _steps(path: Path) -> int:
 def score_checkpoints(run_dir: str | Path, scenario: str = "laden_120_kx3ky3_low",
                       episodes: int = 4) -> list[dict[str, Any]]:
     """Rows (steps, path, rms_carbody_lat_acc, max_wheelset_lat_amp, score), by steps."""
-    from agents.metrics import score_on_validation_seeds
-    from agents.train import load_policy
 
     ckpts = sorted(Path(run_dir, "checkpoints").glob("rl_model_*_steps.zip"), key=_steps)
     if not ckpts:
@@ -63,9 +66,6 @@ def run(args: argparse.Namespace) -> int:
     best = min(rows, key=lambda r: r["score"])
     print(f"best: {best['path']} (score {best['score']:.3f})")
     if args.copy_to:
-        from agents.train import vecnormalize_path_for
-        from wagon_env.io import atomic_write
-
         dest = Path(args.copy_to)
         for src, name in ((best["path"], "model.zip"),
                           (vecnormalize_path_for(best["path"]), "vecnormalize.pkl")):
@@ -76,8 +76,6 @@ def run(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from wagon_env.cli import run_module
-
     return run_module("python -m agents.select_checkpoint", __doc__, add_arguments, run, argv)
 
 

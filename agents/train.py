@@ -21,6 +21,11 @@ from typing import Any
 import numpy as np
 import yaml
 
+import wagon_env  # noqa: F401  (registers the env ids)
+from wagon_env.cli import run_module
+from wagon_env.config import CONFIG_ROOT
+from wagon_env.io import atomic_savefig, atomic_write_text
+
 ALGOS = ("ppo", "sac", "td3")
 
 
@@ -37,7 +42,6 @@ def load_config(algo: str, path: str | Path | None = None) -> dict[str, Any]:
     """Hyperparameter file of ``algo`` (or ``path``) as a dict."""
     if algo not in ALGOS:
         raise ValueError(f"unknown algo {algo!r}: {', '.join(ALGOS)}")
-    from wagon_env.config import CONFIG_ROOT
 
     with open(path or CONFIG_ROOT / "agents" / f"{algo}.yml", encoding="utf-8") as f:
         cfg = yaml.safe_load(f)
@@ -148,8 +152,6 @@ def train(algo: str = "ppo", *, preset: str = "train_random", out: str | Path = 
     from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback, EvalCallback
     from stable_baselines3.common.vec_env import VecNormalize
 
-    import wagon_env  # noqa: F401  (registers the env ids)
-
     cfg = load_config(algo, config)
     n_envs = int(n_envs or cfg.get("n_envs", 8))
     timesteps = int(timesteps or cfg.get("total_timesteps", 100000))
@@ -176,7 +178,6 @@ def train(algo: str = "ppo", *, preset: str = "train_random", out: str | Path = 
     resolved = {"algo": algo, "preset": preset, "n_envs": n_envs, "timesteps": timesteps,
                 "seed": seed, "env_kwargs": dict(env_kwargs or {}), "resume": str(resume)
                 if resume else None, "config": cfg}
-    from wagon_env.io import atomic_write_text
 
     atomic_write_text(out / "config.yml", yaml.safe_dump(resolved, sort_keys=False))
     callbacks: list[Any] = []
@@ -219,8 +220,6 @@ def training_curve(run_dir: str | Path, png: str | Path | None = None) -> Path |
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-
-    from wagon_env.io import atomic_savefig
 
     run_dir = Path(run_dir)
     mon = run_dir / "monitor.csv"
@@ -302,8 +301,6 @@ def run(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from wagon_env.cli import run_module
-
     return run_module("python -m agents.train", __doc__, add_arguments, run, argv)
 
 

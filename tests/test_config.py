@@ -32,7 +32,9 @@ def test_kalker_factor_follows_mu_as_the_thesis_states():
     assert factor("kbps_laden", **{"contact.mu": 0.8}) == 1.0  # never above Kalker's own
     assert factor("kbps_laden", **{"contact.kalker_reference_mu": None,
                                    "contact.mu": 0.3}) == 0.667  # constant when null
-    assert factor("hbbills") == 1.0  # sec. 4.2: factors set to 1 (at mu 0.3)
+    # sec. 4.2: factors set to 1 (at mu 0.3); from the config's contact block (packing the
+    # whole vector needs its contact combination s1002_60e1_1in30_1435, not in configs/contact)
+    assert kalker_factor(load_config("hbbills")["contact"]) == 1.0
     assert kalker_factor({"mu": 0.2, "kalker_reduction": 0.5, "kalker_reference_mu": 0.4}) == 0.25
     with pytest.raises(ConfigError, match="contact.kalker_reference_mu = 0"):
         load_config("kbps_laden", {"contact.kalker_reference_mu": 0.0})

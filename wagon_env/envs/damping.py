@@ -28,6 +28,7 @@ from wagon_env.envs import observations as obs_mod
 from wagon_env.envs.episode import EpisodeFactory
 from wagon_env.envs.layouts import ACTIONS, observation_layout
 from wagon_env.envs.presets import load_preset
+from wagon_env.envs.render import Renderer, display_available
 from wagon_env.envs.rewards import (
     DIAGNOSTICS,
     INFO_TERMS,
@@ -39,6 +40,7 @@ from wagon_env.envs.rewards import (
     RewardModel,
 )
 from wagon_env.sim import layout as L
+from wagon_env.sim.simulator import SimulationError
 from wagon_env.vehicle import pindex as p
 
 
@@ -96,8 +98,6 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
     def __init__(self, preset: str | os.PathLike | Mapping[str, Any] = "laden_120", *,
                  render_mode: str | None = None, record: bool = False,
                  overrides: Mapping[str, Any] | None = None, **kwargs: Any) -> None:
-        from wagon_env.envs.render import display_available
-
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode = {render_mode!r} is not allowed; choose one of "
                              f"{self.metadata['render_modes']} or None")
@@ -119,8 +119,6 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
                          "render_modes": ["rgb_array"] + (["human"] if display_available()
                                                           else [])}
         if render_mode is not None:
-            from wagon_env.envs.render import Renderer
-
             self._renderer = Renderer(self.control_period)
 
     # ------------------------------------------------------------------ gym API
@@ -164,8 +162,6 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
         a, clipped = self._check_action(action)
         self._k += 1
         failure = ""
-        from wagon_env.sim.simulator import SimulationError
-
         try:
             self.sim.step(self.n_substeps, a)
         except SimulationError as exc:
@@ -224,8 +220,6 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
         if self.sim is None:
             raise RuntimeError("call reset() before render()")
         if self._renderer is None:  # after unpickling: traces restart here
-            from wagon_env.envs.render import Renderer
-
             self._renderer = Renderer(self.control_period)
             self._renderer.add(self.sim, self.sim.measure(), self._action[0])
         frame = self._renderer.frame(self.sim, self.episode)

@@ -17,12 +17,16 @@ from collections import OrderedDict
 from collections.abc import Mapping
 from typing import Any
 
+import gymnasium
 import numpy as np
 
-from wagon_env.config import ConfigError, check_range, load_yaml
+from wagon_env.config import ConfigError, check_range, load_yaml, set_path
 from wagon_env.envs.presets import MIN_TRACK_FEATURE_START
 from wagon_env.sim import layout as L
-from wagon_env.vehicle.params import check_speed, pack_friction
+from wagon_env.sim.simulator import Simulator
+from wagon_env.track.track import build_track, validate_track_config
+from wagon_env.vehicle.params import check_speed, load_config, pack_friction
+from wagon_env.vehicle.parts import build_contact
 
 PARAM_KEYS = ("load_case", "speed", "suspension_longitudinal", "suspension_lateral",
               "contact_combination", "mu", "track", "track_seed", "disturbance_kind",
@@ -42,8 +46,6 @@ class EpisodeFactory:
     """Validates a preset against the wagon/track configs and builds episodes from it."""
 
     def __init__(self, spec: Mapping[str, Any], record: bool = False) -> None:
-        from wagon_env.vehicle.params import load_config
-
         self.spec = spec
         self.record = record
         rnd = spec["randomise"]
@@ -80,9 +82,6 @@ class EpisodeFactory:
         """Each listed suspension / contact case and mu bound must resolve for each wagon;
         the contact tables of each combination are loaded once (built and disk-cached on
         first use) and shared by every Simulator of that combination."""
-        from wagon_env.vehicle.params import load_config
-        from wagon_env.vehicle.parts import build_contact
-
         rnd = self.spec["randomise"]
         fields = {"suspension_longitudinal": "suspension_cases.longitudinal",
                   "suspension_lateral": "suspension_cases.lateral",
@@ -106,8 +105,6 @@ class EpisodeFactory:
                 raise ConfigError(f"contact combination {combo!r}: {exc}") from None
 
     def _check_tracks(self) -> None:
-        from wagon_env.track.track import validate_track_config
-
         for name in self._tracks:
             dist = self.spec["disturbance"]
             lo, hi = dist["position"]
@@ -187,8 +184,6 @@ class EpisodeFactory:
                 value = check_range("options.disturbance_position", value,
                                     MIN_TRACK_FEATURE_START, 1.0e4, "m")
             params[key] = value
-        from wagon_env.track.track import validate_track_config
-
         validate_track_config(self.track_config(params))
 
     # ------------------------------------------------------------------ building
@@ -196,9 +191,6 @@ class EpisodeFactory:
                      ) -> dict[str, Any]:
         """Wagon config of an episode (a fresh copy), validated unless ``validate=False``
         (the Simulator validates what it is given anyway)."""
-        from wagon_env.config import set_path
-        from wagon_env.vehicle.params import load_config
-
         cfg = copy.deepcopy(self._wagons[params["load_case"]])
         for key, path in (("suspension_longitudinal", "suspension_cases.longitudinal"),
                           ("suspension_lateral", "suspension_cases.lateral"),
@@ -236,8 +228,6 @@ class EpisodeFactory:
         generator, so still deterministic), at most ``MAX_REDRAWS`` times, with a warning;
         ``params["redraws"]`` counts them.
         """
-        import gymnasium
-
         failures: list[str] = []
         for _ in range(MAX_REDRAWS + 1):
             params = self.draw(rng, options)
@@ -256,9 +246,6 @@ class EpisodeFactory:
     def simulator(self, params: Mapping[str, Any]) -> tuple[Any, np.ndarray]:
         """A reset Simulator for the episode, with the initial disturbance applied, and the
         static equilibrium state (before the disturbance)."""
-        from wagon_env.sim.simulator import Simulator
-        from wagon_env.track.track import build_track
-
         # mu only scales the creep forces (P[MU]); the static equilibrium (creep off) and
         # the contact tables do not depend on it, so one cached Simulator serves every mu
         key = (params["load_case"], params["suspension_longitudinal"],
