@@ -15,7 +15,7 @@ idx   signal                                     scale (clip at 5 x scale)
 9-10  yaw damper strokes, ws 0, 1                2 mm
 11-14 lateral damper stroke rates                0.1 m/s
 15-16 yaw damper stroke rates                    0.03 m/s
-17-22 damper forces (load cells), 6 dampers      actuator force limit of each damper
+17-22 damper forces (load cells), each damper   actuator force limit of each damper
 23    running speed                              100 km/h (27.8 m/s), clip [0, 5]
 24-29 last action                                1 (already in [-1, 1])
 ====  =========================================  ==========================================

@@ -59,7 +59,6 @@ DEFAULTS: dict[str, Any] = {
     },
 }
 
-TOP_KEYS = tuple(DEFAULTS)
 
 
 def _unknown(field: str, given: Mapping[str, Any], allowed: Mapping[str, Any]) -> None:

@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from wagon_env.envs.layouts import YAW
 from wagon_env.envs.observations import force_reference
 from wagon_env.sim import layout as L
 from wagon_env.sim import outputs as O
@@ -47,12 +48,13 @@ class Renderer:
 
     def add(self, sim: Any, row: np.ndarray, action: np.ndarray) -> None:
         """Append one control-step sample to the traces."""
-        rdy = row[O.O_RAIL_DY:O.O_RAIL_DY + 4]
+        y_ws = O.wheelset_lateral(row)
+        acc = row[O.S_ACC_Y]
         self.traces["t"].append(sim.time)
-        self.traces["y0"].append(0.5 * (rdy[0] + rdy[1]) * 1e3)
-        self.traces["y1"].append(0.5 * (rdy[2] + rdy[3]) * 1e3)
-        self.traces["a0"].append(row[O.O_ACC_Y])
-        self.traces["a1"].append(row[O.O_ACC_Y + 1])
+        self.traces["y0"].append(y_ws[0] * 1e3)
+        self.traces["y1"].append(y_ws[1] * 1e3)
+        self.traces["a0"].append(acc[0])
+        self.traces["a1"].append(acc[1])
 
     def _setup(self) -> None:
         from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -90,8 +92,8 @@ class Renderer:
         cy = np.array([-half_w, -half_w, half_w, half_w, -half_w])
         ax.plot(cx, cy + MAGNIFY * (yc + cx * psc), color="tab:blue", lw=2)
         fmax = force_reference(P[None, :])[0]
-        force = sim.measure()[O.O_DAMP_F:O.O_DAMP_F + 6] / fmax
-        for w in range(2):
+        force = sim.measure()[O.S_DAMP_F] / fmax
+        for w in range(L.N_WS):
             xw = a_half if w == 0 else -a_half
             yw, psw = x[L.ws(w, L.WS_Y)], x[L.ws(w, L.WS_YAW)]
             wy = np.array([-1.0, 1.0])
@@ -101,7 +103,7 @@ class Renderer:
                 f = force[2 * w + side]
                 y0 = (1.15 if side == 0 else -1.15) + MAGNIFY * yw
                 ax.plot([xw, xw + 1.5 * f], [y0, y0], color="tab:orange", lw=5)
-            ax.plot([xw - 0.3, xw - 0.3], [0, 1.2 * force[4 + w]], color="tab:green", lw=5)
+            ax.plot([xw - 0.3, xw - 0.3], [0, 1.2 * force[YAW][w]], color="tab:green", lw=5)
         ax.set_xlim(-half_len - 1.0, half_len + 1.0)
         ax.set_ylim(-half_w - 0.8, half_w + 0.8)
         ax.set_aspect("auto")
