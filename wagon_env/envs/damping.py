@@ -26,7 +26,7 @@ from gymnasium import spaces
 
 from wagon_env.envs import observations as obs_mod
 from wagon_env.envs.episode import EpisodeFactory
-from wagon_env.envs.layouts import ACTIONS, observation_layout
+from wagon_env.envs.layouts import ACTIONS, N_LATERAL_DAMPERS, N_YAW_DAMPERS, observation_layout
 from wagon_env.envs.presets import load_preset
 from wagon_env.envs.render import Renderer, display_available
 from wagon_env.envs.rewards import (
@@ -244,8 +244,8 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
         except (TypeError, ValueError) as exc:
             raise ValueError(f"action must be {n} numbers in [-1, 1], got {action!r}") from exc
         if a.shape != (n,):
-            raise ValueError(f"action must have shape ({n},) ({', '.join(ACTIONS.names)}), "
-                             f"got shape {a.shape}")
+            raise ValueError(f"action must have shape ({n},) ({N_LATERAL_DAMPERS} lateral + "
+                             f"{N_YAW_DAMPERS} yaw dampers), got shape {a.shape}")
         if not np.all(np.isfinite(a)):
             raise ValueError(f"action must be finite, got {a}")
         clipped = bool(np.any(a < -1.0) or np.any(a > 1.0))

@@ -46,7 +46,6 @@ WS_VY = np.array([L.vel(L.ws(w, L.WS_Y)) for w in range(L.N_WS)])
 #: sensor blocks read straight from the output sample: (sensor block, output slice)
 _FROM_OUTPUTS = (("cb_acc_y", O.S_ACC_Y), ("damper_stroke", O.S_DAMP_S),
                  ("damper_rate", O.S_DAMP_V), ("damper_force", O.S_DAMP_F))
-_FIXED = ("cb_acc_y", "cb_yaw_rate", "box_acc_y", "damper_stroke", "damper_rate")
 
 
 def force_reference(P: np.ndarray) -> np.ndarray:
@@ -69,13 +68,11 @@ def sensor_bounds() -> tuple[np.ndarray, np.ndarray]:
 
 def sensor_inverse_scale(P: np.ndarray) -> np.ndarray:
     """(N, SENSORS.size) factors that turn the raw signals into the scaled observation."""
-    n = P.shape[0]
-    inv = np.empty((n, SENSORS.size))
-    fixed = slice(SENSORS.slice(_FIXED[0]).start, SENSORS.slice(_FIXED[-1]).stop)
-    inv[:, fixed] = 1.0 / SENSORS.scales(_FIXED)
-    inv[:, SENSORS.slice("damper_force")] = 1.0 / force_reference(P)
-    inv[:, SENSORS.index("speed")] = 1.0 / SPEED_SCALE
-    inv[:, SENSORS.slice("action")] = 1.0
+    inv = np.empty((P.shape[0], SENSORS.size))
+    for block in SENSORS.blocks:
+        if block.scale is not None:  # the scale the layout declares
+            inv[:, SENSORS.slice(block.name)] = 1.0 / SENSORS.scales([block.name])
+    inv[:, SENSORS.slice("damper_force")] = 1.0 / force_reference(P)  # per episode
     return inv
 
 

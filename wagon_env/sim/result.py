@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from wagon_env.io import atomic_write
-from wagon_env.sim.outputs import FIELDS, N_OUT
+from wagon_env.sim.outputs import FIELDS, N_OUT, sum_y, y_over_q
 
 
 class SimulationResult:
@@ -32,8 +32,7 @@ class SimulationResult:
 
     def __getitem__(self, name: str) -> np.ndarray:
         if name == "sum_Y":
-            y = self["Y"]
-            return y[:, 0::2] + y[:, 1::2]
+            return sum_y(self.data)
         if name == "Y_over_Q":
             return self.y_over_q()
         if name not in FIELDS:
@@ -48,10 +47,7 @@ class SimulationResult:
 
     def y_over_q(self) -> np.ndarray:
         """Y/Q per wheel with Y taken outward (towards the field side) positive."""
-        y = self["Y"].copy()
-        y[:, 1::2] *= -1.0  # right wheels: outward is -y
-        q = np.maximum(self["Q"], 1.0)
-        return y / q
+        return y_over_q(self.data)
 
     def save(self, path: str | os.PathLike) -> None:
         """Write an npz file (data, field table, metadata) atomically."""
