@@ -6,11 +6,12 @@ import argparse
 from pathlib import Path
 
 from wagon_env.sim.plots import plot_time_series, summary
+from wagon_env.vehicle.params import DEFAULT_SPEED
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--config", default="kbps_laden", help="wagon config (configs/wagons)")
-    parser.add_argument("--speed", type=float, default=100.0, help="speed [km/h]")
+    parser.add_argument("--speed", type=float, default=DEFAULT_SPEED * 3.6, help="speed [km/h]")
     parser.add_argument("--duration", type=float, default=10.0, help="simulated time [s]")
     parser.add_argument("--track", default="tangent_kick", help="track config (configs/tracks)")
     parser.add_argument("--seed", type=int, default=None, help="irregularity seed")

@@ -21,7 +21,7 @@ from wagon_env.sim import outputs as O
 from wagon_env.sim.result import SimulationResult
 from wagon_env.sim.static import static_equilibrium
 from wagon_env.vehicle import pindex as p
-from wagon_env.vehicle.params import check_speed, load_config, pack_parameters
+from wagon_env.vehicle.params import DEFAULT_SPEED, check_speed, load_config, pack_parameters
 from wagon_env.vehicle.parts import ContactArrays, build_contact, memory_size
 
 
@@ -61,7 +61,7 @@ class Simulator:
         self.dt = float(sim_cfg["dt"])
         self.record_every = max(1, int(round(float(sim_cfg["output_interval"]) / self.dt)))
         if speed is None:
-            speed = float(self.config.get("run", {}).get("speed", 100.0 / 3.6))
+            speed = float(self.config.get("run", {}).get("speed", DEFAULT_SPEED))
         speed = check_speed(speed)
         self._track_spec = track
         self._track_seed = track_seed

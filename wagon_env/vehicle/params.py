@@ -31,6 +31,8 @@ from wagon_env.vehicle.parts import ContactArrays, contact_constants
 GRAVITY = 9.81  # m/s^2
 #: highest running speed the model admits [m/s] (400 km/h); the lowest is > 0
 MAX_SPEED = 400.0 / 3.6
+#: running speed of a Simulator (and ``wagon-env simulate``) when none is given [m/s]
+DEFAULT_SPEED = 100.0 / 3.6
 
 
 def check_speed(value: Any, field: str = "speed") -> float:
