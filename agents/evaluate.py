@@ -47,6 +47,7 @@ from agents.episodes import critical_speed, run_on_seeds
 from agents.metrics import metrics
 from agents.scenarios import DEFAULT_SCENARIOS, HELD_OUT_SEED, parse_scenario
 from agents.writers import write_results
+from wagon_env.cli import run_module
 from wagon_env.config import deep_merge
 from wagon_env.envs import ENV_ID
 
@@ -160,8 +161,6 @@ def run(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from wagon_env.cli import run_module
-
     return run_module("python -m agents.evaluate", __doc__, add_arguments, run, argv)
 
 

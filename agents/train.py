@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 import yaml
+from tqdm.auto import tqdm
 
 import wagon_env  # noqa: F401  (registers the env ids)
 from wagon_env.cli import run_module
@@ -82,7 +83,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def _progress_callback(total: int) -> Any:
     """tqdm progress bar as an SB3 callback (SB3's own needs rich as well)."""
     from stable_baselines3.common.callbacks import BaseCallback
-    from tqdm.auto import tqdm
 
     class TqdmCallback(BaseCallback):
         def _on_training_start(self) -> None:

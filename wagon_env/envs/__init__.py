@@ -8,7 +8,10 @@ first attribute access.
 
 from __future__ import annotations
 
+import importlib
 from typing import Any
+
+import gymnasium
 
 ENV_ID = "wagon_env/WagonDamping-v0"
 ENTRY_POINT = "wagon_env.envs.damping:WagonDampingEnv"
@@ -24,8 +27,6 @@ _LAZY = {
 
 def register_envs() -> None:
     """Register the env ids with Gymnasium (idempotent)."""
-    import gymnasium
-
     if ENV_ID not in gymnasium.registry:
         gymnasium.register(id=ENV_ID, entry_point=ENTRY_POINT,
                            vector_entry_point=VECTOR_ENTRY_POINT)
@@ -36,8 +37,6 @@ register_envs()
 
 def __getattr__(name: str) -> Any:
     if name in _LAZY:
-        import importlib
-
         return getattr(importlib.import_module(_LAZY[name]), name)
     raise AttributeError(f"module 'wagon_env.envs' has no attribute {name!r}")
 
