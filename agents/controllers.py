@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from agents.lqr import LQRPolicy
+import agents.lqr  # noqa: F401  (registers ``lqr`` next to its class)
 from agents.policies import REGISTRY, State, batch_obs, register_controller
 from wagon_env.config import CONFIG_ROOT
 from wagon_env.envs.layouts import LATERAL, N_ACTIONS, SENSORS, YAW
@@ -181,10 +181,8 @@ register_controller("viscous-best", lambda period: ViscousPolicy(**best_viscous_
                     "best viscous setting of python -m agents.passive_sweep")
 register_controller("skyhook", lambda period: SkyhookPolicy(control_period=period),
                     "skyhook damping of the carbody lateral and yaw motion")
-register_controller("lqr", lambda period: LQRPolicy(),
-                    "full-state LQR on the linearised laden wagon at 120 km/h (agents/lqr.py)",
-                    env_kwargs={"observation": "full"})
 
+#: every registered controller name (this module's and ``agents.lqr``'s)
 CONTROLLERS = tuple(REGISTRY)
 
 

@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from agents.policies import batch_obs
+from agents.policies import batch_obs, register_controller
 from wagon_env.envs.layouts import FULL
 
 #: state weights in scaled units (see ``wagon_env.envs.observations.full_state_scale``)
@@ -124,8 +124,8 @@ def closed_loop_growth(A: np.ndarray, B: np.ndarray, scale: np.ndarray,
 
 class LQRPolicy:
     """u = clip(-K obs[state], -1, 1) on the env's ``full`` observation (block ``state`` of
-    ``wagon_env.envs.layouts.FULL``; see module doc). Registered in ``agents.controllers``
-    with the ``full`` observation it needs."""
+    ``wagon_env.envs.layouts.FULL``; see module doc). Registered as ``lqr`` with the ``full``
+    observation it needs."""
 
     def __init__(self, config: str = "kbps_laden", speed: float = 120.0 / 3.6,
                  r: float = 0.1, weights: Mapping[str, float] | None = None,
@@ -144,3 +144,8 @@ class LQRPolicy:
         state_obs = arr[:, FULL.slice("state")]
         action = np.clip(-state_obs @ self.gain.T, -1.0, 1.0).astype(np.float32)
         return (action[0] if single else action), state
+
+
+register_controller("lqr", lambda period: LQRPolicy(),
+                    "full-state LQR on the linearised laden wagon at 120 km/h (agents/lqr.py)",
+                    env_kwargs={"observation": "full"})
