@@ -34,6 +34,7 @@ docs/results``), with a progress bar over the (scenario, policy) rows.
 from __future__ import annotations
 
 import argparse
+import difflib
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -79,8 +80,10 @@ def check_policy_spec(spec: str, normalize: bool = True) -> Path | None:
         hint = f"; did you mean {inside}?" if inside.is_file() else ""
         raise ValueError(f"--policies: {spec!r} is a folder, not a model zip{hint}")
     if not spec.endswith(".zip") and spec != "reference":
+        close = difflib.get_close_matches(spec, [*CONTROLLERS, "reference"], n=1)
+        hint = f"; did you mean {close[0]}?" if close else ""
         raise ValueError(f"--policies: {spec!r} is not one of {', '.join(CONTROLLERS)}, "
-                         "reference or a model .zip")
+                         f"reference or a model .zip{hint}")
     if not path.is_file():
         raise ValueError(f"--policies: model {str(path)!r} does not exist")
     norm = vecnormalize_path_for(path)

@@ -43,7 +43,9 @@ def test_missing_zip(tmp_path):
 
 
 def test_unknown_policy_name():
-    with pytest.raises(ValueError, match=r"'skyhok' is not one of passive, .*, reference or"):
+    pattern = (r"'skyhok' is not one of .*passive.*, reference or a model \.zip; "
+               r"did you mean skyhook\?")
+    with pytest.raises(ValueError, match=pattern):
         check_policy_spec("skyhok")
 
 
