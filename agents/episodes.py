@@ -25,16 +25,18 @@ from wagon_env.vehicle import pindex as p
 #: oscillation amplitude of the leading wheelset that counts as surviving on a ramp [m]
 SURVIVAL_AMPLITUDE = 5.0e-4
 #: the per-step records of :func:`run_episode`
-RECORDS = ("acc", "ws_y", "Y", "sumY", "yq", "F", "P")
+RECORDS = ("t", "acc", "ws_y", "Y", "sumY", "yq", "q_ratio", "F", "P")
 
 
 def run_episode(env: Any, policy: Any, seed: int, options: Mapping[str, Any] | None = None
                 ) -> dict[str, Any]:
     """One episode; per-step samples of the evaluation signals (``RECORDS``) and the
     rewards."""
-    obs, _ = env.reset(seed=seed, options=dict(options or {}))
+    obs, reset_info = env.reset(seed=seed, options=dict(options or {}))
+    t0 = float(reset_info["time"])
     base = env.unwrapped
     semi = bool(base.sim.P[p.D_MODE] == p.DAMPER_SEMI)
+    q0 = float(base.sim.P[p.Q0])
     state, start = None, np.ones(1, dtype=bool)
     rec: dict[str, list[np.ndarray]] = {k: [] for k in RECORDS}
     rewards: list[float] = []
@@ -53,15 +55,19 @@ def run_episode(env: Any, policy: Any, seed: int, options: Mapping[str, Any] | N
         row = base.last_row
         x = base.sim.x
         f = row[O.S_DAMP_F] if semi else x[L.D0:L.D0 + L.N_DAMPER]
+        rec["t"].append(np.array([info["time"] - t0]))
         rec["acc"].append(row[O.S_ACC_Y].copy())
         rec["ws_y"].append(O.wheelset_lateral(row))
         rec["Y"].append(row[O.S_Y].copy())
         rec["sumY"].append(O.sum_y(row))
         rec["yq"].append(O.y_over_q(row))
+        rec["q_ratio"].append(row[O.S_Q] / q0)
         rec["F"].append(np.asarray(f, dtype=float).copy())
         rec["P"].append(np.abs(f * row[O.S_DAMP_V]))
     out: dict[str, Any] = {k: np.array(v).reshape(len(v), -1) for k, v in rec.items()}
     out["rewards"] = np.array(rewards)
+    #: Prud'homme limit of this wagon, alpha (10 kN + 2 Q0 / 3) [N] (EN 14363; as the reward)
+    out["sumY_limit"] = float(base.model.alpha * (1.0e4 + 2.0 * q0 / 3.0))
     out["termination_reason"] = reason
     return out
 
@@ -86,7 +92,7 @@ def ramp_speeds(v_start_kmh: float = 160.0, v_stop_kmh: float = 50.0,
 
 def critical_speed(policy: Any, preset: str, options: Mapping[str, Any] | None = None, *,
                    env_kwargs: Mapping[str, Any] | None = None, step_kmh: float = 10.0,
-                   hold: float = 6.0, v_start_kmh: float = 160.0, v_stop_kmh: float = 50.0,
+                   hold: float = 6.0, v_start_kmh: float = 220.0, v_stop_kmh: float = 50.0,
                    kick: float = 0.006, seed: int = 0) -> dict[str, Any]:
     """Speed ramp with the controller in the loop (thesis ch. 5 method, coarse).
 
@@ -133,3 +139,27 @@ def critical_speed(policy: Any, preset: str, options: Mapping[str, Any] | None =
     v_crit = float(speeds[alive].min()) if alive.any() else float("nan")
     return {"speed": speeds, "amplitude": amps_arr, "stopped": stopped,
             "critical_speed": v_crit}
+
+
+#: start of the twin ramp [km/h]: as the validation's 140 km/h twins
+#: (``wagon_env.analysis.validation.branch_twin``), where a kick from rest settles on the
+#: carbody-hunting branch that a ramp from 220 km/h (flange to flange) passes below
+TWIN_START_KMH = 140.0
+
+
+def critical_speed_twin(policy: Any, preset: str, options: Mapping[str, Any] | None = None,
+                        *, v_start_kmh: float = 220.0, twin_start_kmh: float = TWIN_START_KMH,
+                        **kwargs: Any) -> dict[str, Any]:
+    """:func:`critical_speed` from ``v_start_kmh`` and from its twin start ``twin_start_kmh``
+    (skipped if not below ``v_start_kmh``); the critical speed is the lower of the two.
+    ``stable_to_top``: no oscillation survives anywhere on either ramp (the wagon with this
+    controller is stable up to ``v_start_kmh``, the ramp top), which is not a missing value."""
+    main = critical_speed(policy, preset, options, v_start_kmh=v_start_kmh, **kwargs)
+    ramps = [main]
+    if twin_start_kmh < v_start_kmh:
+        ramps.append(critical_speed(policy, preset, options, v_start_kmh=twin_start_kmh,
+                                    **kwargs))
+    finite = [r["critical_speed"] for r in ramps if math.isfinite(r["critical_speed"])]
+    return {**main, "critical_speed": min(finite) if finite else float("nan"),
+            "twin": ramps[1] if len(ramps) > 1 else None, "ramp_top": v_start_kmh / 3.6,
+            "stable_to_top": not finite}

@@ -8,7 +8,10 @@ suspension cases kx<i>/ky<j> and the low- (``s1002_50e3_1in30_1435``, lambda_e ~
 high-conicity (``s1002_bv50i30w_1431``, ~ 0.42) contact combination. Each (policy, scenario)
 runs ``--episodes`` episodes with env seeds ``--seed``, ``--seed`` + 1, ... on the held-out
 irregularity realisations ``HELD_OUT_SEED + seed + i`` (training presets draw their track
-seeds below 500000); the metrics are pooled over all samples (one per control step).
+seeds below 500000). Every metric pools the samples (one per control step) of one episode;
+a row gives the mean over its episodes and the 95 % bootstrap confidence interval
+(``<metric>_ci_low`` / ``<metric>_ci_high``, ``agents.stats``). The default of 10 episodes
+is the committed evaluation's; quick looks use ``--episodes 2 --no-ramp``.
 
 Policies: ``passive`` (no supplementary dampers), ``kbps`` (the test's passive viscous
 dampers), ``viscous`` / ``viscous-best`` (viscous damping through the actuators, Kbps values
@@ -17,9 +20,11 @@ linearised model, ``agents/lqr.py``), ``reference`` (the committed
 trained policy ``agents/reference/model.zip``) or a path to a model zip.
 
 The critical speed of each (policy, scenario) comes from a speed ramp with the controller in
-the loop (:func:`critical_speed`, thesis ch. 5): ideal tangent track, one lateral kick at
-160 km/h, then down in ``--ramp-step`` km/h steps held ``--ramp-hold`` s each; the lowest
-speed at which the leading-wheelset oscillation survives (amplitude above 0.5 mm).
+the loop (:func:`critical_speed_twin`, thesis ch. 5): ideal tangent track, one lateral kick
+at 220 km/h (and a twin ramp kicked at 140 km/h, as the validation's), then down in
+``--ramp-step`` km/h steps held ``--ramp-hold`` s each; the lowest speed [km/h] at which the
+leading-wheelset oscillation survives (amplitude above 0.5 mm) on either ramp.
+``stable_to_top`` marks a controller with which no oscillation survives up to 220 km/h.
 
 Modules: scenario names and seeds ``agents.scenarios``, episode runner and speed ramp
 ``agents.episodes``, metrics ``agents.metrics``, writers ``agents.writers``; this module loads
@@ -44,8 +49,8 @@ import numpy as np
 from tqdm import tqdm
 
 from agents.controllers import CONTROLLERS, controller_env_kwargs, make_controller
-from agents.episodes import critical_speed, run_on_seeds
-from agents.metrics import metrics
+from agents.episodes import critical_speed_twin, run_on_seeds
+from agents.metrics import summarise
 from agents.scenarios import DEFAULT_SCENARIOS, HELD_OUT_SEED, parse_scenario
 from agents.writers import write_results
 from wagon_env.cli import run_module
@@ -152,13 +157,15 @@ def evaluate(policies: Sequence[str], scenarios: Sequence[str], *, episodes: int
                                  normalize=normalize)
             eps = run_on_seeds(env, policy, options, HELD_OUT_SEED + seed, episodes, seed)
             env.close()
-            row = {"policy": policy_name(spec), "scenario": scenario, **metrics(eps),
+            row = {"policy": policy_name(spec), "scenario": scenario, **summarise(eps),
+                   "critical_speed": float("nan"), "stable_to_top": False,
                    "mean_return": float(np.mean([e["rewards"].sum() for e in eps])),
                    "terminations": ";".join(e["termination_reason"] or "-" for e in eps)}
             if ramp is not None:
-                res = critical_speed(policy, preset, options, env_kwargs=kw, seed=seed,
-                                     **dict(ramp))
-                row["critical_speed"] = res["critical_speed"]
+                res = critical_speed_twin(policy, preset, options, env_kwargs=kw, seed=seed,
+                                          **dict(ramp))
+                row["critical_speed"] = res["critical_speed"] * 3.6
+                row["stable_to_top"] = res["stable_to_top"]
                 row["ramp"] = res
             rows.append(row)
             bar.update(1)
@@ -175,7 +182,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-normalize", action="store_true",
                         help="evaluate model zips on raw observations (no vecnormalize.pkl)")
     parser.add_argument("--scenarios", nargs="+", default=list(DEFAULT_SCENARIOS))
-    parser.add_argument("--episodes", type=int, default=3)
+    parser.add_argument("--episodes", type=int, default=10,
+                        help="episodes per (policy, scenario); 10 for docs/results")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--duration", type=float, default=None,
                         help="episode length override [s]")

@@ -1,7 +1,12 @@
-"""Metrics of the evaluation, pooled over episodes, and the validation-seed scorer.
+"""Metrics of the evaluation, per episode with confidence intervals, and the scorer.
 
-Every metric pools all samples (one per control step) of the episodes it is given; units in
-``METRICS``. :func:`target_score` is the issue-7 figure of merit against the passive wagon.
+Every metric pools the samples (one per control step) of ONE episode
+(:func:`episode_metrics`); a set of episodes is summarised by the mean over episodes and its
+95 % bootstrap confidence interval (:func:`summarise`, ``agents.stats``), so episodes of
+different lengths weigh the same. Units in ``METRICS``. The ``*_settled`` amplitudes skip
+the kick transient: they use the samples from ``SETTLE_TIME`` after the episode start on
+(the 4-8 mm kick response of the first seconds would otherwise dominate the maximum).
+:func:`target_score` is the issue-7 figure of merit against the passive wagon.
 """
 
 from __future__ import annotations
@@ -13,22 +18,34 @@ import gymnasium
 import numpy as np
 
 from agents.controllers import PassivePolicy
-from agents.episodes import RECORDS, run_on_seeds
+from agents.episodes import run_on_seeds
 from agents.scenarios import VALIDATION_SEED, parse_scenario
+from agents.stats import mean_ci
 from wagon_env.envs import ENV_ID
+
+#: start of the settled window of the ``*_settled`` metrics, after the episode start [s]:
+#: the kick (at 15-60 m, i.e. <= 2.7 s at 80 km/h) has passed and a stable wagon's
+#: response has decayed (passive laden at 120 km/h: e-folding time ~0.5 s)
+SETTLE_TIME = 5.0
 
 METRICS: tuple[tuple[str, str], ...] = (
     ("rms_carbody_lat_acc", "m/s^2"),   # rms over both floor points and all samples
     ("max_carbody_lat_acc", "m/s^2"),   # max |a_y| of the floor points
     ("max_wheelset_lat_amp", "m"),      # max |y_ws| relative to the track centre line
     ("rms_wheelset_lat_amp", "m"),
+    ("max_wheelset_lat_amp_settled", "m"),  # the same from SETTLE_TIME on (no kick transient)
+    ("rms_wheelset_lat_amp_settled", "m"),
     ("p99_Y", "N"),                     # 99th percentile of |Y| over the four wheels
     ("p99_sumY", "N"),                  # 99th percentile of |sum Y| over the two wheelsets
-    ("max_Y_over_Q", "-"),              # max Y/Q, Y outward positive
+    ("p99_sumY_over_limit", "-"),       # p99_sumY / the Prud'homme limit (EN 14363: < 1)
+    ("max_Y_over_Q", "-"),              # max Y/Q, Y outward positive (EN 14363: < 0.8)
+    ("min_wheel_load_ratio", "-"),      # min Q/Q0 over the wheels (0: wheel lift)
     ("rms_actuator_force", "N"),        # rms over the six actuators
     ("mean_actuator_power", "W"),       # mean of sum over dampers of |F_act v|
-    ("critical_speed", "m/s"),          # speed ramp with the controller (critical_speed)
+    ("critical_speed", "km/h"),         # speed ramp with the controller (critical_speed)
 )
+#: metrics of the episodes (all but the ramp's critical speed)
+EPISODE_METRICS = tuple(m for m, _ in METRICS if m != "critical_speed")
 
 
 def target_score(m: Mapping[str, float], ref: Mapping[str, float]) -> float:
@@ -60,20 +77,46 @@ def score_on_validation_seeds(candidates: Iterable[tuple[Any, Any]], scenario: s
         env.close()
 
 
-def metrics(episodes: Sequence[Mapping[str, Any]]) -> dict[str, float]:
-    """Pooled metrics (``METRICS``) of some episodes."""
-    cat = {k: np.concatenate([e[k] for e in episodes]) for k in RECORDS}
-    if len(cat["acc"]) == 0:
-        return {m: float("nan") for m, _ in METRICS}
+def episode_metrics(ep: Mapping[str, Any]) -> dict[str, float]:
+    """``EPISODE_METRICS`` of one episode (``agents.episodes.run_episode``): its samples
+    pooled; NaN for an episode without samples (settled: none after ``SETTLE_TIME``)."""
+    nan = float("nan")
+    if len(ep["acc"]) == 0:
+        return dict.fromkeys(EPISODE_METRICS, nan)
+    settled = np.abs(ep["ws_y"][np.asarray(ep["t"]).ravel() >= SETTLE_TIME])
     return {
-        "rms_carbody_lat_acc": float(np.sqrt(np.mean(cat["acc"] ** 2))),
-        "max_carbody_lat_acc": float(np.max(np.abs(cat["acc"]))),
-        "max_wheelset_lat_amp": float(np.max(np.abs(cat["ws_y"]))),
-        "rms_wheelset_lat_amp": float(np.sqrt(np.mean(cat["ws_y"] ** 2))),
-        "p99_Y": float(np.percentile(np.abs(cat["Y"]), 99)),
-        "p99_sumY": float(np.percentile(np.abs(cat["sumY"]), 99)),
-        "max_Y_over_Q": float(np.max(cat["yq"])),
-        "rms_actuator_force": float(np.sqrt(np.mean(cat["F"] ** 2))),
-        "mean_actuator_power": float(np.mean(cat["P"].sum(axis=1))),
-        "critical_speed": float("nan"),
+        "rms_carbody_lat_acc": float(np.sqrt(np.mean(ep["acc"] ** 2))),
+        "max_carbody_lat_acc": float(np.max(np.abs(ep["acc"]))),
+        "max_wheelset_lat_amp": float(np.max(np.abs(ep["ws_y"]))),
+        "rms_wheelset_lat_amp": float(np.sqrt(np.mean(ep["ws_y"] ** 2))),
+        "max_wheelset_lat_amp_settled": float(settled.max()) if settled.size else nan,
+        "rms_wheelset_lat_amp_settled": (float(np.sqrt(np.mean(settled ** 2)))
+                                         if settled.size else nan),
+        "p99_Y": float(np.percentile(np.abs(ep["Y"]), 99)),
+        "p99_sumY": float(np.percentile(np.abs(ep["sumY"]), 99)),
+        "p99_sumY_over_limit": float(np.percentile(np.abs(ep["sumY"]), 99)
+                                     / ep["sumY_limit"]),
+        "max_Y_over_Q": float(np.max(ep["yq"])),
+        "min_wheel_load_ratio": float(np.min(ep["q_ratio"])),
+        "rms_actuator_force": float(np.sqrt(np.mean(ep["F"] ** 2))),
+        "mean_actuator_power": float(np.mean(ep["P"].sum(axis=1))),
     }
+
+
+def summarise(episodes: Sequence[Mapping[str, Any]]) -> dict[str, float]:
+    """Per metric of ``EPISODE_METRICS``: the mean over episodes (``<metric>``) and its 95 %
+    bootstrap interval (``<metric>_ci_low``, ``<metric>_ci_high``); episodes whose metric is
+    NaN (no samples) are left out of that metric."""
+    per = [episode_metrics(e) for e in episodes]
+    out: dict[str, float] = {}
+    for m in EPISODE_METRICS:
+        mean, low, high = mean_ci([d[m] for d in per])
+        out.update({m: mean, f"{m}_ci_low": low, f"{m}_ci_high": high})
+    return out
+
+
+def metrics(episodes: Sequence[Mapping[str, Any]]) -> dict[str, float]:
+    """Mean over ``episodes`` of each metric of :func:`episode_metrics` (critical speed:
+    NaN, it comes from the ramp)."""
+    s = summarise(episodes)
+    return {**{m: s[m] for m in EPISODE_METRICS}, "critical_speed": float("nan")}

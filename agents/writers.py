@@ -1,6 +1,11 @@
 """Writers of the evaluation: CSV and Markdown tables, bar charts, ramp data and plots.
 
-All files are written atomically (``wagon_env.io``); matplotlib loads only when writing.
+The CSV keeps the units of ``agents.metrics.METRICS`` (SI, critical speed in km/h) with the
+95 % confidence interval of every episode metric (``<metric>_ci_low``, ``<metric>_ci_high``);
+the Markdown table and the charts show them in engineering units (``DISPLAY``: mm, kN, km/h),
+with error bars, target lines where EN 14363 sets a limit and a marker for "no oscillation
+survives up to the ramp top". All files are written atomically (``wagon_env.io``);
+matplotlib loads only when writing.
 """
 
 from __future__ import annotations
@@ -13,17 +18,127 @@ from typing import Any
 import numpy as np
 
 from agents.episodes import SURVIVAL_AMPLITUDE
-from agents.metrics import METRICS
+from agents.metrics import EPISODE_METRICS, METRICS
 from wagon_env.io import atomic_savefig, atomic_write_text
 
+#: metric -> (axis label, display unit, factor from the CSV unit, target line or None)
+DISPLAY: dict[str, tuple[str, str, float, float | None]] = {
+    "rms_carbody_lat_acc": ("rms carbody lateral acceleration", "m/s²", 1.0, None),
+    "max_carbody_lat_acc": ("max carbody lateral acceleration", "m/s²", 1.0, None),
+    "max_wheelset_lat_amp": ("max wheelset lateral displacement", "mm", 1e3, None),
+    "rms_wheelset_lat_amp": ("rms wheelset lateral displacement", "mm", 1e3, None),
+    "max_wheelset_lat_amp_settled": ("max wheelset lat. displacement after the kick", "mm",
+                                     1e3, None),
+    "rms_wheelset_lat_amp_settled": ("rms wheelset lat. displacement after the kick", "mm",
+                                     1e3, None),
+    "p99_Y": ("99th percentile wheel lateral force Y", "kN", 1e-3, None),
+    "p99_sumY": ("99th percentile track shift force ΣY", "kN", 1e-3, None),
+    "p99_sumY_over_limit": ("p99 ΣY / Prud'homme limit", "-", 1.0, 1.0),
+    "max_Y_over_Q": ("max derailment quotient Y/Q", "-", 1.0, 0.8),
+    "min_wheel_load_ratio": ("min wheel load Q/Q0 (0: wheel lift)", "-", 1.0, None),
+    "rms_actuator_force": ("rms actuator force", "kN", 1e-3, None),
+    "mean_actuator_power": ("mean actuator power", "kW", 1e-3, None),
+    "critical_speed": ("critical speed with the controller", "km/h", 1.0, None),
+}
+assert set(DISPLAY) == {m for m, _ in METRICS}
 #: columns of ``evaluation.csv``, one row per (policy, scenario)
-COLUMNS = ("policy", "scenario", *(m for m, _ in METRICS))
+COLUMNS = ("policy", "scenario",
+           *(c for m in EPISODE_METRICS for c in (m, f"{m}_ci_low", f"{m}_ci_high")),
+           "critical_speed", "stable_to_top", "terminations")
 
 
 def _fmt(v: Any) -> str:
+    if isinstance(v, bool):
+        return str(v).lower()
     if isinstance(v, float):
         return "nan" if math.isnan(v) else f"{v:.6g}"
     return str(v)
+
+
+def _cell(r: Mapping[str, Any], m: str) -> str:
+    """Markdown cell: the mean and its 95 % CI in display units."""
+    _, _, f, _ = DISPLAY[m]
+    if m == "critical_speed":
+        return ("stable to top" if r.get("stable_to_top")
+                else _fmt(float(r[m]) * f) if math.isfinite(r[m]) else "-")
+    lo, hi = r.get(f"{m}_ci_low", math.nan), r.get(f"{m}_ci_high", math.nan)
+    return f"{r[m] * f:.3g} [{lo * f:.3g}, {hi * f:.3g}]"
+
+
+def write_table(rows: Sequence[Mapping[str, Any]], out: Path, stem: str, title: str,
+                note: str, keys: Sequence[str] = ("policy", "scenario"),
+                metrics: Sequence[str] | None = None) -> list[Path]:
+    """``<stem>.csv`` (every column of the rows' ``COLUMNS``-like keys) and ``<stem>.md``
+    (means with CIs in display units) under ``out``."""
+    metrics = list(metrics or DISPLAY)
+    cols = [*keys, *(c for m in metrics for c in ((m, f"{m}_ci_low", f"{m}_ci_high")
+                                                   if m != "critical_speed" else (m,))),
+            *(c for c in ("stable_to_top", "terminations") if c in rows[0])]
+    csv = "\n".join([",".join(cols)] + [",".join(_fmt(r.get(c, "")) for c in cols)
+                                        for r in rows]) + "\n"
+    paths = [atomic_write_text(out / f"{stem}.csv", csv)]
+    head = [f"{DISPLAY[m][0]} [{DISPLAY[m][1]}]" for m in metrics]
+    md = [f"# {title}", "", note, "", "| " + " | ".join([*keys, *head]) + " | end |",
+          "|" + "---|" * (len(keys) + len(head) + 1)]
+    for r in rows:
+        md.append("| " + " | ".join([*(str(r[k]) for k in keys),
+                                     *(_cell(r, m) for m in metrics)])
+                  + f" | {r.get('terminations', '')} |")
+    paths.append(atomic_write_text(out / f"{stem}.md", "\n".join(md) + "\n"))
+    return paths
+
+
+def bar_chart(rows: Sequence[Mapping[str, Any]], metric: str, path: Path,
+              group: str = "scenario", series: str = "policy", ramp_top_kmh: float = 220.0
+              ) -> Path:
+    """Grouped bars of ``metric`` (display units) with 95 % CI error bars, its EN 14363
+    target line if any; critical speeds of a controller stable to the ramp top drawn as a
+    hatched bar to the top with a marker."""
+    import matplotlib.pyplot as plt
+
+    label, unit, f, target = DISPLAY[metric]
+    groups = list(dict.fromkeys(r[group] for r in rows))
+    names = list(dict.fromkeys(r[series] for r in rows))
+    width = 0.8 / max(len(names), 1)
+    fig, ax = plt.subplots(figsize=(max(6.4, 1.2 * len(groups) + 2.0), 4.4))
+    stable_drawn = False
+    for k, name in enumerate(names):
+        sel = [next((r for r in rows if r[series] == name and r[group] == g), None)
+               for g in groups]
+        x = np.arange(len(groups)) + k * width
+        val = np.array([np.nan if r is None else float(r[metric]) * f for r in sel])
+        lo = np.array([np.nan if r is None else float(r.get(f"{metric}_ci_low", np.nan)) * f
+                       for r in sel])
+        hi = np.array([np.nan if r is None else float(r.get(f"{metric}_ci_high", np.nan)) * f
+                       for r in sel])
+        err = np.vstack([val - lo, hi - val])
+        err = np.where(np.isfinite(err), err, 0.0)
+        bars = ax.bar(x, val, width, yerr=err, capsize=2, label=name, color=f"C{k % 10}",
+                      error_kw={"lw": 0.8})
+        if metric == "critical_speed":
+            top = np.array([r is not None and bool(r.get("stable_to_top")) for r in sel])
+            if top.any():
+                ax.bar(x[top], ramp_top_kmh, width, color=bars.patches[0].get_facecolor(),
+                       alpha=0.35, hatch="//", edgecolor="k", lw=0.5)
+                ax.plot(x[top], np.full(top.sum(), ramp_top_kmh), "^", color="k", ms=6,
+                        label=None if stable_drawn else
+                        f"no oscillation survives up to {ramp_top_kmh:g} km/h")
+                stable_drawn = True
+    if target is not None:
+        ax.axhline(target, color="r", lw=1.0, ls="--", label=f"EN 14363 limit {target:g}")
+    if metric == "critical_speed":
+        ax.axhline(ramp_top_kmh, color="0.5", lw=0.8, ls=":")
+    ax.set_xticks(np.arange(len(groups)) + 0.4 - width / 2,
+                  [str(g).replace("_kx", "\nkx") for g in groups], fontsize=8)
+    ax.set_ylabel(f"{label} [{unit}]", fontsize=9)
+    ax.set_title(f"{label}: mean and 95 % CI over episodes" if metric != "critical_speed"
+                 else f"{label} (down-ramps from {ramp_top_kmh:g} and 140 km/h)", fontsize=9)
+    ax.grid(axis="y", lw=0.3, alpha=0.6)
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    out = atomic_savefig(fig, path, dpi=90)
+    plt.close(fig)
+    return out
 
 
 def write_results(rows: Sequence[Mapping[str, Any]], out: str | Path) -> list[Path]:
@@ -35,65 +150,54 @@ def write_results(rows: Sequence[Mapping[str, Any]], out: str | Path) -> list[Pa
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    csv = "\n".join([",".join(COLUMNS)] + [",".join(_fmt(r[c]) for c in COLUMNS)
-                                           for r in rows]) + "\n"
-    paths = [atomic_write_text(out / "evaluation.csv", csv)]
-    head = [f"{m} [{u}]" for m, u in METRICS]
-    md = ["# Evaluation", "",
-          "Pooled over fixed-seed episodes per scenario on held-out irregularity seeds "
-          "(`agents/evaluate.py`). critical_speed: lowest speed of the down-ramp with the "
-          "controller in the loop at which an oscillation survives (NaN: none survives, or "
-          "no ramp run).", "",
-          "| policy | scenario | " + " | ".join(head) + " | return | end |",
-          "|" + "---|" * (len(COLUMNS) + 2)]
-    for r in rows:
-        md.append("| " + " | ".join(_fmt(r[c]) for c in COLUMNS) + f" | "
-                  f"{_fmt(r.get('mean_return', float('nan')))} | {r.get('terminations', '')} |")
-    paths.append(atomic_write_text(out / "evaluation.md", "\n".join(md) + "\n"))
-    ramp_lines = ["policy,scenario,speed,amplitude,stopped"]
+    note = ("Per (policy, scenario): mean over fixed-seed episodes on held-out irregularity "
+            "seeds and, in brackets, its 95 % bootstrap confidence interval (each metric "
+            "pooled within one episode; `agents/evaluate.py`, `agents/stats.py`). "
+            "'after the kick': samples from 5 s after the episode start on. Critical speed: "
+            "lowest speed of the down-ramps from 220 and 140 km/h with the controller in the "
+            "loop at which an oscillation survives; 'stable to top': none survives up to "
+            "220 km/h; '-': no ramp run.")
+    paths = write_table(rows, out, "evaluation", "Evaluation", note)
+    ramp_lines = ["policy,scenario,ramp_start_kmh,speed_kmh,amplitude_m,stopped"]
     for r in rows:
         res = r.get("ramp")
         if res is None:
             continue
-        for v, a, stop in zip(res["speed"], res["amplitude"], res["stopped"]):
-            ramp_lines.append(f"{r['policy']},{r['scenario']},{v:.6g},{a:.6g},{stop or '-'}")
+        for part in (res, res.get("twin")):
+            if part is None:
+                continue
+            v0 = part["speed"][0] * 3.6
+            for v, a, stop in zip(part["speed"], part["amplitude"], part["stopped"]):
+                ramp_lines.append(f"{r['policy']},{r['scenario']},{v0:.6g},{v * 3.6:.6g},"
+                                  f"{a:.6g},{stop or '-'}")
     if len(ramp_lines) > 1:
         paths.append(atomic_write_text(out / "ramps.csv", "\n".join(ramp_lines) + "\n"))
-    scenarios = list(dict.fromkeys(r["scenario"] for r in rows))
-    policies = list(dict.fromkeys(r["policy"] for r in rows))
-    width = 0.8 / max(len(policies), 1)
-    for metric, unit in METRICS:
-        fig, ax = plt.subplots(figsize=(max(6.4, 1.1 * len(scenarios) + 1.5), 4.2))
-        for k, pol in enumerate(policies):
-            vals = [next((r[metric] for r in rows if r["policy"] == pol
-                          and r["scenario"] == s), np.nan) for s in scenarios]
-            ax.bar(np.arange(len(scenarios)) + k * width, vals, width, label=pol)
-        ax.set_xticks(np.arange(len(scenarios)) + 0.4 - width / 2, scenarios, fontsize=7,
-                      rotation=25, ha="right")
-        ax.set_ylabel(f"{metric} [{unit}]")
-        ax.legend(fontsize=7, ncol=2)
-        fig.tight_layout()
-        paths.append(atomic_savefig(fig, out / f"evaluation_{metric}.png", dpi=80))
-        plt.close(fig)
-    for scenario in scenarios:
+    for metric in DISPLAY:
+        paths.append(bar_chart(rows, metric, out / f"evaluation_{metric}.png"))
+    for scenario in dict.fromkeys(r["scenario"] for r in rows):
         ramps = [r for r in rows if r["scenario"] == scenario and "ramp" in r]
         if not ramps:
             continue
-        fig, ax = plt.subplots(figsize=(6.4, 3.6))
-        for r in ramps:
-            res = r["ramp"]
-            amp = np.where(np.isfinite(res["amplitude"]), res["amplitude"], np.nan)
-            ax.plot(res["speed"] * 3.6, amp * 1e3, "o-", ms=3, label=r["policy"])
-            bad = ~np.isfinite(res["amplitude"])
-            if bad.any():
-                ax.plot(res["speed"][bad] * 3.6, np.full(bad.sum(), 8.0), "x", color="k")
-        ax.axhline(SURVIVAL_AMPLITUDE * 1e3, color="0.6", lw=0.8, ls="--")
-        ax.set_xlabel("speed [km/h] (down-ramp, each speed from the last state)")
+        fig, ax = plt.subplots(figsize=(6.4, 3.8))
+        for k, r in enumerate(ramps):
+            for part, ls in ((r["ramp"], "-"), (r["ramp"].get("twin"), ":")):
+                if part is None:
+                    continue
+                amp = np.where(np.isfinite(part["amplitude"]), part["amplitude"], np.nan)
+                ax.plot(part["speed"] * 3.6, amp * 1e3, "o", ls=ls, ms=3, color=f"C{k % 10}",
+                        label=r["policy"] if ls == "-" else None)
+                bad = ~np.isfinite(part["amplitude"])
+                if bad.any():
+                    ax.plot(part["speed"][bad] * 3.6, np.full(bad.sum(), 8.0), "x", color="k")
+        ax.axhline(SURVIVAL_AMPLITUDE * 1e3, color="0.6", lw=0.8, ls="--",
+                   label=f"survival threshold {SURVIVAL_AMPLITUDE * 1e3:g} mm")
+        ax.set_xlabel("speed [km/h] (down-ramps from 220 km/h, dotted: twin from 140 km/h)")
         ax.set_ylabel("leading wheelset lat. amplitude [mm]")
-        ax.set_title(f"{scenario}: speed ramp, passive vs active (x: derailment stop)",
+        ax.set_title(f"{scenario}: speed ramps with the controller (x: derailment stop)",
                      fontsize=9)
+        ax.grid(lw=0.3, alpha=0.6)
         ax.legend(fontsize=7)
         fig.tight_layout()
-        paths.append(atomic_savefig(fig, out / f"bifurcation_{scenario}.png", dpi=80))
+        paths.append(atomic_savefig(fig, out / f"bifurcation_{scenario}.png", dpi=90))
         plt.close(fig)
     return paths
