@@ -3,7 +3,14 @@
     wagon-env train --algo ppo --preset train_random --timesteps 200000 --out runs/ppo
     python -m agents.train --algo sac --n-envs 8 --seed 1 --out runs/sac
 
-Hyperparameters: ``configs/agents/<algo>.yml``. Writes under ``--out``: ``model.zip``,
+Hyperparameters: ``configs/agents/<algo>.yml`` in rl-zoo3's format (one top-level key per
+env id, flat hyperparameters; :func:`load_config`), so the same file drives
+
+    python -m rl_zoo3.train --algo ppo --env wagon_env/WagonDamping-v0 \
+        --gym-packages wagon_env -conf configs/agents/ppo.yml
+
+``--tensorboard DIR`` logs SB3's curves plus, per rollout, every reward term and the
+physical metrics (``agents.rollout_log``). Writes under ``--out``: ``model.zip``,
 ``vecnormalize.pkl``, ``monitor.csv`` (training episodes), ``eval/evaluations.npz`` and
 ``best_model.zip`` (EvalCallback), ``checkpoints/`` (model + VecNormalize every
 ``--checkpoint-freq`` steps), ``config.yml`` (the resolved settings).
@@ -39,17 +46,79 @@ def algo_class(algo: str) -> Any:
     return getattr(stable_baselines3, algo.upper())
 
 
+#: keys of an rl-zoo3 hyperparameter block that are not model constructor arguments
+ZOO_KEYS = ("policy", "n_envs", "n_timesteps", "normalize", "env_kwargs", "noise_type",
+            "noise_std", "policy_kwargs", "env_wrapper", "callback")
+NOISE_TYPES = ("normal", "ornstein-uhlenbeck")
+
+
+def _zoo_mapping(field: str, value: Any) -> dict[str, Any]:
+    """A mapping, or rl-zoo3's string form of one (``"dict(a=1)"`` / ``"{'a': 1}"``),
+    parsed without eval (literals only)."""
+    import ast
+
+    if isinstance(value, Mapping):
+        return dict(value)
+    if isinstance(value, str):
+        try:
+            node = ast.parse(value, mode="eval").body
+            if (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
+                    and node.func.id == "dict" and not node.args):
+                return {kw.arg: ast.literal_eval(kw.value) for kw in node.keywords}
+            out = ast.literal_eval(node)
+            if isinstance(out, dict):
+                return out
+        except (SyntaxError, ValueError):
+            pass
+    raise ValueError(f"agent config: {field} = {value!r} must be a mapping, 'dict(k=v, ...)' "
+                     "or a dict literal")
+
+
 def load_config(algo: str, path: str | Path | None = None) -> dict[str, Any]:
-    """Hyperparameter file of ``algo`` (or ``path``) as a dict."""
+    """The hyperparameter file of ``algo`` (or ``path``), rl-zoo3 format: the block under the
+    env id (``wagon_env.envs.ENV_ID``), or ``default``. Returns ``policy``, ``n_envs``,
+    ``n_timesteps``, ``normalize`` (VecNormalize kwargs or None; ``gamma`` from the
+    hyperparameters as rl-zoo3 does), ``env_kwargs``, ``action_noise`` (``type``, ``sigma``
+    or None), ``policy_kwargs`` and ``hyperparams`` (the model constructor arguments)."""
+    from wagon_env.envs import ENV_ID
+
     if algo not in ALGOS:
         raise ValueError(f"unknown algo {algo!r}: {', '.join(ALGOS)}")
-
-    with open(path or CONFIG_ROOT / "agents" / f"{algo}.yml", encoding="utf-8") as f:
-        cfg = yaml.safe_load(f)
-    for key in ("policy", "hyperparams"):
-        if key not in cfg:
-            raise ValueError(f"agent config lacks {key!r}")
-    return cfg
+    path = Path(path or CONFIG_ROOT / "agents" / f"{algo}.yml")
+    with open(path, encoding="utf-8") as f:
+        doc = yaml.safe_load(f)
+    if not isinstance(doc, Mapping) or not ({ENV_ID, "default"} & set(doc)):
+        keys = sorted(doc) if isinstance(doc, Mapping) else doc
+        raise ValueError(f"agent config {path}: needs a top-level {ENV_ID!r} (or 'default') "
+                         f"block in rl-zoo3 format; has {keys!r}")
+    block = dict(doc.get(ENV_ID, doc.get("default")))
+    for key in ("policy", "n_timesteps"):
+        if key not in block:
+            raise ValueError(f"agent config {path}: {ENV_ID} lacks {key!r}")
+    if "env_wrapper" in block:
+        raise ValueError(f"agent config {path}: env_wrapper is read by rl_zoo3.train only; "
+                         "agents.train steps the batched env unwrapped")
+    hyper = {k: v for k, v in block.items() if k not in ZOO_KEYS}
+    norm = block.get("normalize", False)
+    if norm is True:
+        norm = {}
+    norm = None if norm is False or norm is None else _zoo_mapping("normalize", norm)
+    if norm is not None and "gamma" in hyper:
+        norm["gamma"] = hyper["gamma"]
+    noise = None
+    if block.get("noise_type") is not None:
+        kind = str(block["noise_type"]).strip()
+        if kind not in NOISE_TYPES or "noise_std" not in block:
+            raise ValueError(f"agent config {path}: noise_type = {kind!r} needs one of "
+                             f"{NOISE_TYPES} and a noise_std")
+        noise = {"type": kind, "sigma": float(block["noise_std"])}
+    return {"policy": block["policy"], "n_envs": int(block.get("n_envs", 1)),
+            "n_timesteps": int(float(block["n_timesteps"])), "normalize": norm,
+            "env_kwargs": _zoo_mapping("env_kwargs", block.get("env_kwargs") or {}),
+            "action_noise": noise,
+            "policy_kwargs": (None if block.get("policy_kwargs") is None else
+                              _zoo_mapping("policy_kwargs", block["policy_kwargs"])),
+            "hyperparams": hyper}
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -57,7 +126,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--algo", choices=ALGOS, default="ppo")
     parser.add_argument("--config", default=None, help="hyperparameter YAML (default: "
                         "configs/agents/<algo>.yml)")
-    parser.add_argument("--preset", default="train_random", help="env preset (configs/env)")
+    parser.add_argument("--preset", default=None, help="env preset (configs/env; default: "
+                        "the config's env_kwargs.preset, else train_random)")
     parser.add_argument("--env-kwargs", default=None,
                         help='JSON of env keyword overrides, e.g. \'{"episode": {"duration": 5}}\'')
     parser.add_argument("--hyperparams", default=None,
@@ -74,7 +144,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--eval-episodes", type=int, default=4)
     parser.add_argument("--checkpoint-freq", type=int, default=50000,
                         help="env steps between checkpoints (0: none)")
-    parser.add_argument("--tensorboard", default=None, help="TensorBoard log directory")
+    parser.add_argument("--tensorboard", default=None,
+                        help="TensorBoard log directory (SB3 curves, reward terms, physics)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument("--device", default="cpu")
     parser.add_argument("--verbose", type=int, default=0)
@@ -140,7 +211,7 @@ def _action_noise(cfg: Mapping[str, Any] | None, n_actions: int) -> Any:
     raise ValueError(f"unknown action noise {kind!r}")
 
 
-def train(algo: str = "ppo", *, preset: str = "train_random", out: str | Path = "runs/agent",
+def train(algo: str = "ppo", *, preset: str | None = None, out: str | Path = "runs/agent",
           timesteps: int | None = None, n_envs: int | None = None, seed: int = 0,
           config: str | Path | None = None, env_kwargs: Mapping[str, Any] | None = None,
           resume: str | Path | None = None, eval_freq: int = 20000, eval_episodes: int = 4,
@@ -148,16 +219,23 @@ def train(algo: str = "ppo", *, preset: str = "train_random", out: str | Path = 
           progress: bool = True, device: str = "cpu", verbose: int = 0,
           hyperparams: Mapping[str, Any] | None = None) -> Path:
     """Train and save ``out/model.zip`` + ``out/vecnormalize.pkl``; returns the model path.
-    ``hyperparams`` overrides entries of the config's ``hyperparams`` block."""
+    ``hyperparams`` overrides entries of the config's hyperparameters, ``env_kwargs`` (deep)
+    those of its ``env_kwargs``; ``preset`` (default: the config's, else ``train_random``)."""
     from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback, EvalCallback
     from stable_baselines3.common.vec_env import VecNormalize
 
+    from agents.rollout_log import RolloutLogCallback
+    from wagon_env.config import deep_merge
+
     cfg = load_config(algo, config)
-    n_envs = int(n_envs or cfg.get("n_envs", 8))
-    timesteps = int(timesteps or cfg.get("total_timesteps", 100000))
+    n_envs = int(n_envs or cfg["n_envs"])
+    timesteps = int(timesteps or cfg["n_timesteps"])
+    env_kwargs = deep_merge(cfg["env_kwargs"], dict(env_kwargs or {}))
+    preset = preset or env_kwargs.pop("preset", "train_random")
+    env_kwargs.pop("preset", None)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    norm = dict(cfg.get("normalize") or {})
+    norm = dict(cfg["normalize"] or {})
     venv = make_vec_env(preset, n_envs, seed, env_kwargs, monitor=out / "monitor.csv")
     cls = algo_class(algo)
     if resume is not None:
@@ -165,7 +243,7 @@ def train(algo: str = "ppo", *, preset: str = "train_random", out: str | Path = 
         venv.training = True
         model = cls.load(str(resume), env=venv, device=device, tensorboard_log=tensorboard)
     else:
-        if norm:
+        if cfg["normalize"] is not None:
             venv = VecNormalize(venv, **norm)
         kwargs = dict(cfg["hyperparams"])
         kwargs.update(hyperparams or {})
@@ -176,11 +254,11 @@ def train(algo: str = "ppo", *, preset: str = "train_random", out: str | Path = 
                     tensorboard_log=tensorboard, policy_kwargs=cfg.get("policy_kwargs"),
                     **kwargs)
     resolved = {"algo": algo, "preset": preset, "n_envs": n_envs, "timesteps": timesteps,
-                "seed": seed, "env_kwargs": dict(env_kwargs or {}), "resume": str(resume)
+                "seed": seed, "env_kwargs": env_kwargs, "resume": str(resume)
                 if resume else None, "config": cfg}
 
     atomic_write_text(out / "config.yml", yaml.safe_dump(resolved, sort_keys=False))
-    callbacks: list[Any] = []
+    callbacks: list[Any] = [RolloutLogCallback()]
     eval_env = None
     if eval_freq > 0:
         eval_env = make_vec_env(preset, 1, seed + 10_000, env_kwargs)
