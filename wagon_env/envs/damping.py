@@ -25,6 +25,7 @@ import numpy as np
 from gymnasium import spaces
 
 from wagon_env.envs import observations as obs_mod
+from wagon_env.envs import realism
 from wagon_env.envs.episode import EpisodeFactory
 from wagon_env.envs.layouts import ACTIONS, N_LATERAL_DAMPERS, N_YAW_DAMPERS, observation_layout
 from wagon_env.envs.presets import load_preset
@@ -40,8 +41,11 @@ from wagon_env.envs.rewards import (
     RewardModel,
 )
 from wagon_env.sim import layout as L
+from wagon_env.sim import outputs as O
 from wagon_env.sim.simulator import SimulationError
 from wagon_env.vehicle import pindex as p
+
+_ONE = np.zeros(1, dtype=np.int64)  # the single env's wagon index for envs/realism.py
 
 
 def episode_steps(duration: float, distance: float | None, speed: float, period: float) -> int:
@@ -73,6 +77,7 @@ def configure(env: Any, preset: str | os.PathLike | Mapping[str, Any],
     env.action_names = ACTIONS.names
     low, high = obs_mod.bounds(env.full)
     env._low64, env._high64 = low.astype(np.float64), high.astype(np.float64)
+    env.realism_spec = env.preset["realism"]
     return (spaces.Box(-1.0, 1.0, (ACTIONS.size,), dtype=np.float32),
             spaces.Box(low, high, dtype=np.float32))
 
@@ -108,6 +113,9 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
         self.action_space, self.observation_space = configure(self, preset, kwargs, overrides,
                                                               record)
         self.sim = None
+        #: sim-to-real layer (``envs/realism.py``); None when every option is off
+        self._real = realism.make(self.realism_spec, 1, self.observation_space.shape[0],
+                                  self.control_period, self.full, obs_mod.bounds(self.full))
         #: outputs (``wagon_env.sim.outputs``) measured at the end of the last reset / step
         #: (all NaN after a numerical failure); read it instead of measuring again
         self.last_row: np.ndarray | None = None
@@ -146,6 +154,10 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
         row = sim.measure()[None, :]
         self.last_row = row[0]
         obs = self._observe(row, sim.x[None, :], np.zeros((1, L.N_WS)))
+        if self._real is not None:
+            self._fref = obs_mod.force_reference(self._P)
+            params["realism"] = self._real.reset_slot(0, self.np_random, self._inv_scale[0])
+            obs = self._real.observe(_ONE, obs[None, :])[0]
         self._last_obs = obs
         if self._renderer is not None:
             self._renderer.reset()
@@ -162,8 +174,12 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
         a, clipped = self._check_action(action)
         self._k += 1
         failure = ""
+        applied = a
+        if self._real is not None:
+            applied = self._real.command(_ONE, a[None, :], np.array([self._k]),
+                                         self.last_row[None, O.S_DAMP_V], self._fref)[0]
         try:
-            self.sim.step(self.n_substeps, a)
+            self.sim.step(self.n_substeps, applied)
         except SimulationError as exc:
             failure = str(exc)
         if failure:
@@ -184,6 +200,8 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
             code = int(self.model.check(row, self._ds, self._const, self._yq_count,
                                         self._lift_count)[0])
             obs = self._observe(row, x, box_acc)
+            if self._real is not None:
+                obs = self._real.observe(_ONE, obs[None, :])[0]
             diag = {k: float(v[0]) for k, v in self.model.diagnostics(row, self._P).items()}
             if self._renderer is not None:
                 self._renderer.add(self.sim, row[0], a)

@@ -16,6 +16,7 @@ from collections.abc import Callable, Mapping
 from typing import Any
 
 from wagon_env.config import ConfigError, check_choice, check_range, deep_merge, load_yaml, set_path
+from wagon_env.envs import realism
 from wagon_env.envs.rewards import TERMS, WEIGHT_RANGE, reward_defaults, reward_settings
 from wagon_env.vehicle.params import MAX_SPEED, check_speed
 
@@ -57,6 +58,8 @@ DEFAULTS: dict[str, Any] = {
         "wheel_lift_distance": 0.0,
         "flange_climb_offset": 0.015,
     },
+    # sim-to-real options, all off (envs/realism.py validates the block)
+    "realism": copy.deepcopy(realism.DEFAULTS),
 }
 
 
@@ -233,6 +236,8 @@ def validate_preset(cfg: Mapping[str, Any]) -> dict[str, Any]:
         "flange_climb_offset": check_range("termination.flange_climb_offset",
                                            te["flange_climb_offset"], 0.001, 0.1, "m"),
     }
+    # sim-to-real block (one owner: envs/realism.py; its keys are strict with did-you-mean)
+    out["realism"] = realism.validate(cfg["realism"], out["observation"])
     if not math.isfinite(out["control_period"]):  # pragma: no cover - check_range covers it
         raise ConfigError("control_period must be finite")
     return out

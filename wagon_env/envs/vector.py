@@ -26,6 +26,7 @@ from gymnasium.vector.utils import batch_space
 from numba.typed import List
 
 from wagon_env.envs import observations as obs_mod
+from wagon_env.envs import realism
 from wagon_env.envs.damping import configure, episode_steps
 from wagon_env.envs.layouts import ACTIONS
 from wagon_env.envs.rewards import DIAGNOSTICS, INFO_TERMS, NONE, NUMERICAL, REASONS, TERM_INDEX
@@ -92,6 +93,10 @@ class WagonDampingVectorEnv(VectorEnv):
         self._rngs: list[np.random.Generator | None] = [None] * n
         self.episodes: list[dict[str, Any]] = [{} for _ in range(n)]
         self._const: dict[str, np.ndarray] = {}
+        #: sim-to-real layer (``envs/realism.py``); None when every option is off
+        self._real = realism.make(self.realism_spec, n, d_obs, self.control_period, self.full,
+                                  obs_mod.bounds(self.full))
+        self._fref = np.zeros((n, ACTIONS.size))
 
     # ------------------------------------------------------------------ reset
     def reset(self, *, seed: int | Sequence[int | None] | None = None,
@@ -165,6 +170,11 @@ class WagonDampingVectorEnv(VectorEnv):
         self._lift_count[i] = 0
         row = sim.measure()[None, :]
         self._last_obs[i] = self._observe(sl, row, np.zeros((1, L.N_WS)))[0]
+        if self._real is not None:
+            self._rows[i] = row[0]  # the stroke rates the first command's fallback reads
+            self._fref[i] = obs_mod.force_reference(P)[0]
+            params["realism"] = self._real.reset_slot(i, self._rngs[i], self._inv_scale[i])
+            self._last_obs[i] = self._real.observe(np.array([i]), self._last_obs[i][None])[0]
         self.episodes[i] = params
         return {"episode_params": dict(params), "time": sim.time, "distance": sim.distance,
                 "speed": speed, "max_steps": int(self._max_steps[i])}
@@ -196,7 +206,13 @@ class WagonDampingVectorEnv(VectorEnv):
         truncated = np.zeros(n, dtype=bool)
         obs = self._last_obs.copy()
         if active.any():
-            self._cmd[active] = a[active]
+            if self._real is None:
+                self._cmd[active] = a[active]
+            else:
+                act = np.flatnonzero(active)
+                self._cmd[act] = self._real.command(act, a[act], self._k[act] + 1,
+                                                    self._rows[act][:, O.S_DAMP_V],
+                                                    self._fref[act])
             step_batch(self._x, self._clock, self.n_substeps, self.dt, self._P, self._mem,
                        self._geo, self._creep, self._track, self._cmd, active, self._rows,
                        self._status)
@@ -217,6 +233,8 @@ class WagonDampingVectorEnv(VectorEnv):
             code = self.model.check(rows, self._ds[sel], const, yq, lift)
             self._yq_count[sel], self._lift_count[sel] = yq, lift
             o = self._observe(sel, rows, box_acc, x)
+            if self._real is not None:
+                o = self._real.observe(ids, o)
             diag = self.model.diagnostics(rows, self._P[sel])
             if failed.any():
                 terms[failed] = 0.0
