@@ -24,6 +24,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "bench": ("wagon_env.bench", "benchmarks: contact | sim | env"),
     "train": ("agents.train", "train an SB3 agent on the damping env"),
     "evaluate": ("agents.evaluate", "passive vs active evaluation"),
+    "robustness": ("agents.robustness", "a policy under sensor noise, latency, actuator faults"),
     "passive-sweep": ("agents.passive_sweep", "best viscous damper setting (viscous-best)"),
     "select-checkpoint": ("agents.select_checkpoint",
                           "pick a training run's checkpoint on validation seeds"),

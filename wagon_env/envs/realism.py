@@ -16,7 +16,8 @@ Preset block ``realism`` (validated by :func:`validate`, ranges drawn per episod
   period ``T`` (in units of F_max); ``actuator_bandwidth`` [Hz]: a first-order low-pass of
   corner frequency f_c on the command, ``u += (1 - exp(-2 pi f_c T)) (u_cmd - u)``, both on
   top of the actuator lag of the wagon config (``configs/suspension.yaml``).
-- ``fault``: with ``probability`` per episode, ``count`` actuators drawn at random fail at a
+- ``fault``: with ``probability`` per episode, ``count`` actuators drawn at random (out of
+  ``actuators``, action indices; null: all six) fail at a
   time drawn from ``time`` [s after the start], all in one mode drawn from ``modes``:
   ``zero`` (no force: command 0), ``stuck`` (the command applied at the fault, held) or
   ``passive`` (the actuator reverts to a passive viscous damper: F = c v of its measured
@@ -66,7 +67,7 @@ DEFAULTS: dict[str, Any] = {
     "latency": 0.0,
     "actuator_bandwidth": None,
     "actuator_rate_limit": None,
-    "fault": {"probability": 0.0, "count": 1, "modes": list(FAULT_MODES),
+    "fault": {"probability": 0.0, "count": 1, "modes": list(FAULT_MODES), "actuators": None,
               "time": [0.0, 20.0], "passive_c_lateral": 30.0e3, "passive_c_yaw": 100.0e3},
 }
 #: validated ranges (low, high, unit) of the scalar-or-pair entries
@@ -118,13 +119,23 @@ def validate(cfg: Mapping[str, Any] | None, observation: str) -> dict[str, Any]:
                                                                for m in modes):
         raise ConfigError(f"realism.fault.modes = {fa['modes']!r}: a non-empty list of "
                           f"{list(FAULT_MODES)}")
+    pool = fa["actuators"]
+    if pool is None:
+        pool = list(range(ACTIONS.size))
+    if (not isinstance(pool, list | tuple) or not pool or len(set(pool)) != len(pool)
+            or any(isinstance(k, bool) or not isinstance(k, int) or not 0 <= k < ACTIONS.size
+                   for k in pool)):
+        raise ConfigError(f"realism.fault.actuators = {fa['actuators']!r}: null (all) or "
+                          f"distinct action indices 0-{ACTIONS.size - 1} "
+                          f"({', '.join(ACTIONS.names)})")
     count = fa["count"]
-    if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= ACTIONS.size:
-        raise ConfigError(f"realism.fault.count = {count!r}: an integer 1-{ACTIONS.size}")
+    if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= len(pool):
+        raise ConfigError(f"realism.fault.count = {count!r}: an integer 1-{len(pool)} (the "
+                          "actuators it draws from)")
     out["fault"] = {
         "probability": check_range("realism.fault.probability", fa["probability"], 0.0, 1.0,
                                    "-"),
-        "count": count, "modes": list(modes),
+        "count": count, "modes": list(modes), "actuators": [int(k) for k in pool],
         "time": _pair("realism.fault.time", fa["time"], 0.0, 3600.0, "s"),
         "passive_c_lateral": check_range("realism.fault.passive_c_lateral",
                                          fa["passive_c_lateral"], 0.0, 1.0e6, "N s/m"),
@@ -220,7 +231,7 @@ class Realism:
         fault: dict[str, Any] | None = None
         if fa["probability"] > 0.0 and r.random() < fa["probability"]:
             t = _draw(r, fa["time"])
-            which = r.choice(ACTIONS.size, size=fa["count"], replace=False)
+            which = r.choice(np.array(fa["actuators"]), size=fa["count"], replace=False)
             mode = str(fa["modes"][int(r.integers(len(fa["modes"])))])
             self.fault_step[i] = max(1, int(math.ceil(t / self.T - 1e-9)))
             self.fault_mask[i, which] = True

@@ -1,0 +1,171 @@
+"""Robustness and safety table: a policy under the sim-to-real conditions of the env.
+
+    wagon-env robustness                       # docs/results/robustness.csv / .md
+    python -m agents.robustness --policy reference --episodes 10 --out docs/results
+    python -m agents.robustness --conditions nominal noise_x4 --episodes 2 --duration 5
+
+Each row runs the policy on one target scenario (``--scenarios``, default the laden 120 km/h
+and the empty 100 km/h targets) under one condition of ``conditions()``: ``nominal``, sensor
+noise and bias x1 / x2 / x4 of the defaults (``wagon_env.envs.realism.NOISE_STD``,
+``BIAS_STD``), measurement latency 10 / 20 ms, and each single actuator failed in each mode
+(``zero``, ``stuck``, ``passive``) ``FAULT_TIME`` s into the episode. Episodes and seeds as
+``agents.evaluate`` (held-out irregularity seeds, the mean and 95 % bootstrap CI of every
+metric over episodes). The EN 14363 safety quantities: max Y/Q against 0.8, p99 sum Y against
+the Prud'homme limit (ratio against 1) and wheel lift (Q below 10 % of Q0, the env's
+criterion); ``safety_exceedances`` counts the episodes that exceed any of them (target 0).
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import gymnasium
+import numpy as np
+from tqdm import tqdm
+
+from agents.episodes import run_on_seeds
+from agents.metrics import episode_metrics, summarise
+from agents.scenarios import HELD_OUT_SEED, parse_scenario
+from wagon_env.cli import run_module
+from wagon_env.config import deep_merge
+from wagon_env.envs import ENV_ID
+from wagon_env.envs.layouts import ACTIONS
+from wagon_env.envs.realism import FAULT_MODES
+
+#: the laden and empty target scenarios of the evaluation
+DEFAULT_SCENARIOS = ("laden_120_kx3ky3_low", "empty_100_kx3ky3_low")
+#: time of the single-actuator faults after the episode start [s]: after the kick transient
+FAULT_TIME = 2.0
+#: EN 14363 limits of the table
+YQ_LIMIT = 0.8
+SUMY_RATIO_LIMIT = 1.0
+LIFT_RATIO = 0.1  # Q / Q0 below this: wheel lift (the env's termination criterion)
+#: the metrics of the table (``agents.writers.DISPLAY`` names)
+TABLE_METRICS = ("rms_carbody_lat_acc", "max_wheelset_lat_amp_settled", "p99_sumY",
+                 "p99_sumY_over_limit", "max_Y_over_Q", "min_wheel_load_ratio",
+                 "rms_actuator_force")
+
+
+def conditions() -> dict[str, dict[str, Any]]:
+    """Condition name -> the env's ``realism`` block."""
+    out: dict[str, dict[str, Any]] = {"nominal": {}}
+    for k in (1, 2, 4):
+        out[f"noise_x{k}"] = {"sensor_noise": float(k), "sensor_bias": float(k)}
+    for ms in (10, 20):
+        out[f"latency_{ms}ms"] = {"latency": ms / 1000.0}
+    for j, name in enumerate(ACTIONS.names):
+        for mode in FAULT_MODES:
+            out[f"fault_{name}_{mode}"] = {"fault": {"probability": 1.0, "count": 1,
+                                                     "actuators": [j], "modes": [mode],
+                                                     "time": FAULT_TIME}}
+    return out
+
+
+def exceeds(ep: Mapping[str, Any]) -> bool:
+    """Whether an episode exceeds an EN 14363 limit (or ended by a derailment criterion)."""
+    m = episode_metrics(ep)
+    return bool(m["max_Y_over_Q"] > YQ_LIMIT or m["p99_sumY_over_limit"] > SUMY_RATIO_LIMIT
+                or m["min_wheel_load_ratio"] < LIFT_RATIO or ep["termination_reason"])
+
+
+def robustness(policy_spec: str, scenarios: Sequence[str], names: Sequence[str], *,
+               episodes: int, seed: int = 0, env_kwargs: Mapping[str, Any] | None = None,
+               progress: bool = False) -> list[dict[str, Any]]:
+    """One row per (scenario, condition)."""
+    from agents.evaluate import make_policy, policy_env_overrides, policy_name
+
+    table = conditions()
+    rows = []
+    bar = tqdm(total=len(scenarios) * len(names), desc="robustness", unit="row",
+               disable=not progress)
+    for scenario in scenarios:
+        preset, options = parse_scenario(scenario)
+        for name in names:
+            bar.set_postfix_str(f"{scenario} {name}")
+            kw = deep_merge(deep_merge(dict(env_kwargs or {}), policy_env_overrides(policy_spec)),
+                            {"realism": table[name]})
+            env = gymnasium.make(ENV_ID, preset=preset, **kw)
+            policy = make_policy(policy_spec, control_period=env.unwrapped.control_period)
+            eps = run_on_seeds(env, policy, options, HELD_OUT_SEED + seed, episodes, seed)
+            env.close()
+            rows.append({"policy": policy_name(policy_spec), "scenario": scenario,
+                         "condition": name, **summarise(eps),
+                         "safety_exceedances": int(sum(exceeds(e) for e in eps)),
+                         "episodes": len(eps),
+                         "terminations": ";".join(e["termination_reason"] or "-"
+                                                  for e in eps)})
+            bar.update(1)
+    bar.close()
+    return rows
+
+
+def write(rows: Sequence[Mapping[str, Any]], out: str | Path) -> list[Path]:
+    """``robustness.csv`` / ``.md`` under ``out``."""
+    from agents.writers import write_table
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = [{**r, "exceed": f"{r['safety_exceedances']}/{r['episodes']}"} for r in rows]
+    note = (f"Policy `{rows[0]['policy']}` under the sim-to-real conditions of the env "
+            "(`python -m agents.robustness`; `docs/model/env.md`, Sim-to-real options): sensor "
+            "noise and bias x1/x2/x4 of the defaults, latency 10/20 ms, each single actuator "
+            f"failed at {FAULT_TIME:g} s (zero force / stuck / passive damper). Mean over "
+            "episodes and 95 % bootstrap CI. EN 14363 safety: max Y/Q < 0.8, p99 ΣY / "
+            "Prud'homme limit < 1, no wheel lift (Q/Q0 >= 0.1); 'exceed': episodes over any "
+            "of them (target 0).")
+    return write_table(rows, out, "robustness", "Robustness and safety", note,
+                       keys=("policy", "scenario", "condition", "exceed"),
+                       metrics=TABLE_METRICS)
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Arguments of ``wagon-env robustness``."""
+    parser.add_argument("--policy", default="reference",
+                        help="controller name, reference or a model zip")
+    parser.add_argument("--scenarios", nargs="+", default=list(DEFAULT_SCENARIOS))
+    parser.add_argument("--conditions", nargs="+", default=None,
+                        help="subset of: " + " ".join(conditions()))
+    parser.add_argument("--episodes", type=int, default=10)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--duration", type=float, default=None,
+                        help="episode length override [s]")
+    parser.add_argument("--out", default="docs/results")
+    parser.add_argument("--no-progress", action="store_true")
+
+
+def run(args: argparse.Namespace) -> int:
+    """``wagon-env robustness``."""
+    from agents.evaluate import check_policy_spec
+
+    check_policy_spec(args.policy)
+    names = args.conditions or list(conditions())
+    unknown = [n for n in names if n not in conditions()]
+    if unknown:
+        raise SystemExit(f"--conditions: unknown {unknown}; choose from "
+                         f"{' '.join(conditions())}")
+    for s in args.scenarios:
+        parse_scenario(s)
+    if args.episodes < 1:
+        raise SystemExit(f"--episodes = {args.episodes}: must be >= 1")
+    kw = {} if args.duration is None else {"episode": {"duration": args.duration}}
+    rows = robustness(args.policy, args.scenarios, names, episodes=args.episodes,
+                      seed=args.seed, env_kwargs=kw, progress=not args.no_progress)
+    for p in write(rows, args.out):
+        print(f"wrote {p}")
+    worst = max(rows, key=lambda r: (r["safety_exceedances"],
+                                     np.nan_to_num(r["max_Y_over_Q"], nan=np.inf)))
+    print(f"worst row: {worst['scenario']} {worst['condition']}: max Y/Q "
+          f"{worst['max_Y_over_Q']:.3g}, exceedances {worst['safety_exceedances']}/"
+          f"{worst['episodes']}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    return run_module("python -m agents.robustness", __doc__, add_arguments, run, argv)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
