@@ -121,3 +121,17 @@ def test_realism_block_is_strict() -> None:
         load_preset("laden_120", {"observation": "full", "realism": {"sensor_noise": 1.0}})
     spec = load_preset("laden_120", {"realism": {"latency": [0.0, 0.02]}})["realism"]
     assert spec["latency"] == (0.0, 0.02) and realism.enabled(spec)
+
+
+def test_training_preset_randomises_every_option() -> None:
+    spec = load_preset("train_real")["realism"]
+    for key in ("sensor_noise", "sensor_bias", "latency", "actuator_bandwidth",
+                "actuator_rate_limit"):
+        assert spec[key][0] < spec[key][1], key
+    assert spec["fault"]["probability"] > 0 and spec["fault"]["modes"] == list(
+        realism.FAULT_MODES)
+    r = realism.Realism(spec, 1, SENSORS.size, T, False, np.zeros(30), np.ones(30))
+    drawn = [r.reset_slot(0, np.random.default_rng(s), np.ones(SENSORS.size)) for s in range(40)]
+    lat = [d["latency"] for d in drawn]
+    assert 0.0 <= min(lat) < max(lat) <= 0.02 and len(set(lat)) == 40
+    assert 0 < sum(d["fault"] is not None for d in drawn) < 40
