@@ -5,9 +5,8 @@ import copy
 
 import numpy as np
 import pytest
-import yaml
 
-from wagon_env.config import config_path
+from wagon_env.config import load_yaml
 from wagon_env.suspension import (
     axlebox_load,
     hysteresis_loop,
@@ -18,7 +17,7 @@ from wagon_env.suspension.cases import validate_suspension
 from wagon_env.suspension.report import cyclic
 
 CFG = load_suspension_cases()
-RAW = yaml.safe_load(open(config_path("suspension", "suspension"), encoding="utf-8"))
+RAW = load_yaml("suspension", folder="suspension")  # as the loader reads it (YAML 1.2 floats)
 
 
 def test_loader_returns_all_cases_validated():

@@ -1,17 +1,24 @@
 """Configuration: YAML files under ``configs/``, merged and validated into plain dicts.
 
 A config file may name ``base: other_name`` to start from another file of the same folder and
-override selected keys (deep merge). Validation happens once, before any run starts: every
-numeric field with a declared range is checked and a ``ValueError`` names the field, the
-value and the allowed range.
+override selected keys (deep merge). Validation happens once, before any run starts, and is
+strict: an unknown key is a ``ConfigError`` naming the key, the file and the closest valid key
+(:func:`check_keys`, :func:`check_tree`, :func:`check_dotted`); a number field takes only a
+finite int or float (no string, bool or list: :func:`check_range`), a flag only true/false
+(:func:`check_flag`); the error names the field, the value and the allowed range. YAML is read
+with :class:`ConfigLoader`: YAML 1.2 floats (``6.0e7`` and ``1e-3`` are numbers, not strings
+as in PyYAML's YAML 1.1) and duplicate keys rejected.
 """
 
 from __future__ import annotations
 
 import copy
+import difflib
 import math
+import numbers
 import os
-from collections.abc import Mapping
+import re
+from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -23,6 +30,38 @@ CONFIG_ROOT = Path(
 
 class ConfigError(ValueError):
     """Invalid configuration value (a ValueError naming field, value and allowed range)."""
+
+
+class ConfigLoader(yaml.SafeLoader):
+    """Safe YAML loader: floats as YAML 1.2 writes them where unambiguous (``6.0e7``,
+    ``1e-3``, ``1e+7``; PyYAML's YAML 1.1 reads the first two as strings) and no duplicate keys
+    (PyYAML keeps the last one silently). ``50E3`` (no dot, no exponent sign) stays a string:
+    it is a rail profile name."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
+        seen: set[Any] = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                raise ConfigError(f"duplicate key {key!r} at line {key_node.start_mark.line + 1}"
+                                  f" of {key_node.start_mark.name}")
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
+
+
+ConfigLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+                |[-+]?[0-9][0-9_]*[eE][-+][0-9]+
+                |[-+]?\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+                |[-+]?\.(?:inf|Inf|INF)
+                |\.(?:nan|NaN|NAN))$""", re.X),
+    list("-+0123456789."))
+
+
+def yaml_value(text: str) -> Any:
+    """Parse one YAML scalar or flow value the way config files are read."""
+    return yaml.load(text, Loader=ConfigLoader)  # noqa: S506 - a SafeLoader subclass
 
 
 def config_path(name_or_path: str | os.PathLike, folder: str = "wagons") -> Path:
@@ -50,19 +89,23 @@ def deep_merge(base: Mapping[str, Any], override: Mapping[str, Any]) -> dict[str
     return out
 
 
-def load_yaml(name_or_path: str | os.PathLike, folder: str = "wagons") -> dict[str, Any]:
-    """Load a YAML config, resolving ``base:`` chains within its folder."""
+def load_yaml(name_or_path: str | os.PathLike, folder: str = "wagons",
+              check: Callable[[dict[str, Any], Path], None] | None = None) -> dict[str, Any]:
+    """Load a YAML config, resolving ``base:`` chains within its folder; ``check(data, path)``
+    runs on each file's own keys before the merge (so an unknown key names its file)."""
     path = config_path(name_or_path, folder)
     with open(path, encoding="utf-8") as fh:
         try:
-            data = yaml.safe_load(fh) or {}
+            data = yaml.load(fh, Loader=ConfigLoader) or {}  # noqa: S506 - SafeLoader subclass
         except yaml.YAMLError as exc:
             raise ConfigError(f"{path}: not valid YAML: {exc}") from exc
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: top level must be a mapping, got {type(data).__name__}")
+    if check is not None:
+        check(data, path)
     base = data.pop("base", None)
     if base:
-        data = deep_merge(load_yaml(base, folder=path.parent.name), data)
+        data = deep_merge(load_yaml(base, folder=path.parent.name, check=check), data)
     return data
 
 
@@ -87,18 +130,133 @@ def set_path(cfg: dict[str, Any], dotted: str, value: Any) -> None:
 
 def check_range(field: str, value: Any, lo: float | None = None, hi: float | None = None,
                 unit: str = "", lo_open: bool = False) -> float:
-    """Validate a number against [lo, hi]; raise ConfigError naming field, value and range."""
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
+    """Validate a number against [lo, hi]; raise ConfigError naming field, value and range.
+
+    Strict: only a finite int or float is a number (no string, bool, list or None)."""
+    if not is_number(value):
+        hint = ""
+        if isinstance(value, str) and re.fullmatch(r"\s*[-+]?[0-9]+[eE][0-9]+\s*", value):
+            hint = f"; write {value.lower().replace('e', '.0e')} (YAML reads {value} as text)"
         raise ConfigError(f"{field} = {value!r} is not a number (allowed: "
-                          f"{_range_text(lo, hi, unit, lo_open)})") from None
+                          f"{_range_text(lo, hi, unit, lo_open)}){hint}")
+    x = float(value)
     bad = not math.isfinite(x) or (lo is not None and (x <= lo if lo_open else x < lo)) or (
         hi is not None and x > hi)
     if bad:
         raise ConfigError(f"{field} = {value!r} is outside the allowed range "
                           f"{_range_text(lo, hi, unit, lo_open)}")
     return x
+
+
+def is_number(value: Any) -> bool:
+    """True for an int or float (numpy ones included), False for bool, str, None, lists."""
+    return isinstance(value, numbers.Real) and not isinstance(value, bool | _np_bool())
+
+
+def _np_bool() -> type:
+    import numpy as np
+
+    return np.bool_
+
+
+def check_flag(field: str, value: Any) -> bool:
+    """Validate a boolean field: only true or false (not 0/1, not "yes")."""
+    if not isinstance(value, bool):
+        raise ConfigError(f"{field} = {value!r} must be true or false")
+    return value
+
+
+def check_int(field: str, value: Any, lo: int | None = None, hi: int | None = None) -> int:
+    """Validate an integer field (no float, bool or string) against [lo, hi]."""
+    import numpy as np
+
+    if isinstance(value, bool) or not isinstance(value, int | np.integer):
+        raise ConfigError(f"{field} = {value!r} must be an integer in "
+                          f"{_range_text(lo, hi, '', False)}")
+    return int(check_range(field, int(value), lo, hi))
+
+
+def did_you_mean(key: str, allowed: Iterable[str]) -> str:
+    """`` (did you mean X?)`` for the closest allowed key (difflib), or ``""``."""
+    close = difflib.get_close_matches(str(key), [str(a) for a in allowed], n=1, cutoff=0.6)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def _where(source: str | os.PathLike | None) -> str:
+    return f"{source}: " if source else ""
+
+
+def check_keys(field: str, given: Any, allowed: Iterable[str],
+               source: str | os.PathLike | None = None) -> Mapping[str, Any]:
+    """``given`` must be a mapping whose keys are all in ``allowed``; else ConfigError naming
+    the key, the file (``source``) and the closest valid key."""
+    allowed = list(allowed)
+    if not isinstance(given, Mapping):
+        raise ConfigError(f"{_where(source)}{field or 'top level'} = {given!r} must be a "
+                          f"mapping with keys {sorted(allowed)}")
+    for key in given:
+        if key not in allowed:
+            name = f"{field}.{key}" if field else str(key)
+            raise ConfigError(f"{_where(source)}unknown key {name!r}{did_you_mean(key, allowed)};"
+                              f" allowed in {field or 'the top level'}: {sorted(allowed)}")
+    return given
+
+
+#: a key tree: mapping key -> sub-tree (a dict) or None (any value); the key ``"*"`` stands
+#: for free names (e.g. suspension case names), whose sub-tree applies to each of them
+KeyTree = dict[str, Any]
+
+
+def check_tree(data: Any, tree: KeyTree, source: str | os.PathLike | None = None,
+               field: str = "") -> None:
+    """Reject every key of ``data`` (recursively) that ``tree`` does not name."""
+    fixed = [k for k in tree if k != "*"]
+    if "*" not in tree:
+        check_keys(field, data, fixed, source)
+    elif not isinstance(data, Mapping):
+        raise ConfigError(f"{_where(source)}{field} = {data!r} must be a mapping")
+    for key, value in data.items():
+        sub = tree.get(key, tree.get("*"))
+        if isinstance(sub, dict) and isinstance(value, Mapping):
+            check_tree(value, sub, source, f"{field}.{key}" if field else str(key))
+
+
+def check_dotted(path: str, tree: KeyTree, what: str = "override") -> None:
+    """A dotted override path (``carbody.mass_centre_height``) must name a leaf of ``tree``."""
+    node: Any = tree
+    done: list[str] = []
+    for part in path.split("."):
+        if not isinstance(node, dict):
+            raise ConfigError(f"{what} {path!r}: {'.'.join(done)} is a value, not a section")
+        if part not in node and "*" not in node:
+            where = ".".join(done) or "the top level"
+            raise ConfigError(f"{what} {path!r}: unknown key {part!r} in {where}"
+                              f"{did_you_mean(part, node)}; allowed: {sorted(node)}")
+        node = node.get(part, node.get("*"))
+        done.append(part)
+    if isinstance(node, dict) and "*" not in node:
+        raise ConfigError(f"{what} {path!r} names a section; give one of its keys "
+                          f"{sorted(node)}")
+
+
+def parse_overrides(items: Iterable[str], tree: KeyTree | None = None) -> dict[str, Any]:
+    """``FIELD=VALUE`` strings (``--set``) -> dict, values parsed as YAML scalars; with
+    ``tree`` every FIELD must be a known dotted path (did-you-mean otherwise)."""
+    out: dict[str, Any] = {}
+    for item in items:
+        if "=" not in item:
+            raise ConfigError(f"override {item!r} must look like FIELD=VALUE")
+        key, text = (s.strip() for s in item.split("=", 1))
+        if not key:
+            raise ConfigError(f"override {item!r}: FIELD is empty")
+        try:
+            value = yaml_value(text)
+        except yaml.YAMLError as exc:
+            raise ConfigError(f"override {item!r}: value {text!r} is not valid YAML") from exc
+        if tree is not None:
+            check_dotted(key, tree)
+        out[key] = value
+    return out
 
 
 def check_choice(field: str, value: Any, choices: list[str] | tuple[str, ...]) -> str:

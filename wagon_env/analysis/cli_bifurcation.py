@@ -55,7 +55,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def parse_variant(text: str) -> tuple[str, dict[str, Any]]:
     """``"label:f=v,f=v"`` -> (label, overrides); values parsed as YAML scalars."""
-    from wagon_env.sim.cli_simulate import parse_overrides
+    from wagon_env.config import parse_overrides
 
     if ":" not in text:
         raise ValueError(f"variant {text!r} must look like LABEL:FIELD=VALUE[,FIELD=VALUE]")
@@ -69,7 +69,7 @@ def parse_variant(text: str) -> tuple[str, dict[str, Any]]:
 
 def build_cases(args: argparse.Namespace) -> list[RampCase]:
     """Ramp cases from the command line (configs x variants x directions)."""
-    from wagon_env.sim.cli_simulate import parse_overrides
+    from wagon_env.config import parse_overrides
 
     for name, val in (("--step", args.step), ("--window", args.window), ("--tol", args.tol)):
         if not (val > 0 and math.isfinite(val)):

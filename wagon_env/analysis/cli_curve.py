@@ -44,7 +44,7 @@ def run(args: argparse.Namespace) -> int:
 
     from wagon_env.analysis.curving import run_curve, thesis_cases, write_summary
     from wagon_env.analysis.plots import plot_curve_forces, plot_curve_longitudinal
-    from wagon_env.sim.cli_simulate import parse_overrides
+    from wagon_env.config import parse_overrides
 
     if not (0 < args.speed <= 400):
         raise ValueError(f"--speed = {args.speed} km/h must be in (0, 400]")

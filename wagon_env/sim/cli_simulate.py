@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from wagon_env.config import parse_overrides
 from wagon_env.sim.plots import plot_time_series, summary
 
 
@@ -18,19 +19,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="config override, e.g. --set contact.mu=0.3 (repeatable)")
     parser.add_argument("--out", default="runs/run.npz", help="output npz (PNG written beside)")
     parser.add_argument("--no-progress", action="store_true")
-
-
-def parse_overrides(items: list[str]) -> dict[str, object]:
-    """``FIELD=VALUE`` strings -> dict, values parsed as YAML scalars."""
-    import yaml
-
-    out: dict[str, object] = {}
-    for item in items:
-        if "=" not in item:
-            raise ValueError(f"override {item!r} must look like FIELD=VALUE")
-        key, value = item.split("=", 1)
-        out[key.strip()] = yaml.safe_load(value)
-    return out
 
 
 def run(args: argparse.Namespace) -> int:

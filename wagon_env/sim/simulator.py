@@ -22,7 +22,7 @@ from wagon_env.sim import outputs as O
 from wagon_env.sim import pindex as p
 from wagon_env.sim.result import SimulationResult
 from wagon_env.sim.static import static_equilibrium
-from wagon_env.vehicle.params import load_config, pack_parameters
+from wagon_env.vehicle.params import check_contact_step_size, load_config, pack_parameters
 from wagon_env.vehicle.parts import ContactArrays, build_contact, memory_size
 
 
@@ -71,6 +71,8 @@ class Simulator:
         self.track = build_track(track, seed=track_seed)
         self.contact = build_contact(self.config) if contact is None else contact
         self.P = pack_parameters(self.config, speed)
+        check_contact_step_size(self.config, self.contact.nominal_hertz_constant,
+                                self.contact.nominal_contact_angle)  # RK4 limit of the contact
         self.P[p.R0] = self.contact.r0
         self.P[p.G_SHEAR] = self.contact.model.G
         self._record = record

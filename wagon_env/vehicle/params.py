@@ -8,16 +8,15 @@ docs/MODEL.md for the equations and configs/wagons/*.yaml for the values and the
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 
-from wagon_env.config import ConfigError, check_choice, check_range, load_yaml, set_path
+from wagon_env.config import ConfigError, check_choice, config_path, load_yaml, set_path
 from wagon_env.sim import pindex as p
 from wagon_env.suspension.cases import (
-    CASE_NAMES_X,
-    CASE_NAMES_Y,
     damper_params,
     leaf_spring_params,
     load_suspension_cases,
@@ -26,56 +25,19 @@ from wagon_env.suspension.cases import (
 )
 from wagon_env.suspension.dampers import DA_SIZE, DP_SIZE
 from wagon_env.suspension.horizontal import HP_SIZE
+from wagon_env.vehicle.admissible import check_step_size, hertz_stiffness
+from wagon_env.vehicle.schema import (
+    DAMPER_MODE_NAMES,
+    check_override_path,
+    check_wagon_file,
+    check_wagon_values,
+)
 
 GRAVITY = 9.81  # m/s^2
 
-# (dotted field, low, high, unit): validated before any run starts
-RANGES: list[tuple[str, float, float, str]] = [
-    ("axle_load", 3000.0, 30000.0, "kg"),
-    ("geometry.semi_wheelbase", 2.0, 7.0, "m"),
-    ("geometry.wheel_radius", 0.35, 0.55, "m"),
-    ("geometry.link_height", 0.5, 1.5, "m"),
-    ("geometry.floor_height", 0.6, 2.0, "m"),
-    ("geometry.lateral_damper_height", 0.2, 1.5, "m"),
-    ("wheelset.mass", 500.0, 3000.0, "kg"),
-    ("wheelset.roll_inertia", 100.0, 3000.0, "kg m^2"),
-    ("wheelset.yaw_inertia", 100.0, 3000.0, "kg m^2"),
-    ("wheelset.spin_inertia", 20.0, 500.0, "kg m^2"),
-    ("leaf_spring.mass", 20.0, 500.0, "kg"),
-    ("leaf_spring.yaw_inertia", 1.0, 200.0, "kg m^2"),
-    ("carbody.mass_centre_height", 0.8, 3.0, "m"),
-    ("carbody.low_height", 0.3, 2.0, "m"),
-    ("carbody.box_length", 5.0, 25.0, "m"),
-    ("carbody.box_width", 1.5, 3.5, "m"),
-    ("carbody.torsional_stiffness", 4.0e6, 1.04e8, "N m^2/rad (UIC 0.4e10-10.4e10 kN mm^2/rad)"),
-    ("carbody.bending_stiffness", 1.0e7, 1.0e11, "N m^2"),
-    ("carbody.structural_damping", 0.0, 0.2, "-"),
-    ("suspension_cases.bearing_play", 0.0, 0.005, "m"),
-    ("contact.mu", 0.05, 0.8, "-"),
-    ("contact.kalker_reduction", 0.1, 1.0, "-"),
-    ("track.rail_mass", 10.0, 2000.0, "kg"),
-    ("track.sleeper_mass", 10.0, 5000.0, "kg"),
-    ("track.rail_lateral_stiffness", 1.0e6, 1.0e9, "N/m"),
-    ("track.rail_lateral_damping", 0.0, 1.0e7, "N s/m"),
-    ("track.rail_vertical_stiffness", 1.0e7, 2.0e9, "N/m"),
-    ("track.rail_vertical_damping", 0.0, 1.0e7, "N s/m"),
-    ("track.sleeper_lateral_stiffness", 1.0e6, 1.0e9, "N/m"),
-    ("track.sleeper_lateral_damping", 0.0, 1.0e7, "N s/m"),
-    ("simulation.dt", 1.0e-5, 2.0e-3, "s"),
-    ("simulation.output_interval", 1.0e-4, 0.1, "s"),
-    ("simulation.max_lateral_displacement", 0.005, 0.1, "m"),
-]
-
-# optional fields (null: suspension_cases.* take configs/suspension.yaml's value,
-# contact.kalker_reference_mu a constant Kalker factor)
-OPTIONAL_RANGES: list[tuple[str, float, float, str]] = [
-    ("suspension_cases.mu_lsa", 0.0, 1.0, "-"),
-    ("suspension_cases.a_al", 0.0, 1.5, "m"),
-    ("contact.kalker_reference_mu", 0.05, 0.8, "-"),
-]
-
-DAMPER_MODES = {"none": p.DAMPER_NONE, "passive": p.DAMPER_PASSIVE, "active": p.DAMPER_ACTIVE,
-                "semi-active": p.DAMPER_SEMI}
+# every key, its type and range: wagon_env/vehicle/schema.py (WAGON_FIELDS)
+DAMPER_MODES = dict(zip(DAMPER_MODE_NAMES, (p.DAMPER_NONE, p.DAMPER_PASSIVE, p.DAMPER_ACTIVE,
+                                            p.DAMPER_SEMI), strict=True))
 
 
 def _get(cfg: Mapping[str, Any], dotted: str) -> Any:
@@ -108,46 +70,50 @@ def _optional_float(value: Any) -> float | None:
     return None if value is None else float(value)
 
 
-def validate(cfg: dict[str, Any]) -> dict[str, Any]:
-    """Check every ranged field and the choices; return ``cfg`` (unchanged) or raise."""
-    for field, lo, hi, unit in RANGES:
-        check_range(field, _get(cfg, field), lo, hi, unit)
-    for flag in ("carbody.flexible", "track.rigid", "suspension_cases.variable_characteristics"):
-        if not isinstance(_get(cfg, flag), bool):
-            raise ConfigError(f"{flag} = {_get(cfg, flag)!r} must be true or false")
-    check_choice("suspension_cases.model", _get(cfg, "suspension_cases.model"),
-                 ("new", "previous"))
-    check_choice("dampers.mode", _get(cfg, "dampers.mode"), tuple(DAMPER_MODES))
+def validate(cfg: dict[str, Any], source: str | os.PathLike | None = None) -> dict[str, Any]:
+    """Check every key (unknown keys rejected), type, range and choice, the relations between
+    fields and the RK4 step against the stiff elements; return ``cfg`` (unchanged) or raise."""
+    check_wagon_values(cfg, source)
     h_cg = float(_get(cfg, "carbody.mass_centre_height"))
     h_low = float(_get(cfg, "carbody.low_height"))
     if h_low >= h_cg:
         raise ConfigError(f"carbody.low_height = {h_low} must be below carbody.mass_centre_height"
                           f" = {h_cg} (Eq. 67: H = 2 (h_ccg - h_low) > 0)")
     susp = suspension_cases(cfg)
-    sc = cfg["suspension_cases"]
-    for field, key, names in (("suspension_cases.longitudinal", "longitudinal", CASE_NAMES_X),
-                              ("suspension_cases.lateral", "lateral", CASE_NAMES_Y)):
-        check_choice(field, sc[key], names)
-    check_choice("suspension_cases.vertical", sc["vertical"], tuple(susp["vertical"]["cases"]))
-    for field, lo, hi, unit in OPTIONAL_RANGES:
-        section, key = field.split(".")
-        value = cfg[section].get(key)
-        if value is not None:
-            check_range(field, value, lo, hi, unit)
+    check_choice("suspension_cases.vertical", cfg["suspension_cases"]["vertical"],
+                 tuple(susp["vertical"]["cases"]))
+    check_step_size(cfg, susp, carbody_properties(cfg))
     return cfg
+
+
+def check_contact_step_size(cfg: Mapping[str, Any], hertz_constant: float,
+                            contact_angle: float = 0.0) -> float:
+    """As ``validate``'s step check, with the wheel-on-rail Hertz contact of the built contact
+    tables (F = C delta^1.5 linearised at the static wheel load); the smallest limit [s]."""
+    k_h = hertz_stiffness(hertz_constant, static_loads(cfg)["wheel"], contact_angle)
+    return check_step_size(cfg, suspension_cases(cfg), carbody_properties(cfg), k_h)
 
 
 def load_config(name_or_path: str = "kbps_laden", overrides: Mapping[str, Any] | None = None
                 ) -> dict[str, Any]:
     """Load a wagon config (name in configs/wagons or a YAML path), apply dotted overrides
-    (``{"carbody.mass_centre_height": 1.8}``) and validate it."""
+    (``{"carbody.mass_centre_height": 1.8}``, each a known field) and validate it; a
+    ``ConfigError`` names the file."""
+    source = None
     if isinstance(name_or_path, Mapping):
         cfg = dict(name_or_path)
     else:
-        cfg = load_yaml(name_or_path, folder="wagons")
+        source = config_path(name_or_path, folder="wagons")
+        cfg = load_yaml(name_or_path, folder="wagons", check=check_wagon_file)
     for key, value in (overrides or {}).items():
+        check_override_path(key)
         set_path(cfg, key, value)
-    return validate(cfg)
+    try:
+        return validate(cfg, source)
+    except ConfigError as exc:
+        if source is None or str(source) in str(exc):
+            raise
+        raise ConfigError(f"{source}: {exc}") from None
 
 
 def carbody_properties(cfg: Mapping[str, Any]) -> dict[str, float]:
