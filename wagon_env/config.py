@@ -194,11 +194,14 @@ def check_keys(field: str, given: Any, allowed: Iterable[str],
     if not isinstance(given, Mapping):
         raise ConfigError(f"{_where(source)}{field or 'top level'} = {given!r} must be a "
                           f"mapping with keys {sorted(allowed)}")
-    for key in given:
-        if key not in allowed:
-            name = f"{field}.{key}" if field else str(key)
-            raise ConfigError(f"{_where(source)}unknown key {name!r}{did_you_mean(key, allowed)};"
-                              f" allowed in {field or 'the top level'}: {sorted(allowed)}")
+    prefix = f"{field}." if field else ""
+    unknown = [key for key in given if key not in allowed]
+    if unknown:
+        hints = [did_you_mean(f"{prefix}{key}", [f"{prefix}{a}" for a in allowed])
+                 for key in unknown]
+        hint = "".join(h for h in hints if h)[:200]
+        raise ConfigError(f"{_where(source)}unknown keys {sorted(map(str, unknown))} in "
+                          f"{field or 'the top level'}{hint}; allowed: {sorted(allowed)}")
     return given
 
 
@@ -217,7 +220,7 @@ def check_tree(data: Any, tree: KeyTree, source: str | os.PathLike | None = None
         raise ConfigError(f"{_where(source)}{field} = {data!r} must be a mapping")
     for key, value in data.items():
         sub = tree.get(key, tree.get("*"))
-        if isinstance(sub, dict) and isinstance(value, Mapping):
+        if isinstance(sub, dict):  # a section: must be a mapping of its keys
             check_tree(value, sub, source, f"{field}.{key}" if field else str(key))
 
 

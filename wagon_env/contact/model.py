@@ -29,12 +29,48 @@ from .profiles import Profile, make_profile
 CODE_VERSION = "contact-geo3-creep2"
 
 DEFAULT_GRID = {"dy_max": 0.025, "dy_step": 5.0e-5, "roll_max": 0.015, "roll_step": 1.0e-3}
+#: every key a contact config may hold; a profile entry is a name or a mapping of PROFILE_KEYS
+CONTACT_TREE: dict[str, Any] = {
+    "name": None, "description": None,
+    "wheel": dict.fromkeys(("left", "right", "radius_left", "radius_right")),
+    "rail": dict.fromkeys(("left", "right", "inclination")),
+    "track": {"gauge": None}, "wheelset": {"back_to_back": None},
+    "grid": dict.fromkeys(DEFAULT_GRID),
+    "material": dict.fromkeys(("E", "nu", "G")),
+    "friction": dict.fromkeys(("mu", "kalker_reduction")),
+    "creep_table": dict.fromkeys((*table_grid(), "nx", "ny")),
+}
+PROFILE_KEYS = ("name", "file", "gauge_point", "radii", "x_arcs", "gauge_side_radii")
+
+
+def check_contact_keys(cfg: Any, source: Any = None) -> None:
+    """Unknown keys of a contact config (did-you-mean), profile entries included."""
+    from wagon_env.config import ConfigError, check_keys, check_tree, is_number
+
+    check_tree(cfg, {**CONTACT_TREE, "base": None} if source else CONTACT_TREE, source)
+    for part in ("wheel", "rail"):
+        for side in ("left", "right"):
+            spec = (cfg.get(part) or {}).get(side)
+            field_name = f"{part}.{side}"
+            if spec is None or isinstance(spec, str):
+                continue
+            check_keys(field_name, spec, PROFILE_KEYS, source)
+            gp = spec.get("gauge_point")
+            if gp is not None and not (isinstance(gp, list | tuple) and len(gp) == 2
+                                       and all(is_number(v) for v in gp)):
+                raise ConfigError(f"{field_name}.gauge_point = {gp!r} must be [y, z] in mm")
 
 
 def _check(field_name: str, value: Any, lo: float, hi: float, unit: str = "") -> float:
     from wagon_env.config import check_range
 
     return check_range(field_name, value, lo, hi, unit)
+
+
+def _count(field_name: str, value: Any) -> int:
+    from wagon_env.config import check_int
+
+    return check_int(field_name, value, 2, 1000)
 
 
 def _inclination(value: Any, field_name: str) -> float:
@@ -101,6 +137,7 @@ class ContactSetup:
 def parse_setup(cfg: dict, base_dir: Path | None = None) -> ContactSetup:
     """Validate a contact config (see ``configs/contact/*.yaml``) into a ContactSetup."""
     base_dir = reference_dir() if base_dir is None else base_dir
+    check_contact_keys(cfg)
     name = str(cfg.get("name", "unnamed"))
     try:
         wheel = cfg["wheel"]
@@ -147,8 +184,8 @@ def parse_setup(cfg: dict, base_dir: Path | None = None) -> ContactSetup:
         mu=_check("friction.mu", fr.get("mu", 0.4), 0.01, 1.0),
         kalker_reduction=_check("friction.kalker_reduction", fr.get("kalker_reduction", 1.0),
                                 0.05, 1.0),
-        creep_grid=creep_grid, creep_nx=int(ct.get("nx", DEFAULT_NX)),
-        creep_ny=int(ct.get("ny", DEFAULT_NY)), raw=dict(cfg),
+        creep_grid=creep_grid, creep_nx=_count("creep_table.nx", ct.get("nx", DEFAULT_NX)),
+        creep_ny=_count("creep_table.ny", ct.get("ny", DEFAULT_NY)), raw=dict(cfg),
     )
 
 
@@ -363,8 +400,15 @@ def load_contact_model(name_or_cfg: str | dict | os.PathLike, progress: bool = T
     else:
         from wagon_env.config import load_yaml
 
-        cfg = load_yaml(name_or_cfg, folder="contact")
-    setup = parse_setup(cfg)
+        cfg = load_yaml(name_or_cfg, folder="contact", check=check_contact_keys)
+    try:
+        setup = parse_setup(cfg)
+    except ValueError as exc:
+        if isinstance(name_or_cfg, dict):
+            raise
+        from wagon_env.config import ConfigError, config_path
+
+        raise ConfigError(f"{config_path(name_or_cfg, 'contact')}: {exc}") from None
     g = _cached("geo", setup.geo_key(), lambda: build_geometry(setup, progress))
 
     def build_creep():

@@ -15,7 +15,19 @@ import os
 from collections.abc import Mapping
 from typing import Any
 
-from wagon_env.config import ConfigError, check_choice, check_range, deep_merge, load_yaml, set_path
+from wagon_env.config import (
+    ConfigError,
+    KeyTree,
+    check_choice,
+    check_dotted,
+    check_flag,
+    check_keys,
+    check_range,
+    check_tree,
+    deep_merge,
+    load_yaml,
+    set_path,
+)
 
 DAMPER_MODES = ("active", "semi-active", "active+passive")
 OBSERVATIONS = ("sensors", "full")
@@ -72,10 +84,23 @@ DEFAULTS: dict[str, Any] = {
 TOP_KEYS = tuple(DEFAULTS)
 
 
+def _key_tree(node: Mapping[str, Any]) -> KeyTree:
+    return {k: _key_tree(v) if isinstance(v, Mapping) and k != "wagon_overrides" else None
+            for k, v in node.items()}
+
+
+#: every key a preset may hold (``wagon_overrides``: dotted wagon-config paths, checked
+#: against the wagon schema)
+PRESET_TREE: KeyTree = _key_tree(DEFAULTS)
+
+
 def _unknown(field: str, given: Mapping[str, Any], allowed: Mapping[str, Any]) -> None:
-    extra = sorted(set(given) - set(allowed))
-    if extra:
-        raise ConfigError(f"{field}: unknown keys {extra}; allowed {sorted(allowed)}")
+    check_keys("" if field == "preset" else field, given, allowed)
+
+
+def _check_preset_file(data: Mapping[str, Any], path: Any) -> None:
+    """Unknown keys of one preset YAML file (before its ``base`` is merged)."""
+    check_tree(data, {**PRESET_TREE, "base": None}, path)
 
 
 def _interval(field: str, value: Any, lo: float, hi: float, unit: str) -> tuple[float, float]:
@@ -122,9 +147,7 @@ def _seed_range(field: str, value: Any) -> tuple[int, int] | None:
 
 
 def _flag(field: str, value: Any) -> bool:
-    if not isinstance(value, bool):
-        raise ConfigError(f"{field} = {value!r} must be true or false")
-    return value
+    return check_flag(field, value)
 
 
 def load_preset(preset: str | os.PathLike | Mapping[str, Any] = "laden_120",
@@ -137,16 +160,14 @@ def load_preset(preset: str | os.PathLike | Mapping[str, Any] = "laden_120",
         raw = copy.deepcopy(dict(preset))
         raw.pop("base", None)
     else:
-        raw = load_yaml(preset, folder="env")
-    _unknown("preset", raw, DEFAULTS)
+        raw = load_yaml(preset, folder="env", check=_check_preset_file)
+    check_tree(raw, PRESET_TREE)
     merged = deep_merge(DEFAULTS, raw)
     over = dict(overrides or {})
-    _unknown("environment keyword arguments", over, DEFAULTS)
+    check_tree(over, PRESET_TREE, "environment keyword arguments")
     merged = deep_merge(merged, over)
     for key, value in (dotted or {}).items():
-        if key.split(".")[0] not in DEFAULTS:
-            raise ConfigError(f"override {key!r}: unknown preset key {key.split('.')[0]!r}; "
-                              f"allowed {sorted(DEFAULTS)}")
+        check_dotted(key, PRESET_TREE)
         set_path(merged, key, value)
     return validate_preset(merged)
 
@@ -158,7 +179,10 @@ def validate_preset(cfg: Mapping[str, Any]) -> dict[str, Any]:
     cases, dt multiples, mu range) are checked by ``episode.EpisodeFactory``.
     """
     _unknown("preset", cfg, DEFAULTS)
-    out: dict[str, Any] = {"name": str(cfg["name"]), "description": str(cfg["description"])}
+    for key in ("name", "description"):
+        if not isinstance(cfg[key], str):
+            raise ConfigError(f"{key} = {cfg[key]!r} must be a string")
+    out: dict[str, Any] = {"name": cfg["name"], "description": cfg["description"]}
     out["damper_mode"] = check_choice("damper_mode", cfg["damper_mode"], DAMPER_MODES)
     out["control_period"] = check_range("control_period", cfg["control_period"], 1e-3, 1.0, "s")
     out["observation"] = check_choice("observation", cfg["observation"], OBSERVATIONS)
@@ -206,7 +230,12 @@ def validate_preset(cfg: Mapping[str, Any]) -> dict[str, Any]:
     wo = cfg["wagon_overrides"] or {}
     if not isinstance(wo, Mapping):
         raise ConfigError(f"wagon_overrides = {wo!r} must be a mapping of dotted config paths")
+    from wagon_env.vehicle.schema import check_override_path
+
     for key in wo:
+        if not isinstance(key, str):
+            raise ConfigError(f"wagon_overrides key {key!r} must be a dotted config path")
+        check_override_path(key, what="wagon_overrides")
         if key.split(".")[0] == "dampers" and key.split(".")[-1] in ("mode", "passive_base"):
             raise ConfigError(f"wagon_overrides.{key}: set the damper mode with damper_mode "
                               f"(one of {list(DAMPER_MODES)})")

@@ -9,7 +9,15 @@ from typing import Any
 
 import numpy as np
 
-from ..config import ConfigError, check_range, load_yaml
+from ..config import (
+    ConfigError,
+    KeyTree,
+    check_flag,
+    check_range,
+    check_tree,
+    config_path,
+    load_yaml,
+)
 from . import horizontal as H
 from .coupling import CP_SIZE, make_params, params_from_characteristics
 from .dampers import actuator_params, passive_params
@@ -18,6 +26,25 @@ from .links import LG_SIZE, link_geometry
 
 CASE_NAMES_X = tuple(f"kx{i}" for i in range(1, 6))
 CASE_NAMES_Y = tuple(f"ky{i}" for i in range(1, 6))
+
+_LINK = {"k1": None, "k2": None, "fd": None}
+_DAMPER = dict.fromkeys(("c", "k_s", "f_blowoff", "blowoff_ratio", "f_max", "tau", "c_min",
+                         "c_max"))
+#: every key a suspension file may hold (``"*"``: free case names)
+SUSPENSION_TREE: KeyTree = {
+    "name": None, "description": None,
+    "link_cases": {name: _LINK for name in CASE_NAMES_X + CASE_NAMES_Y},
+    "pairings": {"*": None},
+    "geometry": dict.fromkeys(("b_l", "spring_length", "link_length", "link_horizontal", "a_al",
+                               "h_box", "h_spring", "continuously_variable")),
+    "yaw_coupling": dict.fromkeys(("mu_lsa", "contact_a", "contact_b", "pin_diameter", "k_psi")),
+    "stops": {"longitudinal": {"play": None, "k": None}, "lateral": {"play": None, "k": None},
+              "onset": None},
+    "bearing_play": {"play": None, "k": None, "onset": None},
+    "vertical": {"default": None,
+                 "cases": {"*": dict.fromkeys(("ke", "kf", "friction", "ke2", "knee"))}},
+    "dampers": {"lateral": _DAMPER, "yaw": {**_DAMPER, "lever": None}},
+}
 
 
 def _num(cfg: dict[str, Any], key: str, prefix: str, lo: float | None, hi: float | None,
@@ -40,7 +67,9 @@ def _link_case(name: str, raw: Any) -> dict[str, float]:
 
 
 def validate_suspension(cfg: dict[str, Any]) -> dict[str, Any]:
-    """Validate a raw suspension config; return plain dicts of floats (SI)."""
+    """Validate a raw suspension config (unknown keys rejected); return plain dicts of floats
+    (SI)."""
+    check_tree(cfg, SUSPENSION_TREE)
     lc = cfg.get("link_cases")
     if not isinstance(lc, dict):
         raise ConfigError("link_cases must be a mapping kx1..kx5, ky1..ky5")
@@ -66,7 +95,8 @@ def validate_suspension(cfg: dict[str, Any]) -> dict[str, Any]:
         "a_al": _num(g, "a_al", "geometry", 0.0, 1.5, "m"),
         "h_box": _num(g, "h_box", "geometry", 0.0, 1.0, "m"),
         "h_spring": _num(g, "h_spring", "geometry", 0.0, 1.0, "m"),
-        "continuously_variable": bool(g.get("continuously_variable", False)),
+        "continuously_variable": check_flag("geometry.continuously_variable",
+                                            g.get("continuously_variable", False)),
     }
     if geo["link_horizontal"] >= geo["link_length"]:
         raise ConfigError(f"geometry.link_horizontal = {geo['link_horizontal']!r} must be "
@@ -148,7 +178,13 @@ def load_suspension_cases(name: str = "suspension") -> dict[str, Any]:
 
 @functools.lru_cache(maxsize=8)
 def _load_suspension_cases(name: str) -> dict[str, Any]:
-    return validate_suspension(load_yaml(name, folder="suspension"))
+    path = config_path(name, folder="suspension")
+    raw = load_yaml(name, folder="suspension",
+                    check=lambda data, p: check_tree(data, {**SUSPENSION_TREE, "base": None}, p))
+    try:
+        return validate_suspension(raw)
+    except ConfigError as exc:
+        raise ConfigError(f"{path}: {exc}") from None
 
 
 # --- packing into numba arrays -----------------------------------------------------------------

@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from wagon_env.config import ConfigError, check_choice, check_range
+from wagon_env.config import ConfigError, check_choice, check_keys, check_range
 
 #: Distance between rail centres used for cant <-> angle [m] (1500 mm, standard gauge).
 TRACK_BASE = 1.5
@@ -134,10 +134,7 @@ def parse_sections(raw: Sequence[Mapping[str, Any]], field: str = "design.sectio
         f = f"{field}[{i}]"
         if not isinstance(entry, Mapping):
             raise ConfigError(f"{f} must be a mapping, got {entry!r}")
-        unknown = set(entry) - _SECTION_KEYS
-        if unknown:
-            raise ConfigError(f"{f}: unknown keys {sorted(unknown)}; "
-                              f"allowed {sorted(_SECTION_KEYS)}")
+        check_keys(f, entry, _SECTION_KEYS)
         kind = check_choice(f"{f}.kind", entry.get("kind"), SECTION_KINDS)
         length = check_range(f"{f}.length", entry.get("length"), 0.0, 1e6, "m", lo_open=True)
         cant_mag = entry.get("cant")

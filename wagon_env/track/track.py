@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 from numba import njit
 
-from wagon_env.config import ConfigError, check_choice, check_range, load_yaml
+from wagon_env.config import ConfigError, check_choice, check_keys, check_range, load_yaml
 from wagon_env.track.design import TRACK_BASE, DesignGeometry, parse_sections, sample_design
 from wagon_env.track.irregularities import (
     KICK_SHAPES,
@@ -146,12 +146,15 @@ _KICK_KEYS = {"position", "length", "amplitude", "shape"}
 
 
 def _check_keys(field: str, mapping: Any, allowed: set[str]) -> Mapping[str, Any]:
-    if not isinstance(mapping, Mapping):
-        raise ConfigError(f"{field} must be a mapping, got {mapping!r}")
-    unknown = set(mapping) - allowed
-    if unknown:
-        raise ConfigError(f"{field}: unknown keys {sorted(unknown)}; allowed {sorted(allowed)}")
-    return mapping
+    return check_keys("" if field == "track" else field, mapping, allowed)
+
+
+def _check_track_file(data: Mapping[str, Any], path: Any) -> None:
+    """Unknown keys of one track YAML file (before its ``base`` is merged)."""
+    check_keys("", data, _TOP_KEYS | {"base"}, path)
+    for key, allowed in (("design", {"sections"}), ("irregularities", _IRR_KEYS)):
+        if isinstance(data.get(key), Mapping):
+            check_keys(key, data[key], allowed, path)
 
 
 def validate_track_config(cfg: Mapping[str, Any]) -> dict[str, Any]:
@@ -267,7 +270,8 @@ def build_track(cfg: Mapping[str, Any] | str | os.PathLike, seed: int | None = N
     ``seed`` overrides ``irregularities.seed`` (e.g. per episode). All values are validated
     before anything is generated.
     """
-    raw = load_yaml(cfg, folder="tracks") if isinstance(cfg, str | os.PathLike) else dict(cfg)
+    raw = (load_yaml(cfg, folder="tracks", check=_check_track_file)
+           if isinstance(cfg, str | os.PathLike) else dict(cfg))
     if seed is not None and raw.get("irregularities") is not None:
         raw = {**raw, "irregularities": {**raw["irregularities"], "seed": seed}}
     spec = validate_track_config(raw)
