@@ -26,6 +26,7 @@ from gymnasium import spaces
 
 from wagon_env.envs import observations as obs_mod
 from wagon_env.envs.episode import EpisodeFactory
+from wagon_env.envs.inputs import check_actions, check_options
 from wagon_env.envs.presets import load_preset
 from wagon_env.envs.rewards import NONE, NUMERICAL, REASONS, TERMS, RewardModel
 from wagon_env.sim import pindex as p
@@ -111,6 +112,7 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
     # ------------------------------------------------------------------ gym API
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
               ) -> tuple[np.ndarray, dict[str, Any]]:
+        options = check_options(options) or None
         super().reset(seed=seed)
         params, sim, x_static = self.factory.episode(self.np_random, options)
         self.sim = sim
@@ -228,21 +230,9 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
     def _check_action(self, action: Any) -> tuple[np.ndarray, bool]:
         """Validate an action: shape (6,), finite; outside [-1, 1] it is clipped (or raises
         with ``action_bounds: raise``). Returns a new float64 array and the clip flag."""
-        try:
-            a = np.array(action, dtype=np.float64)
-        except (TypeError, ValueError) as exc:
-            raise ValueError(f"action must be 6 numbers in [-1, 1], got {action!r}") from exc
-        if a.shape != (6,):
-            raise ValueError(f"action must have shape (6,) (4 lateral + 2 yaw dampers), got "
-                             f"shape {a.shape}")
-        if not np.all(np.isfinite(a)):
-            raise ValueError(f"action must be finite, got {a}")
-        clipped = bool(np.any(a < -1.0) or np.any(a > 1.0))
-        if clipped:
-            if self.preset["action_bounds"] == "raise":
-                raise ValueError(f"action {a} is outside the action space [-1, 1]")
-            np.clip(a, -1.0, 1.0, out=a)
-        return a, clipped
+        a, outside = check_actions(action, (6,), self.preset["action_bounds"])
+        np.clip(a, -1.0, 1.0, out=a)
+        return a, bool(outside)
 
     def _observe(self, row: np.ndarray, x: np.ndarray, box_acc: np.ndarray) -> np.ndarray:
         return obs_mod.observe(self.full, row, x, box_acc, self._x_static, self._inv_scale,

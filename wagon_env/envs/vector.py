@@ -26,6 +26,7 @@ from gymnasium.vector.utils import batch_space
 
 from wagon_env.envs import observations as obs_mod
 from wagon_env.envs.damping import DIAGNOSTICS, INFO_TERMS, configure, episode_steps
+from wagon_env.envs.inputs import check_actions, check_options
 from wagon_env.envs.rewards import NONE, NUMERICAL, REASONS
 from wagon_env.sim import pindex as p
 
@@ -117,9 +118,12 @@ class WagonDampingVectorEnv(VectorEnv):
                 if mask.shape != (n,) or mask.dtype != np.bool_ or not mask.any():
                     raise ValueError(f"options['reset_mask'] must be a bool array of shape "
                                      f"({n},) with at least one True, got {mask!r}")
-            per_env = [opts or None] * n
+            per_env = [check_options(opts) or None] * n
         else:
-            per_env = list(options)
+            if isinstance(options, str | bytes) or not isinstance(options, Sequence):
+                raise TypeError(f"options must be a mapping, a list of {n} mappings or None, "
+                                f"got {type(options).__name__} {options!r}")
+            per_env = [check_options(o) or None for o in options]
             if len(per_env) != n:
                 raise ValueError(f"options list length {len(per_env)} must equal num_envs = {n}")
         infos: dict[str, Any] = {}
@@ -287,16 +291,8 @@ class WagonDampingVectorEnv(VectorEnv):
 
     # ------------------------------------------------------------------ helpers
     def _check_actions(self, actions: Any) -> np.ndarray:
-        try:
-            a = np.array(actions, dtype=np.float64)
-        except (TypeError, ValueError) as exc:
-            raise ValueError(f"actions must be numbers of shape ({self.num_envs}, 6)") from exc
-        if a.shape != (self.num_envs, 6):
-            raise ValueError(f"actions must have shape ({self.num_envs}, 6), got {a.shape}")
-        if not np.all(np.isfinite(a)):
-            bad = np.flatnonzero(~np.isfinite(a).all(axis=1)).tolist()
-            raise ValueError(f"actions must be finite; sub-envs {bad} got NaN or inf")
-        return a
+        return check_actions(actions, (self.num_envs, 6), self.preset["action_bounds"],
+                             "actions")[0]
 
     def _observe(self, idx: Any, rows: np.ndarray, box_acc: np.ndarray,
                  x: np.ndarray | None = None) -> np.ndarray:
