@@ -176,13 +176,13 @@ def check_step_size(cfg: Mapping[str, Any], susp: Mapping[str, Any],
         smallest = min(smallest, limit)
         if dt > limit:
             lam = eigs[np.argmax(np.abs(eigs))]
-            axis = ("real axis: |lambda dt| <= 2.785, dt <= 2.785 tau"
+            axis = ("|lambda dt| <= 2.785 on the real axis: dt <= 2.785 tau"
                     if abs(lam.imag) < 1e-9 * abs(lam) else
-                    "imaginary axis: omega dt <= 2.83" if abs(lam.real) < 0.05 * abs(lam)
-                    else "|R(lambda dt)| <= 1")
+                    "omega dt <= 2.83 on the imaginary axis" if abs(lam.real) < 0.05 * abs(lam)
+                    else "|R(lambda dt)| <= 1 for this damped mode")
             raise ConfigError(
                 f"simulation.dt = {dt:g} s is beyond the RK4 stability limit {limit:.3g} s of "
                 f"{name}: {detail}; |lambda| = {abs(lam):.4g} 1/s, |lambda dt| = "
-                f"{abs(lam) * dt:.3g} (RK4 is stable on the {axis}). Lower simulation.dt "
+                f"{abs(lam) * dt:.3g} (RK4 needs {axis}). Lower simulation.dt "
                 f"below {limit:.3g} s or soften the element")
     return smallest
