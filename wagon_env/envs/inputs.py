@@ -19,7 +19,7 @@ from wagon_env.envs.presets import DISTURBANCES, MAX_SPEED, MIN_TRACK_FEATURE_ST
 
 N_ACTIONS = 6  # 4 lateral + 2 yaw dampers
 
-# option -> (lo, hi, unit) for numbers; names are strings; None keeps the preset's draw
+# option -> (lo, hi, unit) for numbers; names are strings (None: the wagon config's case)
 _NUMBERS = {"speed": (0.1, MAX_SPEED, "m/s"), "mu": (0.05, 0.8, "-"),
             "disturbance_amplitude": (-0.03, 0.03, "m"),
             "disturbance_position": (MIN_TRACK_FEATURE_START, 1.0e4, "m"),
@@ -40,9 +40,8 @@ def check_options(options: Any, extra: tuple[str, ...] = ()) -> dict[str, Any]:
     for key, value in options.items():
         field = f"options.{key}"
         if key in _NUMBERS:
-            if value is not None or key != "mu":  # mu None keeps the wagon config's mu
-                lo, hi, unit = _NUMBERS[key]
-                out[key] = check_range(field, value, lo, hi, unit)
+            lo, hi, unit = _NUMBERS[key]
+            out[key] = check_range(field, value, lo, hi, unit)
         elif key in _NAMES:
             nullable = key not in ("load_case", "track")  # None keeps the wagon config's case
             if not ((isinstance(value, str) and value) or (value is None and nullable)):
