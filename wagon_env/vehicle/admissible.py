@@ -14,6 +14,7 @@ docs/MODEL.md "Numerics".
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Mapping
 from typing import Any
@@ -32,22 +33,36 @@ def rk4_amplification(z: np.ndarray | complex) -> np.ndarray:
     return np.abs(1.0 + z + z * z / 2.0 + z**3 / 6.0 + z**4 / 24.0)
 
 
+@functools.lru_cache(maxsize=4096)
+def _ray_limit(re: float, im: float) -> float:
+    """Smallest t > 0 with |R(t unit)| = 1, unit = re + i im: a root of the real degree-8
+    polynomial |R(t unit)|^2 - 1 (the stability region of RK4 is bounded, so one exists)."""
+    unit = complex(re, im)
+    a = np.array([unit**k / math.factorial(k) for k in range(5)])
+    c = np.zeros(9)
+    for j in range(5):
+        for k in range(5):
+            c[j + k] += (a[j] * np.conj(a[k])).real
+    c[0] -= 1.0  # = 0: t = 0 is a root; divide it out
+    c[np.abs(c) < 1e-12] = 0.0  # roundoff (e.g. c1..c5 vanish on the imaginary axis)
+    roots = np.roots(c[:0:-1])  # highest power first, degree 7
+    real = roots[(np.abs(roots.imag) < 1e-7 * np.maximum(1.0, np.abs(roots))) & (roots.real
+                                                                                  > 1e-6)]
+    return float(real.real.min()) if real.size else math.inf
+
+
 def rk4_step_limit(eigenvalues: Any) -> float:
     """Largest dt with |R(lambda dt)| <= 1 for every eigenvalue (inf if all are zero)."""
-    s = np.linspace(0.0, 3.0, 30001)[1:]
-    limit = math.inf
     lams = np.atleast_1d(np.asarray(eigenvalues, dtype=complex))
-    scale = float(np.abs(lams).max()) if lams.size else 0.0
-    for lam in lams:
-        mag = abs(lam)
+    mag = np.abs(lams)
+    scale = float(mag.max()) if lams.size else 0.0
+    limit = math.inf
+    for lam, m in zip(lams, mag, strict=True):
         # zero (rigid-body) and growing eigenvalues are no matter of the step size
-        if mag <= 1e-9 * scale or lam.real > 1e-6 * mag:
+        if m <= 1e-9 * scale or lam.real > 1e-6 * m:
             continue
-        unstable = rk4_amplification(lam / mag * s) > 1.0 + 1e-12
-        if not unstable.any():
-            continue
-        first = int(np.argmax(unstable))
-        limit = min(limit, (s[first - 1] if first else 0.0) / mag)
+        unit = lam / m
+        limit = min(limit, _ray_limit(round(unit.real, 12), round(abs(unit.imag), 12)) / m)
     return limit
 
 
