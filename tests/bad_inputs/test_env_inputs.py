@@ -69,8 +69,8 @@ def test_out_of_bounds_action_clipped_and_flagged(env):
 BAD_OPTIONS = [  # (options, error class, expected message parts)
     ([("speed", 30.0)], TypeError, ["reset options must be a mapping", "list"]),
     ("speed=30", TypeError, ["reset options must be a mapping", "'speed=30'"]),
-    ({"sped": 30.0}, ConfigError, ["unknown keys ['sped']", "did you mean 'reset options.speed'"]),
-    ({"track_sed": 3}, ConfigError, ["track_sed", "did you mean 'reset options.track_seed'"]),
+    ({"sped": 30.0}, ConfigError, ["unknown keys ['sped']", "did you mean 'speed'"]),
+    ({"track_sed": 3}, ConfigError, ["track_sed", "did you mean 'track_seed'"]),
     ({"speed": "fast"}, ConfigError, ["options.speed = 'fast' is not a number"]),
     ({"speed": -1.0}, ConfigError, ["options.speed = -1.0 is outside the allowed range"]),
     ({"speed": None}, ConfigError, ["options.speed = None is not a number"]),
@@ -115,7 +115,7 @@ def venv() -> WagonDampingVectorEnv:
 @pytest.mark.parametrize(("options", "error", "part"), [
     ("abc", TypeError, "options must be a mapping, a list of 2 mappings or None"),
     ([{"reset_mask": np.array([True, False])}, None], ConfigError, "unknown keys ['reset_mask']"),
-    ([{"sped": 1.0}, None], ConfigError, "did you mean 'reset options.speed'"),
+    ([{"sped": 1.0}, None], ConfigError, "did you mean 'speed'"),
     ({"reset_mask": [1, 0]}, ValueError, "options['reset_mask'] must be a bool array"),
 ])
 def test_vector_bad_reset_options(venv, options, error, part):

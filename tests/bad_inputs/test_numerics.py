@@ -115,7 +115,8 @@ def unchecked(monkeypatch):
     monkeypatch.setattr(sim_mod, "check_contact_step_size", lambda *a, **k: math.inf)
 
 
-def _runs_finite(config: str, overrides: dict, seconds: float) -> bool:
+def _runs_finite(config: str, overrides: dict, seconds: float,
+                 commands: np.ndarray | None = None) -> bool:
     from wagon_env.sim.simulator import SimulationError, Simulator
 
     sim = Simulator(config, speed=100 / 3.6, track="tangent_kick", overrides=overrides,
@@ -123,7 +124,7 @@ def _runs_finite(config: str, overrides: dict, seconds: float) -> bool:
     sim.reset()
     dt = float(sim.config["simulation"]["dt"])
     try:
-        sim.step(int(round(seconds / dt)))
+        sim.step(int(round(seconds / dt)), commands)
     except SimulationError:
         return False
     return bool(np.all(np.isfinite(sim.x)))
@@ -145,6 +146,23 @@ def test_series_damper_bound_inside_runs_beyond_blows_up(tmp_path, unchecked):
             cfg, suspension_cases(cfg), carbody_properties(cfg)) if "dampers.lateral" in n)
         assert (DT <= limit) == (factor < 1.0)  # the rule: inside admits, beyond rejects
         runs[factor] = _runs_finite("kbps_laden", over, 1.5)  # kick at 20 m: 0.7 s
+    assert runs == {0.8: True, 1.3: False}
+
+
+def test_semi_active_c_max_bound_inside_runs_beyond_blows_up(tmp_path, unchecked):
+    """Semi-active lateral dampers held at c_max (command +1): lambda = c_max (2/m_ws +
+    4/m_c), c_max limit = 2.785 / (dt (2/m_ws + 4/m_c)), about 1.8 MN s/m laden."""
+    from wagon_env.vehicle.params import carbody_properties, load_config
+
+    cfg = load_config("kbps_laden")
+    inv = 2.0 / cfg["wheelset"]["mass"] + 4.0 / carbody_properties(cfg)["mass"]
+    c_limit = A.RK4_REAL_LIMIT / (DT * inv)
+    runs = {}
+    for factor in (0.8, 1.3):
+        over = {"dampers.mode": "semi-active", "suspension_cases.file": _suspension_file(
+            tmp_path, dampers__lateral__c_max=factor * c_limit)}
+        runs[factor] = _runs_finite("kbps_laden", over, 1.5,
+                                    np.array([1.0, 1.0, 1.0, 1.0, -1.0, -1.0]))
     assert runs == {0.8: True, 1.3: False}
 
 

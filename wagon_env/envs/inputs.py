@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from wagon_env.config import check_int, check_keys, check_range, is_number
+from wagon_env.config import ConfigError, check_int, check_range, did_you_mean, is_number
 from wagon_env.envs.episode import PARAM_KEYS
 from wagon_env.envs.presets import DISTURBANCES, MAX_SPEED, MIN_TRACK_FEATURE_START
 
@@ -35,7 +35,11 @@ def check_options(options: Any, extra: tuple[str, ...] = ()) -> dict[str, Any]:
     if not isinstance(options, Mapping):
         raise TypeError(f"reset options must be a mapping (dict) or None, got "
                         f"{type(options).__name__} {options!r}")
-    check_keys("reset options", options, (*PARAM_KEYS, *extra))
+    allowed = (*PARAM_KEYS, *extra)
+    unknown = [key for key in options if key not in allowed]
+    if unknown:
+        raise ConfigError(f"reset options: unknown keys {unknown}"
+                          f"{did_you_mean(unknown[0], allowed)}; allowed: {list(allowed)}")
     out = dict(options)
     for key, value in options.items():
         field = f"options.{key}"
