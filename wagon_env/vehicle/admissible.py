@@ -15,6 +15,7 @@ docs/MODEL.md "Numerics".
 from __future__ import annotations
 
 import functools
+import json
 import math
 from collections.abc import Mapping
 from typing import Any
@@ -184,6 +185,27 @@ def check_step_size(cfg: Mapping[str, Any], susp: Mapping[str, Any],
                     carbody: Mapping[str, float], hertz: float | None = None) -> float:
     """Raise ConfigError if ``simulation.dt`` exceeds the RK4 limit of an element; return the
     smallest limit (s)."""
+    key = json.dumps([cfg, {k: susp[k] for k in _SUSPENSION_PARTS}, carbody, hertz],
+                     sort_keys=True, default=str)
+    if key not in _CHECKED:
+        if len(_CHECKED) > 1024:
+            _CHECKED.clear()
+        try:
+            _CHECKED[key] = (_check_step_size(cfg, susp, carbody, hertz), "")
+        except ConfigError as exc:
+            _CHECKED[key] = (0.0, str(exc))
+    limit, error = _CHECKED[key]
+    if error:
+        raise ConfigError(error)
+    return limit
+
+
+_SUSPENSION_PARTS = ("geometry", "dampers", "yaw_coupling", "bearing_play", "stops")
+_CHECKED: dict[str, tuple[float, str]] = {}  # the same config is validated many times
+
+
+def _check_step_size(cfg: Mapping[str, Any], susp: Mapping[str, Any],
+                     carbody: Mapping[str, float], hertz: float | None) -> float:
     dt = float(cfg["simulation"]["dt"])
     smallest = math.inf
     for name, detail, eigs in elements(cfg, susp, carbody, hertz):
