@@ -15,12 +15,12 @@ import numpy as np
 
 from wagon_env.config import ConfigError, check_int, check_range, did_you_mean, is_number
 from wagon_env.envs.episode import PARAM_KEYS
-from wagon_env.envs.presets import DISTURBANCES, MAX_SPEED, MIN_TRACK_FEATURE_START
-
-N_ACTIONS = 6  # 4 lateral + 2 yaw dampers
+from wagon_env.envs.layouts import N_ACTIONS, N_LATERAL_DAMPERS, N_YAW_DAMPERS
+from wagon_env.envs.presets import DISTURBANCES, MIN_TRACK_FEATURE_START
+from wagon_env.vehicle.params import check_speed
 
 # option -> (lo, hi, unit) for numbers; names are strings (None: the wagon config's case)
-_NUMBERS = {"speed": (0.1, MAX_SPEED, "m/s"), "mu": (0.05, 0.8, "-"),
+_NUMBERS = {"mu": (0.05, 0.8, "-"),
             "disturbance_amplitude": (-0.03, 0.03, "m"),
             "disturbance_position": (MIN_TRACK_FEATURE_START, 1.0e4, "m"),
             "disturbance_length": (1.0, 500.0, "m")}
@@ -43,7 +43,9 @@ def check_options(options: Any, extra: tuple[str, ...] = ()) -> dict[str, Any]:
     out = dict(options)
     for key, value in options.items():
         field = f"options.{key}"
-        if key in _NUMBERS:
+        if key == "speed":
+            out[key] = check_speed(value, field)
+        elif key in _NUMBERS:
             lo, hi, unit = _NUMBERS[key]
             out[key] = check_range(field, value, lo, hi, unit)
         elif key in _NAMES:
@@ -71,8 +73,9 @@ def check_actions(action: Any, shape: tuple[int, ...], bounds: str, what: str = 
                          f"array of shape {shape}), got {action!r} (dtype {raw.dtype})")
     a = np.array(raw, dtype=np.float64)
     if a.shape != shape:
-        raise ValueError(f"{what} must have shape {shape} ({N_ACTIONS} = 4 lateral + 2 yaw "
-                         f"dampers per wagon), got shape {a.shape}: {action!r}")
+        raise ValueError(f"{what} must have shape {shape} ({N_ACTIONS} = {N_LATERAL_DAMPERS} "
+                         f"lateral + {N_YAW_DAMPERS} yaw dampers per wagon), got shape "
+                         f"{a.shape}: {action!r}")
     bad = ~np.isfinite(a)
     if bad.any():
         idx = tuple(int(i) for i in np.argwhere(bad)[0])
