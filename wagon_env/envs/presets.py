@@ -72,7 +72,6 @@ DEFAULTS: dict[str, Any] = {
 }
 
 
-
 def _key_tree(node: Mapping[str, Any]) -> KeyTree:
     return {k: _key_tree(v) if isinstance(v, Mapping) and k != "wagon_overrides" else None
             for k, v in node.items()}
