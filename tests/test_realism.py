@@ -109,11 +109,13 @@ def test_fault_in_the_env_stops_the_actuator_force() -> None:
 
 
 def test_realism_block_is_strict() -> None:
-    with pytest.raises(ConfigError, match="did you mean 'latency'"):
+    with pytest.raises(ConfigError, match=r"did you mean '(realism\.)?latency'"):
         load_preset("laden_120", {"realism": {"latncy": 0.01}})
+    with pytest.raises(ConfigError, match=r"did you mean 'realism\.latency'"):
+        realism.validate({"latncy": 0.01}, "sensors")  # its own check, as the preset's
     with pytest.raises(ConfigError, match="realism.latency"):
         load_preset("laden_120", {"realism": {"latency": 0.5}})
-    with pytest.raises(ConfigError, match="did you mean 'modes'"):
+    with pytest.raises(ConfigError, match=r"did you mean '(realism\.fault\.)?modes'"):
         load_preset("laden_120", {"realism": {"fault": {"mode": ["zero"]}}})
     with pytest.raises(ConfigError, match="modes"):
         load_preset("laden_120", {"realism": {"fault": {"modes": ["melted"]}}})

@@ -26,14 +26,13 @@ Preset block ``realism`` (validated by :func:`validate`, ranges drawn per episod
 
 from __future__ import annotations
 
-import difflib
 import math
 from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
 
-from wagon_env.config import ConfigError, check_range
+from wagon_env.config import ConfigError, check_keys, check_range
 from wagon_env.envs.layouts import ACTIONS, LATERAL, SENSORS, YAW
 
 FAULT_MODES = ("zero", "stuck", "passive")
@@ -77,11 +76,7 @@ RANGES = {"sensor_noise": (0.0, 100.0, "x NOISE_STD"), "sensor_bias": (0.0, 100.
 
 
 def _unknown(field: str, given: Mapping[str, Any], allowed: Mapping[str, Any]) -> None:
-    for key in given:
-        if key not in allowed:
-            close = difflib.get_close_matches(str(key), list(allowed), n=1)
-            hint = f"; did you mean {close[0]!r}?" if close else ""
-            raise ConfigError(f"{field}.{key}: unknown key{hint} allowed {sorted(allowed)}")
+    check_keys(field, given, allowed)  # names the key and the closest valid one
 
 
 def _pair(field: str, value: Any, lo: float, hi: float, unit: str) -> tuple[float, float]:
@@ -101,15 +96,13 @@ def validate(cfg: Mapping[str, Any] | None, observation: str) -> dict[str, Any]:
     """The normalised ``realism`` block (pairs for every drawn value); ``ConfigError``
     naming the field on an unknown key (with a did-you-mean), a value out of range or an
     option the ``observation`` set cannot carry (noise and bias need ``sensors``)."""
-    cfg = dict(cfg or {})
-    if not isinstance(cfg, Mapping):
-        raise ConfigError(f"realism = {cfg!r} must be a mapping")
+    cfg = cfg or {}
     _unknown("realism", cfg, DEFAULTS)
     out: dict[str, Any] = {}
     for key, (lo, hi, unit) in RANGES.items():
         v = cfg.get(key, DEFAULTS[key])
         out[key] = None if v is None else _pair(f"realism.{key}", v, lo, hi, unit)
-    fa = dict(cfg.get("fault") or {})
+    fa = cfg.get("fault") or {}
     _unknown("realism.fault", fa, DEFAULTS["fault"])
     fa = {**DEFAULTS["fault"], **fa}
     modes = fa["modes"]
