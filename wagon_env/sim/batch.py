@@ -14,7 +14,8 @@ import numpy as np
 from numba import njit, prange
 
 from wagon_env.contact.geometry import N_FIELDS, N_POINTS
-from wagon_env.sim.kernel import N_SBUF, integrate, rhs
+from wagon_env.sim.kernel import integrate, rhs
+from wagon_env.sim.scratch import N_CREEP, N_SBUF, N_TRACK_ROWS
 from wagon_env.track.track import N_OUT as N_TK
 
 
@@ -30,7 +31,8 @@ def measure_one(x, t, s, P, mem, geo, creep, track, cmd, row):
     for k in range(row.shape[0]):
         row[k] = 0.0
     rhs(x, t, s, P, mem, geo, creep, track, cmd, xdot, row, True, False,
-        np.zeros((N_POINTS, N_FIELDS)), np.zeros((3, N_TK)), np.zeros(3), np.zeros(N_SBUF))
+        np.zeros((N_POINTS, N_FIELDS)), np.zeros((N_TRACK_ROWS, N_TK)), np.zeros(N_CREEP),
+        np.zeros(N_SBUF))
 
 
 @njit(cache=True, parallel=True, error_model="numpy")

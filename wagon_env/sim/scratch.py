@@ -1,0 +1,79 @@
+"""Named slices of the kernel's scratch buffers: one owner per slot, no overlaps (tested).
+
+The right-hand side (``sim/kernel.py``) works in four preallocated arrays so that the time
+loop allocates nothing:
+
+- ``gbuf`` (N_POINTS, N_FIELDS): the contact points of the wheel being evaluated
+  (``contact.geometry`` fields);
+- ``tbuf`` (N_TRACK_ROWS, N_TK): track lookups, row ``TB_WS + w`` at wheelset ``w`` and row
+  ``TB_CB`` at the carbody centre;
+- ``fbuf`` (N_CREEP): creep forces of one contact point (Fx, Fy, Mz);
+- ``sbuf`` (N_SBUF): flat scratch, sliced into the named blocks of :data:`SBUF` below.
+
+A block is a ``(start, stop)`` pair of ints (numba reads module-level tuples as constants).
+"""
+
+from __future__ import annotations
+
+from wagon_env.contact.geometry import N_FIELDS, N_POINTS
+from wagon_env.suspension.horizontal import HL_SIZE, HO_SIZE, HQ_SIZE, HW_SIZE
+from wagon_env.track.track import N_OUT as N_TK
+
+Block = tuple[int, int]
+
+
+def consecutive_blocks(*sizes: tuple[str, int]) -> dict[str, Block]:
+    """``{name: (start, stop)}`` for blocks of the given sizes laid out one after another."""
+    out: dict[str, Block] = {}
+    start = 0
+    for name, size in sizes:
+        if size <= 0 or name in out:
+            raise ValueError(f"block {name!r}: size {size} must be > 0 and the name unique")
+        out[name] = (start, start + size)
+        start += size
+    return out
+
+
+def block_size(blocks: dict[str, Block]) -> int:
+    """Length of the array holding ``blocks`` (the largest stop)."""
+    return max(stop for _, stop in blocks.values())
+
+
+# --- kinematics of the carbody seen from the local track at one wheelset (block "kin") ----
+KIN_PSI, KIN_PSI_RATE = 0, 1     # carbody yaw relative to the local track, and its rate
+KIN_VERSINE, KIN_VERSINE_RATE = 2, 3  # lateral versine of the curve at the wheelset
+KIN_ROLL, KIN_ROLL_RATE = 4, 5   # carbody roll at the end (twist, cant difference included)
+N_KIN = 6
+
+# --- track-lookup cache (block "track_key"): the distance the rows of tbuf hold -----------
+TK_KEY_S, TK_KEY_VALID = 0, 1
+N_TK_KEY = 2
+
+SBUF: dict[str, Block] = consecutive_blocks(
+    ("hq", HQ_SIZE),          # horizontal suspension: displacements (suspension.horizontal)
+    ("ho", HO_SIZE),          # horizontal suspension: generalised forces
+    ("hd", 8),                # horizontal suspension: deflections of the static freeze
+    ("loads", HL_SIZE),       # axlebox loads, static then dynamic (HL_* of horizontal)
+    ("hw", HW_SIZE),          # horizontal suspension: work array
+    ("kin", N_KIN),           # carbody kinematics at the wheelset (KIN_*)
+    ("track_key", N_TK_KEY),  # track-lookup cache key (TK_KEY_*)
+)
+SB_HQ = SBUF["hq"]
+SB_HO = SBUF["ho"]
+SB_HD = SBUF["hd"]
+SB_LOADS = SBUF["loads"]
+SB_HW = SBUF["hw"]
+SB_KIN = SBUF["kin"]
+SB_TRACK_KEY = SBUF["track_key"]
+N_SBUF = block_size(SBUF)
+
+# --- rows of tbuf --------------------------------------------------------------------------
+TB_WS = 0        # rows 0, 1: at wheelset 0 (x = +a) and 1 (x = -a)
+TB_CB = 2        # row 2: at the carbody centre
+N_TRACK_ROWS = 3
+
+N_CREEP = 3      # fbuf: Fx, Fy, Mz of one contact point
+
+BUFFER_SHAPES: dict[str, tuple[int, ...]] = {
+    "gbuf": (N_POINTS, N_FIELDS), "tbuf": (N_TRACK_ROWS, N_TK), "fbuf": (N_CREEP,),
+    "sbuf": (N_SBUF,)}
