@@ -77,7 +77,11 @@ def measure(model=None, n: int = 200_000, repeat: int = 3) -> dict[str, float]:
 
 
 def main(repeat: int = 3) -> int:
+    from wagon_env.bench import load_average
+
+    before = load_average()
     res = measure(repeat=repeat)
+    print(f"{before} before the run; {load_average()} after (wall-clock timings)")
     print(f"contact geometry lookup : {res['geometry']:7.1f} ns/call")
     print(f"creep forces (table)    : {res['creep']:7.1f} ns/call")
     print(f"both, per wheel         : {res['both']:7.1f} ns/call (target <= 300)")

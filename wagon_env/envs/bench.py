@@ -111,8 +111,11 @@ def main(repeat: int = 3) -> int:
              "batched_steps_per_s", ">="),
             ("peak RSS, one env process [MB]", "single_rss_mb", "<"),
             (f"peak RSS, {r['num_envs']} batched envs [MB]", "batched_rss_mb", "<")]
-    print(f"load average before the run: {r['load_before']:.2f} on {os.cpu_count()} cores "
-          "(other processes share the cores: wall-clock rates drop with load)")
+    from wagon_env.bench import load_average
+
+    print(f"load average before the run: {r['load_before']:.2f} on {os.cpu_count()} cores; "
+          f"after: {load_average()} (other processes share the cores: wall-clock rates drop "
+          "with load)")
     print(f"{'single env steps per CPU second':<46} {r['single_steps_per_cpu_s']:>10.0f}")
     for text, key, op in rows:
         target = TARGETS[key]

@@ -100,6 +100,8 @@ from wagon_env.suspension.dampers import (
     semi_active_force,
 )
 from wagon_env.suspension.horizontal import (
+    HL_FZ0_L,
+    HL_FZ0_R,
     HM_SIZE,
     HM_THETA_L,
     HM_THETA_R,
@@ -151,6 +153,8 @@ from wagon_env.track.track import track_at as track_lookup
 MEM_WS = HM_SIZE + 2 * CM_SIZE
 N_MEMORY = 2 * MEM_WS
 N_SBUF = S.N_SBUF
+KIN0 = S.SB_KIN[0]
+LOADS0 = S.SB_LOADS[0]
 
 # status codes of the integrator
 OK, NONFINITE, RUNAWAY = 0, 1, 2
@@ -186,7 +190,7 @@ def _x_of(w, P):
 
 
 # ------------------------------------------------------------------ track and apparent forces
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def track_lookups(track, s, P, tbuf, sbuf):
     """Track at both wheelsets and at the carbody centre into ``tbuf``; skipped when the rows
     already hold distance ``s`` (RK stages 2 and 3, and stage 4 = next step's stage 1, share
@@ -203,27 +207,28 @@ def track_lookups(track, s, P, tbuf, sbuf):
     key[S.TK_KEY_VALID] = 1.0
 
 
-@njit(cache=True, error_model="numpy")
-def apparent_forces_wheelset(w, P, tk, F):
+@njit(cache=True, error_model="numpy", inline="always")
+def apparent_forces_wheelset(w, P, tbuf, xdot):
     """Apparent (curving, cant) forces on wheelset ``w``, its leaf springs and its track."""
-    ay_app, az_app = _apparent(P[p.G], P[p.SPEED], tk[TK_CURV], tk[TK_CANT])
+    row = S.TB_WS + w
+    ay_app, az_app = _apparent(P[p.G], P[p.SPEED], tbuf[row, TK_CURV], tbuf[row, TK_CANT])
     iw = WS0 + N_WS_POS * w
     it = TR0 + N_TR_POS * w
     m_wz = P[p.M_W] + 2.0 * P[p.M_LS]  # wheelset + leaf springs move together vertically
-    F[iw + WS_Y] += P[p.M_W] * ay_app
-    F[iw + WS_Z] += m_wz * az_app
+    xdot[V0 + iw + WS_Y] += P[p.M_W] * ay_app
+    xdot[V0 + iw + WS_Z] += m_wz * az_app
     if not P[p.TR_RIGID] > 0.5:
         mr = P[p.TR_MR]
         for r_i in (it + TR_LY, it + TR_RY):
-            F[r_i] += mr * ay_app
+            xdot[V0 + r_i] += mr * ay_app
         for r_i in (it + TR_LZ, it + TR_RZ):
-            F[r_i] += mr * az_app
-        F[it + TR_SY] += P[p.TR_MS] * ay_app
+            xdot[V0 + r_i] += mr * az_app
+        xdot[V0 + it + TR_SY] += P[p.TR_MS] * ay_app
 
 
 # ------------------------------------------------------------------ wheel-rail contact
-@njit(cache=True, error_model="numpy")
-def wheel_rail_contact(w, side, q, v, P, tk, geo, creep, F, gbuf, fbuf, rec, record):
+@njit(cache=True, error_model="numpy", inline="always")
+def wheel_rail_contact(w, side, x, P, tbuf, geo, creep, xdot, gbuf, fbuf, rec, record):
     """Normal and creep forces of wheel ``2 w + side`` (all its contact points) on the
     wheelset and the rail (thesis sec. 3.4). Returns RUNAWAY if the wheel left the lateral
     limit or the geometry table, else OK."""
@@ -232,26 +237,26 @@ def wheel_rail_contact(w, side, q, v, P, tk, geo, creep, F, gbuf, fbuf, rec, rec
     rigid_track = P[p.TR_RIGID] > 0.5
     iw = WS0 + N_WS_POS * w
     it = TR0 + N_TR_POS * w
-    kap = tk[TK_CURV]
-    yw, zw = q[iw + WS_Y], q[iw + WS_Z]
-    phw, psw = q[iw + WS_ROLL], q[iw + WS_YAW]
-    vxw, vyw, vzw = v[iw + WS_X], v[iw + WS_Y], v[iw + WS_Z]
-    vphw, vpsw = v[iw + WS_ROLL], v[iw + WS_YAW]
-    omega = V / P[p.R0] + v[N_POS + w]
+    kap = tbuf[S.TB_WS + w, TK_CURV]
+    yw, zw = x[iw + WS_Y], x[iw + WS_Z]
+    phw, psw = x[iw + WS_ROLL], x[iw + WS_YAW]
+    vxw, vyw, vzw = x[V0 + iw + WS_X], x[V0 + iw + WS_Y], x[V0 + iw + WS_Z]
+    vphw, vpsw = x[V0 + iw + WS_ROLL], x[V0 + iw + WS_YAW]
+    omega = V / P[p.R0] + x[V0 + N_POS + w]
     status = OK
     sg = 1.0 if side == 0 else -1.0
     wheel = 2 * w + side
     if side == 0:
-        y_r = q[it + TR_LY] + tk[TK_YL]
-        z_r = q[it + TR_LZ] + tk[TK_ZL]
-        vy_r = v[it + TR_LY]
-        vz_r = v[it + TR_LZ]
+        y_r = x[it + TR_LY] + tbuf[S.TB_WS + w, TK_YL]
+        z_r = x[it + TR_LZ] + tbuf[S.TB_WS + w, TK_ZL]
+        vy_r = x[V0 + it + TR_LY]
+        vz_r = x[V0 + it + TR_LZ]
         iry, irz = it + TR_LY, it + TR_LZ
     else:
-        y_r = q[it + TR_RY] + tk[TK_YR]
-        z_r = q[it + TR_RZ] + tk[TK_ZR]
-        vy_r = v[it + TR_RY]
-        vz_r = v[it + TR_RZ]
+        y_r = x[it + TR_RY] + tbuf[S.TB_WS + w, TK_YR]
+        z_r = x[it + TR_RZ] + tbuf[S.TB_WS + w, TK_ZR]
+        vy_r = x[V0 + it + TR_RY]
+        vz_r = x[V0 + it + TR_RZ]
         iry, irz = it + TR_RY, it + TR_RZ
     dy = yw - y_r
     if abs(dy) > P[p.MAX_LAT]:
@@ -301,15 +306,15 @@ def wheel_rail_contact(w, side, q, v, P, tk, geo, creep, F, gbuf, fbuf, rec, rec
         # force on the wheel in track axes
         fwy = fy * cg - sg * nf * sgam
         fwz = sg * fy * sgam + nf * cg
-        F[iw + WS_X] += fx
-        F[iw + WS_Y] += fwy
-        F[iw + WS_Z] += fwz
-        F[iw + WS_ROLL] += sg * yc_w * fwz + r * fwy
-        F[iw + WS_YAW] += -sg * yc_w * fx + mz * cg
-        F[N_POS + w] += -r * fx
+        xdot[V0 + iw + WS_X] += fx
+        xdot[V0 + iw + WS_Y] += fwy
+        xdot[V0 + iw + WS_Z] += fwz
+        xdot[V0 + iw + WS_ROLL] += sg * yc_w * fwz + r * fwy
+        xdot[V0 + iw + WS_YAW] += -sg * yc_w * fx + mz * cg
+        xdot[V0 + N_POS + w] += -r * fx
         if not rigid_track:
-            F[iry] -= fwy
-            F[irz] -= fwz
+            xdot[V0 + iry] -= fwy
+            xdot[V0 + irz] -= fwz
         y_sum -= fwy
         q_sum += fwz
         e_sum -= fx * xi + fy * eta + mz * spin
@@ -328,28 +333,28 @@ def wheel_rail_contact(w, side, q, v, P, tk, geo, creep, F, gbuf, fbuf, rec, rec
 
 
 # ------------------------------------------------------------------ moving track
-@njit(cache=True, error_model="numpy")
-def track_masses(w, q, v, P, F):
+@njit(cache=True, error_model="numpy", inline="always")
+def track_masses(w, x, P, xdot):
     """Rails on their vertical and lateral pads, sleeper on the ballast, under wheelset ``w``
     (thesis sec. 3.3); nothing on rigid track."""
     if P[p.TR_RIGID] > 0.5:
         return
     it = TR0 + N_TR_POS * w
-    ysl = q[it + TR_SY]
-    vsl = v[it + TR_SY]
+    ysl = x[it + TR_SY]
+    vsl = x[V0 + it + TR_SY]
     for r_y in (it + TR_LY, it + TR_RY):
-        fr = P[p.TR_KRY] * (q[r_y] - ysl) + P[p.TR_CRY] * (v[r_y] - vsl)
-        F[r_y] -= fr
-        F[it + TR_SY] += fr
+        fr = P[p.TR_KRY] * (x[r_y] - ysl) + P[p.TR_CRY] * (x[V0 + r_y] - vsl)
+        xdot[V0 + r_y] -= fr
+        xdot[V0 + it + TR_SY] += fr
     for r_z in (it + TR_LZ, it + TR_RZ):
-        F[r_z] -= P[p.TR_KRZ] * q[r_z] + P[p.TR_CRZ] * v[r_z]
-    F[it + TR_SY] -= P[p.TR_KSY] * ysl + P[p.TR_CSY] * vsl
+        xdot[V0 + r_z] -= P[p.TR_KRZ] * x[r_z] + P[p.TR_CRZ] * x[V0 + r_z]
+    xdot[V0 + it + TR_SY] -= P[p.TR_KSY] * ysl + P[p.TR_CSY] * vsl
 
 
 # ------------------------------------------------------------------ carbody at a wheelset
-@njit(cache=True, error_model="numpy")
-def carbody_at_wheelset(w, q, v, P, tk, tc, kin):
-    """Carbody seen from the local track at wheelset ``w`` into ``kin`` (KIN_* of scratch).
+@njit(cache=True, error_model="numpy", inline="always")
+def carbody_at_wheelset(w, x, P, tbuf, sbuf):
+    """Carbody seen from the local track at wheelset ``w`` into the ``kin`` block of ``sbuf``.
 
     In curves the track turns by the heading difference x (kappa_c + kappa_w) / 2 and
     deviates laterally by the versine x^2 (2 kappa_c + kappa_w) / 6 (linear curvature between
@@ -359,23 +364,23 @@ def carbody_at_wheelset(w, q, v, P, tk, tc, kin):
     a = P[p.A]
     flex = P[p.FLEXIBLE]
     xw_pos = _x_of(w, P)
-    kap = tk[TK_CURV]
-    kap_c = tc[TK_CURV]
-    dk_c = tc[TK_DKAPPA]
-    dk_w = tk[TK_DKAPPA]
-    kin[S.KIN_PSI] = q[CB_YAW] - xw_pos * 0.5 * (kap_c + kap)
-    kin[S.KIN_PSI_RATE] = v[CB_YAW] - xw_pos * 0.5 * V * (dk_c + dk_w)
-    kin[S.KIN_VERSINE] = xw_pos * xw_pos * (2.0 * kap_c + kap) / 6.0
-    kin[S.KIN_VERSINE_RATE] = xw_pos * xw_pos * V * (2.0 * dk_c + dk_w) / 6.0
-    kin[S.KIN_ROLL] = (q[CB_ROLL] + flex * q[CB_TWIST] * xw_pos / (2.0 * a) + tk[TK_CANT]
-                       - tc[TK_CANT])
-    kin[S.KIN_ROLL_RATE] = (v[CB_ROLL] + flex * v[CB_TWIST] * xw_pos / (2.0 * a)
-                            + V * (tk[TK_DCANT] - tc[TK_DCANT]))
+    kap = tbuf[S.TB_WS + w, TK_CURV]
+    kap_c = tbuf[S.TB_CB, TK_CURV]
+    dk_c = tbuf[S.TB_CB, TK_DKAPPA]
+    dk_w = tbuf[S.TB_WS + w, TK_DKAPPA]
+    sbuf[KIN0 + S.KIN_PSI] = x[CB_YAW] - xw_pos * 0.5 * (kap_c + kap)
+    sbuf[KIN0 + S.KIN_PSI_RATE] = x[V0 + CB_YAW] - xw_pos * 0.5 * V * (dk_c + dk_w)
+    sbuf[KIN0 + S.KIN_VERSINE] = xw_pos * xw_pos * (2.0 * kap_c + kap) / 6.0
+    sbuf[KIN0 + S.KIN_VERSINE_RATE] = xw_pos * xw_pos * V * (2.0 * dk_c + dk_w) / 6.0
+    sbuf[KIN0 + S.KIN_ROLL] = (x[CB_ROLL] + flex * x[CB_TWIST] * xw_pos / (2.0 * a)
+                               + tbuf[S.TB_WS + w, TK_CANT] - tbuf[S.TB_CB, TK_CANT])
+    sbuf[KIN0 + S.KIN_ROLL_RATE] = (x[V0 + CB_ROLL] + flex * x[V0 + CB_TWIST] * xw_pos / (2.0 * a)
+                            + V * (tbuf[S.TB_WS + w, TK_DCANT] - tbuf[S.TB_CB, TK_DCANT]))
 
 
 # ------------------------------------------------------------------ vertical leaf springs
-@njit(cache=True, error_model="numpy")
-def vertical_leaf_springs(w, q, P, mem_w, kin, loads, F, rec, record, update):
+@njit(cache=True, error_model="numpy", inline="always")
+def vertical_leaf_springs(w, x, P, mem, sbuf, xdot, rec, record, update):
     """Both leaf springs of wheelset ``w`` as vertical friction coupling elements (Eq. 25-28):
     compression from the unloaded spring; their forces are the dynamic axlebox loads
     (``loads[HL_FZ_*]``) of the horizontal suspension."""
@@ -388,15 +393,15 @@ def vertical_leaf_springs(w, q, P, mem_w, kin, loads, F, rec, record, update):
     vp = P[p.VP0:p.VP0 + CP_SIZE]
     xw_pos = _x_of(w, P)
     iw = WS0 + N_WS_POS * w
-    zw, phw = q[iw + WS_Z], q[iw + WS_ROLL]
-    ph_end = kin[S.KIN_ROLL]
+    zw, phw = x[iw + WS_Z], x[iw + WS_ROLL]
+    ph_end = sbuf[KIN0 + S.KIN_ROLL]
     for side in range(2):
         sg = 1.0 if side == 0 else -1.0
         py = sg * bl
         zb = zw + py * phw
-        zcp = q[CB_Z] + py * ph_end - xw_pos * q[CB_PITCH] + flex * wb * q[CB_BEND]
+        zcp = x[CB_Z] + py * ph_end - xw_pos * x[CB_PITCH] + flex * wb * x[CB_BEND]
         comp = P[p.VZ_STATIC] + (zb - zcp)
-        mv = mem_w[HM_SIZE + side * CM_SIZE:HM_SIZE + (side + 1) * CM_SIZE]
+        mv = mem[MEM_WS * w + HM_SIZE + side * CM_SIZE:HM_SIZE + (side + 1) * CM_SIZE]
         scale = elastic_force(comp, vp, 1.0)
         if scale < 0.0:
             scale = 0.0
@@ -406,24 +411,24 @@ def vertical_leaf_springs(w, q, P, mem_w, kin, loads, F, rec, record, update):
             else:
                 coupling_update(comp, vp, mv, scale)
         fz_el = coupling_force(comp, vp, mv, scale)
-        loads[2 + side] = fz_el
+        sbuf[LOADS0 + 2 + side] = fz_el
         # +fz_el on the carbody (up, rolled lever), -fz_el on the wheelset
         lever_y = py - z_link * ph_end
-        F[CB_Z] += fz_el
-        F[CB_ROLL] += lever_y * fz_el
-        F[CB_TWIST] += flex * lever_y * fz_el * xw_pos / (2.0 * a)
-        F[CB_PITCH] += -(xw_pos + z_link * q[CB_PITCH]) * fz_el
-        F[CB_BEND] += flex * wb * fz_el
-        F[iw + WS_Z] -= fz_el
-        F[iw + WS_ROLL] -= py * fz_el
+        xdot[V0 + CB_Z] += fz_el
+        xdot[V0 + CB_ROLL] += lever_y * fz_el
+        xdot[V0 + CB_TWIST] += flex * lever_y * fz_el * xw_pos / (2.0 * a)
+        xdot[V0 + CB_PITCH] += -(xw_pos + z_link * x[CB_PITCH]) * fz_el
+        xdot[V0 + CB_BEND] += flex * wb * fz_el
+        xdot[V0 + iw + WS_Z] -= fz_el
+        xdot[V0 + iw + WS_ROLL] -= py * fz_el
         if record:
             rec[O.O_SVERT_F + 2 * w + side] = fz_el
             rec[O.O_SVERT_S + 2 * w + side] = zb - zcp
 
 
 # ------------------------------------------------------------------ horizontal suspension
-@njit(cache=True, error_model="numpy")
-def horizontal_suspension(w, q, P, mem_w, kin, sbuf, F, rec, record, update):
+@njit(cache=True, error_model="numpy", inline="always")
+def horizontal_suspension(w, x, P, mem, sbuf, xdot, rec, record, update):
     """Links, yaw coupling, stops and bearing play of wheelset ``w`` (Eq. 29-55, 65)."""
     static = P[p.STATIC] > 0.5
     a = P[p.A]
@@ -437,44 +442,44 @@ def horizontal_suspension(w, q, P, mem_w, kin, sbuf, F, rec, record, update):
     hd = sbuf[S.SB_HD[0]:S.SB_HD[1]]
     loads = sbuf[S.SB_LOADS[0]:S.SB_LOADS[1]]
     hw = sbuf[S.SB_HW[0]:S.SB_HW[1]]
-    mem_h = mem_w[:HM_SIZE]
+    mem_h = mem[MEM_WS * w:MEM_WS * w + HM_SIZE]
     xw_pos = _x_of(w, P)
     iw = WS0 + N_WS_POS * w
     ils = LS0 + N_LS_POS * 2 * w
-    xw, yw = q[iw + WS_X], q[iw + WS_Y]
-    phw, psw = q[iw + WS_ROLL], q[iw + WS_YAW]
-    psc_w = kin[S.KIN_PSI]
-    ph_end = kin[S.KIN_ROLL]
-    hq[HQ_XC] = q[CB_X] + z_link * q[CB_PITCH]
-    hq[HQ_YC] = q[CB_Y] + xw_pos * q[CB_YAW] - z_link * ph_end - kin[S.KIN_VERSINE]
+    xw, yw = x[iw + WS_X], x[iw + WS_Y]
+    phw, psw = x[iw + WS_ROLL], x[iw + WS_YAW]
+    psc_w = sbuf[KIN0 + S.KIN_PSI]
+    ph_end = sbuf[KIN0 + S.KIN_ROLL]
+    hq[HQ_XC] = x[CB_X] + z_link * x[CB_PITCH]
+    hq[HQ_YC] = x[CB_Y] + xw_pos * x[CB_YAW] - z_link * ph_end - sbuf[KIN0 + S.KIN_VERSINE]
     hq[HQ_PSIC] = psc_w
     hq[HQ_XWS] = xw
     hq[HQ_YWS] = yw - h_box * phw
     hq[HQ_PSIWS] = psw
-    hq[HQ_PSILS_L] = q[ils + LS_YAW]
-    hq[HQ_PSILS_R] = q[ils + N_LS_POS + LS_YAW]
-    hq[HQ_YLS_L] = q[ils + LS_Y]
-    hq[HQ_YLS_R] = q[ils + N_LS_POS + LS_Y]
+    hq[HQ_PSILS_L] = x[ils + LS_YAW]
+    hq[HQ_PSILS_R] = x[ils + N_LS_POS + LS_YAW]
+    hq[HQ_YLS_L] = x[ils + LS_Y]
+    hq[HQ_YLS_R] = x[ils + N_LS_POS + LS_Y]
     if update:
         if static:
             _freeze_horizontal(hq, hp, mem_h, hd)
         else:
             horizontal_wheelset_update_work(hq, hp, mem_h, loads, hw)
     horizontal_wheelset_forces_work(hq, hp, mem_h, loads, ho, hw)
-    F[iw + WS_X] += ho[HO_FX_WS]
-    F[iw + WS_Y] += ho[HO_FY_WS]
-    F[iw + WS_YAW] += ho[HO_MZ_WS]
-    F[iw + WS_ROLL] += -h_box * ho[HO_FY_WS]
-    F[ils + LS_Y] += ho[HO_FY_LS_L]
-    F[ils + LS_YAW] += ho[HO_MZ_LS_L]
-    F[ils + N_LS_POS + LS_Y] += ho[HO_FY_LS_R]
-    F[ils + N_LS_POS + LS_YAW] += ho[HO_MZ_LS_R]
-    F[CB_X] += ho[HO_FX_C]
-    F[CB_PITCH] += z_link * ho[HO_FX_C]
-    F[CB_Y] += ho[HO_FY_C]
-    F[CB_ROLL] += -z_link * ho[HO_FY_C]
-    F[CB_TWIST] += -flex * z_link * ho[HO_FY_C] * xw_pos / (2.0 * a)
-    F[CB_YAW] += ho[HO_MZ_C] + xw_pos * ho[HO_FY_C]
+    xdot[V0 + iw + WS_X] += ho[HO_FX_WS]
+    xdot[V0 + iw + WS_Y] += ho[HO_FY_WS]
+    xdot[V0 + iw + WS_YAW] += ho[HO_MZ_WS]
+    xdot[V0 + iw + WS_ROLL] += -h_box * ho[HO_FY_WS]
+    xdot[V0 + ils + LS_Y] += ho[HO_FY_LS_L]
+    xdot[V0 + ils + LS_YAW] += ho[HO_MZ_LS_L]
+    xdot[V0 + ils + N_LS_POS + LS_Y] += ho[HO_FY_LS_R]
+    xdot[V0 + ils + N_LS_POS + LS_YAW] += ho[HO_MZ_LS_R]
+    xdot[V0 + CB_X] += ho[HO_FX_C]
+    xdot[V0 + CB_PITCH] += z_link * ho[HO_FX_C]
+    xdot[V0 + CB_Y] += ho[HO_FY_C]
+    xdot[V0 + CB_ROLL] += -z_link * ho[HO_FY_C]
+    xdot[V0 + CB_TWIST] += -flex * z_link * ho[HO_FY_C] * xw_pos / (2.0 * a)
+    xdot[V0 + CB_YAW] += ho[HO_MZ_C] + xw_pos * ho[HO_FY_C]
     if record:
         j0 = 2 * w
         rec[O.O_SLAT_F + j0] = ho[HO_F1] + ho[HO_F2]
@@ -525,11 +530,14 @@ def _record_damper(rec, j, fd, stroke, srate):
     rec[O.O_DAMP_P + j] = fd * srate
 
 
-@njit(cache=True, error_model="numpy")
-def supplementary_dampers(w, x, xdot, P, cmd, kin, F, rec, record):
+@njit(cache=True, error_model="numpy", inline="always")
+def supplementary_dampers(w, x, xdot, P, cmd, sbuf, rec, record):
     """Lateral axlebox dampers of the Kbps test (sec. 4.1, axlebox - carbody) and the yaw
     damper (linkage joining the two axleboxes, stroke = lever b_l (psi_ws - psi_c)) of
-    wheelset ``w``: passive, active or semi-active (``_damper``)."""
+    wheelset ``w``: passive, active or semi-active (``_damper``). Without dampers only their
+    strokes are recorded."""
+    if int(P[p.D_MODE]) == p.DAMPER_NONE and not record:
+        return
     a = P[p.A]
     flex = P[p.FLEXIBLE]
     z_ld = P[p.H_LDAMP] - P[p.H_CG]
@@ -538,59 +546,58 @@ def supplementary_dampers(w, x, xdot, P, cmd, kin, F, rec, record):
     dla = P[p.DLA0:p.DLA0 + DA_SIZE]
     dyp = P[p.DYP0:p.DYP0 + DP_SIZE]
     dya = P[p.DYA0:p.DYA0 + DA_SIZE]
-    q = x[:N_POS]
-    v = x[V0:]
     xw_pos = _x_of(w, P)
     iw = WS0 + N_WS_POS * w
-    yw, phw, psw = q[iw + WS_Y], q[iw + WS_ROLL], q[iw + WS_YAW]
-    vyw, vphw, vpsw = v[iw + WS_Y], v[iw + WS_ROLL], v[iw + WS_YAW]
-    ph_end = kin[S.KIN_ROLL]
-    vph_end = kin[S.KIN_ROLL_RATE]
+    yw, phw, psw = x[iw + WS_Y], x[iw + WS_ROLL], x[iw + WS_YAW]
+    vyw, vphw, vpsw = x[V0 + iw + WS_Y], x[V0 + iw + WS_ROLL], x[V0 + iw + WS_YAW]
+    ph_end = sbuf[KIN0 + S.KIN_ROLL]
+    vph_end = sbuf[KIN0 + S.KIN_ROLL_RATE]
     for side in range(2):
         j = 2 * w + side
-        ycd = q[CB_Y] + xw_pos * q[CB_YAW] - z_ld * ph_end - kin[S.KIN_VERSINE]
-        vycd = v[CB_Y] + xw_pos * v[CB_YAW] - z_ld * vph_end - kin[S.KIN_VERSINE_RATE]
+        ycd = x[CB_Y] + xw_pos * x[CB_YAW] - z_ld * ph_end - sbuf[KIN0 + S.KIN_VERSINE]
+        vycd = (x[V0 + CB_Y] + xw_pos * x[V0 + CB_YAW] - z_ld * vph_end
+                - sbuf[KIN0 + S.KIN_VERSINE_RATE])
         stroke = (yw - h_ld_ws * phw) - ycd
         srate = (vyw - h_ld_ws * vphw) - vycd
         fd = _damper(x, xdot, P, cmd, j, stroke, srate, dlp, dla)
-        F[iw + WS_Y] -= fd
-        F[iw + WS_ROLL] += h_ld_ws * fd
-        F[CB_Y] += fd
-        F[CB_ROLL] += -z_ld * fd
-        F[CB_TWIST] += -flex * z_ld * fd * xw_pos / (2.0 * a)
-        F[CB_YAW] += xw_pos * fd
+        xdot[V0 + iw + WS_Y] -= fd
+        xdot[V0 + iw + WS_ROLL] += h_ld_ws * fd
+        xdot[V0 + CB_Y] += fd
+        xdot[V0 + CB_ROLL] += -z_ld * fd
+        xdot[V0 + CB_TWIST] += -flex * z_ld * fd * xw_pos / (2.0 * a)
+        xdot[V0 + CB_YAW] += xw_pos * fd
         if record:
             _record_damper(rec, j, fd, stroke, srate)
     lev = P[p.YAW_LEVER]
-    stroke = lev * (psw - kin[S.KIN_PSI])
-    srate = lev * (vpsw - kin[S.KIN_PSI_RATE])
+    stroke = lev * (psw - sbuf[KIN0 + S.KIN_PSI])
+    srate = lev * (vpsw - sbuf[KIN0 + S.KIN_PSI_RATE])
     fd = _damper(x, xdot, P, cmd, 4 + w, stroke, srate, dyp, dya)
-    F[iw + WS_YAW] -= lev * fd
-    F[CB_YAW] += lev * fd
+    xdot[V0 + iw + WS_YAW] -= lev * fd
+    xdot[V0 + CB_YAW] += lev * fd
     if record:
         _record_damper(rec, 4 + w, fd, stroke, srate)
 
 
 # ------------------------------------------------------------------ wheelset inertia
-@njit(cache=True, error_model="numpy")
-def gyroscopic(w, v, P, F):
+@njit(cache=True, error_model="numpy", inline="always")
+def gyroscopic(w, x, P, xdot):
     """Gyroscopic coupling of the spinning wheelset ``w`` (J_y Omega)."""
     iw = WS0 + N_WS_POS * w
-    omega = P[p.SPEED] / P[p.R0] + v[N_POS + w]
-    F[iw + WS_ROLL] += P[p.J_WY] * omega * v[iw + WS_YAW]
-    F[iw + WS_YAW] -= P[p.J_WY] * omega * v[iw + WS_ROLL]
+    omega = P[p.SPEED] / P[p.R0] + x[V0 + N_POS + w]
+    xdot[V0 + iw + WS_ROLL] += P[p.J_WY] * omega * x[V0 + iw + WS_YAW]
+    xdot[V0 + iw + WS_YAW] -= P[p.J_WY] * omega * x[V0 + iw + WS_ROLL]
 
 
-@njit(cache=True, error_model="numpy")
-def carbody_modes(q, v, P, F):
+@njit(cache=True, error_model="numpy", inline="always")
+def carbody_modes(x, P, xdot):
     """Modal stiffness and damping of the first torsion and bending modes (sec. 3.2)."""
     if P[p.FLEXIBLE] > 0.5:
-        F[CB_TWIST] -= P[p.K_TWIST] * q[CB_TWIST] + P[p.C_TWIST] * v[CB_TWIST]
-        F[CB_BEND] -= P[p.K_BEND] * q[CB_BEND] + P[p.C_BEND] * v[CB_BEND]
+        xdot[V0 + CB_TWIST] -= P[p.K_TWIST] * x[CB_TWIST] + P[p.C_TWIST] * x[V0 + CB_TWIST]
+        xdot[V0 + CB_BEND] -= P[p.K_BEND] * x[CB_BEND] + P[p.C_BEND] * x[V0 + CB_BEND]
 
 
 # ------------------------------------------------------------------ accelerations
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def accelerations(x, P, xdot, ay_c):
     """Generalised forces (velocity block of ``xdot``) divided by the masses, in place; the
     position block set to the velocities (zero for a rigid track)."""
@@ -643,7 +650,7 @@ def accelerations(x, P, xdot, ay_c):
 
 
 # ------------------------------------------------------------------ output recording
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def record_bodies(x, xdot, t, s, P, rec):
     """Clock, wheelset and carbody displacements, and the carbody floor accelerations above
     both wheelsets (lateral includes the gravity component of the roll)."""
@@ -685,35 +692,28 @@ def rhs(x, t, s, P, mem, geo, creep, track, cmd, xdot, rec, record, update, gbuf
     status = OK
     for i in range(N_STATE):
         xdot[i] = 0.0
-    # generalised forces (velocity block of xdot filled with forces, divided by mass at end)
-    F = xdot[V0:]
-    q = x[:N_POS]
-    v = x[V0:]
-    loads = sbuf[S.SB_LOADS[0]:S.SB_LOADS[1]]
-    kin = sbuf[S.SB_KIN[0]:S.SB_KIN[1]]
-    loads[0] = P[p.FZ0]
-    loads[1] = P[p.FZ0]
+    # generalised forces: the velocity block of xdot, divided by the masses at the end;
+    # the subsystems index the whole arrays (slices passed to calls cost reference counts)
+    sbuf[LOADS0 + HL_FZ0_L] = P[p.FZ0]
+    sbuf[LOADS0 + HL_FZ0_R] = P[p.FZ0]
     track_lookups(track, s, P, tbuf, sbuf)
-    tc = tbuf[S.TB_CB]
     # carbody apparent accelerations from the curve at the carbody centre
-    ay_c, az_c = _apparent(P[p.G], P[p.SPEED], tc[TK_CURV], tc[TK_CANT])
-    F[CB_Y] += P[p.M_C] * ay_c
-    F[CB_Z] += P[p.M_C] * az_c
+    ay_c, az_c = _apparent(P[p.G], P[p.SPEED], tbuf[S.TB_CB, TK_CURV], tbuf[S.TB_CB, TK_CANT])
+    xdot[V0 + CB_Y] += P[p.M_C] * ay_c
+    xdot[V0 + CB_Z] += P[p.M_C] * az_c
     for w in range(2):
-        tk = tbuf[S.TB_WS + w]
-        mem_w = mem[MEM_WS * w:MEM_WS * (w + 1)]
-        apparent_forces_wheelset(w, P, tk, F)
+        apparent_forces_wheelset(w, P, tbuf, xdot)
         for side in range(2):
-            if wheel_rail_contact(w, side, q, v, P, tk, geo, creep, F, gbuf, fbuf, rec,
+            if wheel_rail_contact(w, side, x, P, tbuf, geo, creep, xdot, gbuf, fbuf, rec,
                                   record) != OK:
                 status = RUNAWAY
-        track_masses(w, q, v, P, F)
-        carbody_at_wheelset(w, q, v, P, tk, tc, kin)
-        vertical_leaf_springs(w, q, P, mem_w, kin, loads, F, rec, record, update)
-        horizontal_suspension(w, q, P, mem_w, kin, sbuf, F, rec, record, update)
-        supplementary_dampers(w, x, xdot, P, cmd, kin, F, rec, record)
-        gyroscopic(w, v, P, F)
-    carbody_modes(q, v, P, F)
+        track_masses(w, x, P, xdot)
+        carbody_at_wheelset(w, x, P, tbuf, sbuf)
+        vertical_leaf_springs(w, x, P, mem, sbuf, xdot, rec, record, update)
+        horizontal_suspension(w, x, P, mem, sbuf, xdot, rec, record, update)
+        supplementary_dampers(w, x, xdot, P, cmd, sbuf, rec, record)
+        gyroscopic(w, x, P, xdot)
+    carbody_modes(x, P, xdot)
     accelerations(x, P, xdot, ay_c)
     if record:
         record_bodies(x, xdot, t, s, P, rec)
