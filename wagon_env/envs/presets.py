@@ -12,18 +12,17 @@ from __future__ import annotations
 import copy
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
 from wagon_env.config import ConfigError, check_choice, check_range, deep_merge, load_yaml, set_path
+from wagon_env.envs.rewards import TERMS, WEIGHT_RANGE, reward_defaults, reward_settings
+from wagon_env.vehicle.params import MAX_SPEED, check_speed
 
 DAMPER_MODES = ("active", "semi-active", "active+passive")
 OBSERVATIONS = ("sensors", "full")
 ACTION_BOUNDS = ("clip", "raise")
 DISTURBANCES = ("kick", "initial_state", "none")
-EFFORTS = ("force", "power")
-REWARD_TERMS = ("hunting", "carbody_acc", "track_force", "effort", "termination")
-MAX_SPEED = 400.0 / 3.6  # m/s, the simulator's limit
 # kicks and irregularities must start ahead of the leading wheelset (at +a <= 7 m, the
 # semi-wheelbase limit of the wagon configs) so that the static equilibrium is on ideal track
 MIN_TRACK_FEATURE_START = 10.0  # m
@@ -50,16 +49,7 @@ DEFAULTS: dict[str, Any] = {
     "disturbance": {"kind": "kick", "amplitude": 0.006, "random_sign": False,
                     "position": 20.0, "length": 20.0},
     "wagon_overrides": {},
-    "reward": {
-        "weights": {"hunting": 1.0, "carbody_acc": 1.0, "track_force": 1.0, "effort": 0.1,
-                    "termination": 1.0},
-        "hunting_reference": 0.007,
-        "carbody_acc_reference": 1.3,
-        "prudhomme_alpha": 0.85,
-        "effort": "force",
-        "velocity_reference": 0.1,
-        "term_clip": 100.0,
-    },
+    "reward": reward_defaults(),  # from the term declarations (envs/rewards.py)
     "termination": {
         "y_over_q_limit": 0.8,
         "y_over_q_distance": 2.0,
@@ -69,7 +59,6 @@ DEFAULTS: dict[str, Any] = {
     },
 }
 
-TOP_KEYS = tuple(DEFAULTS)
 
 
 def _unknown(field: str, given: Mapping[str, Any], allowed: Mapping[str, Any]) -> None:
@@ -78,20 +67,26 @@ def _unknown(field: str, given: Mapping[str, Any], allowed: Mapping[str, Any]) -
         raise ConfigError(f"{field}: unknown keys {extra}; allowed {sorted(allowed)}")
 
 
-def _interval(field: str, value: Any, lo: float, hi: float, unit: str) -> tuple[float, float]:
-    """A scalar (fixed) or a [low, high] pair, both inside [lo, hi]."""
+def _interval(field: str, value: Any, lo: float, hi: float, unit: str,
+              check: Callable[[Any, str], float] | None = None) -> tuple[float, float]:
+    """A scalar (fixed) or a [low, high] pair, both inside [lo, hi] (or passing
+    ``check(value, field)``)."""
+    if check is None:
+        def check(v: Any, f: str) -> float:
+            return check_range(f, v, lo, hi, unit)
+
     if isinstance(value, Mapping):
         _unknown(field, value, {"low": 0, "high": 0})
         value = [value.get("low"), value.get("high")]
     if isinstance(value, list | tuple):
         if len(value) != 2:
             raise ConfigError(f"{field} = {value!r} must be a number or a [low, high] pair")
-        a = check_range(f"{field}[0]", value[0], lo, hi, unit)
-        b = check_range(f"{field}[1]", value[1], lo, hi, unit)
+        a = check(value[0], f"{field}[0]")
+        b = check(value[1], f"{field}[1]")
         if a > b:
             raise ConfigError(f"{field} = {value!r}: low must not exceed high")
         return (a, b)
-    x = check_range(field, value, lo, hi, unit)
+    x = check(value, field)
     return (x, x)
 
 
@@ -177,7 +172,7 @@ def validate_preset(cfg: Mapping[str, Any]) -> dict[str, Any]:
     _unknown("randomise", rnd, DEFAULTS["randomise"])
     r: dict[str, Any] = {}
     r["load_case"] = _names("randomise.load_case", rnd["load_case"], allow_none=False)
-    r["speed"] = _interval("randomise.speed", rnd["speed"], 0.1, MAX_SPEED, "m/s")
+    r["speed"] = _interval("randomise.speed", rnd["speed"], 0.0, MAX_SPEED, "m/s", check_speed)
     for key in ("suspension_longitudinal", "suspension_lateral", "contact_combination"):
         r[key] = _names(f"randomise.{key}", rnd[key])
     r["mu"] = None if rnd["mu"] is None else _interval("randomise.mu", rnd["mu"], 0.05, 0.8, "-")
@@ -217,20 +212,12 @@ def validate_preset(cfg: Mapping[str, Any]) -> dict[str, Any]:
     weights = rw["weights"]
     _unknown("reward.weights", weights, DEFAULTS["reward"]["weights"])
     weights = {**DEFAULTS["reward"]["weights"], **weights}
-    out["reward"] = {
-        "weights": {k: check_range(f"reward.weights.{k}", weights[k], 0.0, 1.0e6)
-                    for k in REWARD_TERMS},
-        "hunting_reference": check_range("reward.hunting_reference", rw["hunting_reference"],
-                                         1e-4, 0.05, "m"),
-        "carbody_acc_reference": check_range("reward.carbody_acc_reference",
-                                             rw["carbody_acc_reference"], 0.01, 20.0, "m/s^2"),
-        "prudhomme_alpha": check_range("reward.prudhomme_alpha", rw["prudhomme_alpha"],
-                                       0.1, 2.0, "-"),
-        "effort": check_choice("reward.effort", rw["effort"], EFFORTS),
-        "velocity_reference": check_range("reward.velocity_reference",
-                                          rw["velocity_reference"], 1e-3, 10.0, "m/s"),
-        "term_clip": check_range("reward.term_clip", rw["term_clip"], 1.0, 1.0e6, "-"),
-    }
+    out["reward"] = {"weights": {k: check_range(f"reward.weights.{k}", weights[k], *WEIGHT_RANGE)
+                                 for k in TERMS}}
+    for st in reward_settings():
+        field = f"reward.{st.key}"
+        out["reward"][st.key] = (check_choice(field, rw[st.key], st.choices) if st.choices else
+                                 check_range(field, rw[st.key], st.low, st.high, st.unit))
 
     te = cfg["termination"]
     _unknown("termination", te, DEFAULTS["termination"])
