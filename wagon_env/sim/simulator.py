@@ -21,7 +21,13 @@ from wagon_env.sim import outputs as O
 from wagon_env.sim.result import SimulationResult
 from wagon_env.sim.static import static_equilibrium
 from wagon_env.vehicle import pindex as p
-from wagon_env.vehicle.params import DEFAULT_SPEED, check_speed, load_config, pack_parameters
+from wagon_env.vehicle.params import (
+    DEFAULT_SPEED,
+    check_contact_step_size,
+    check_speed,
+    load_config,
+    pack_parameters,
+)
 from wagon_env.vehicle.parts import ContactArrays, build_contact, memory_size
 
 
@@ -83,6 +89,8 @@ class Simulator:
         self.track = build_track(track, seed=track_seed)
         self.contact = build_contact(self.config) if contact is None else contact
         self.P = pack_parameters(self.config, speed, self.contact)
+        check_contact_step_size(self.config, self.contact.nominal_hertz_constant,
+                                self.contact.nominal_contact_angle)  # RK4 limit of the contact
         self._record = record
         self.x = np.zeros(L.N_STATE)
         self.mem = np.zeros(memory_size())
