@@ -16,6 +16,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "simulate": ("wagon_env.sim.cli_simulate", "run the passive wagon, write npz + PNG"),
     "bifurcation": ("wagon_env.analysis.cli_bifurcation", "speed-ramp limit cycles (Fig. 25)"),
     "curve": ("wagon_env.analysis.cli_curve", "quasi-static curving, R400 (Fig. 49)"),
+    "stability": ("wagon_env.analysis.cli_stability",
+                  "linear stability: eigenvalues, modes, linear critical speed"),
     "validate": ("wagon_env.analysis.cli_validate", "write docs/VALIDATION.md against the thesis"),
     "contact": ("wagon_env.contact.report", "PNGs of delta-r, contact angle, conicity, EN 15302"),
     "suspension": ("wagon_env.suspension.report", "PNGs of the suspension hysteresis loops"),
