@@ -1,11 +1,9 @@
 """LQR full-state feedback designed on the numerically linearised wagon model.
 
-The full non-linear model (``wagon_env.sim.kernel.rhs``, 80 states, active actuators with
-their first-order lag) is linearised at its static equilibrium on ideal tangent track at the
-design speed by central differences: ``A = df/dx``, ``B = df/du`` (u = the six normalised
-actuator commands). The friction elements are linearised with their memories frozen at the
-equilibrium, i.e. stuck (tangent stiffness k1 of Fig. 5b), and the wheel-rail contact at the
-centred position (conicity, creep coefficients of the tables): the classic linear model whose
+The full non-linear model (active actuators with their first-order lag) is linearised at its
+static equilibrium on ideal tangent track at the design speed by
+``wagon_env.analysis.linearise`` (``A = df/dx``, ``B = df/du``, u = the six normalised actuator
+commands; friction elements stuck, contact centred): the classic linear model whose
 instability is the linear critical speed. In the scaled coordinates of the env's ``full``
 observation (``x_scaled = (x - x_static) / scale``) the LQR problem
 
@@ -37,44 +35,14 @@ DEFAULT_WEIGHTS: dict[str, float] = {
 def linearise(config: str = "kbps_laden", speed: float = 120.0 / 3.6,
               overrides: Mapping[str, Any] | None = None
               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """(A, B, x_static, scale): the model linearised at rest on tangent track at ``speed``."""
+    """(A, B, x_static, scale): the model linearised at rest on tangent track at ``speed``
+    (``wagon_env.analysis.linearise``, active dampers) and the env's full-state scale."""
+    from wagon_env.analysis.linearise import linearise as linearise_model
     from wagon_env.envs.observations import full_state_scale
-    from wagon_env.sim import kernel as K
-    from wagon_env.sim import outputs as O
-    from wagon_env.sim.simulator import Simulator
 
-    over = {**dict(overrides or {}), "dampers.mode": "active"}
-    sim = Simulator(config, speed=speed, track="tangent", overrides=over, record=False)
-    sim.reset()
-    x0 = sim.x.copy()
-    mem = sim.mem.copy()
-    P = sim.P
-    scale = full_state_scale(P[None, :])[0]
-    gbuf, tbuf, fbuf, sbuf = K.rhs_buffers()
-    rec = np.zeros(O.N_OUT)
-    track = sim.track.array
-
-    def f(x: np.ndarray, cmd: np.ndarray) -> np.ndarray:
-        out = np.zeros_like(x)
-        K.rhs(x, 0.0, 0.0, P, mem, sim.contact.geo, sim.contact.creep, track, cmd, out, rec,
-              False, False, gbuf, tbuf, fbuf, sbuf)
-        return out
-
-    n = x0.size
-    zero = np.zeros(6)
-    A = np.empty((n, n))
-    for i in range(n):
-        h = 1e-4 * scale[i]
-        xp, xm = x0.copy(), x0.copy()
-        xp[i] += h
-        xm[i] -= h
-        A[:, i] = (f(xp, zero) - f(xm, zero)) / (2.0 * h)
-    B = np.empty((n, 6))
-    for j in range(6):
-        e = np.zeros(6)
-        e[j] = 1e-3
-        B[:, j] = (f(x0, e) - f(x0, -e)) / 2e-3
-    return A, B, x0, scale
+    model = linearise_model(config, speed, overrides, inputs=True)
+    assert model.B is not None
+    return model.A, model.B, model.x_static, full_state_scale(model.P[None, :])[0]
 
 
 def weight_vector(weights: Mapping[str, float] | None = None) -> np.ndarray:
