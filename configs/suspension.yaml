@@ -41,6 +41,12 @@ link_cases:
   #     stiffness of the steady loop at 4.5 mm amplitude 21.2 1/m, i.e. 0.54 MN/m per
   #     axlebox with Fbox = 25.5 kN (empty 6.5 t wagon) - the thesis quotes 0.53 MN/m.
   # Pairing (sec. 5.5): new = ky1, worn = ky5.
+  # Linear stability (wagon-env stability, issue 13): with the elements stuck, k1 (lateral and
+  # longitudinal together) is the parameter that decides the linear critical speed: with these
+  # estimates the zero solution is stable beyond 400 km/h, empty and laden; the thesis' empty
+  # v_lin ~ 100 km/h (sec. 5.2) would need k1 at ~0.1-0.25 of these values. Not changed: the
+  # Table 3 numbers are lost and no independent source gives k1 (sec. 6.2 only says a higher
+  # initial stiffness raises the critical speed); the miss is reported in docs/VALIDATION.md.
   ky1: {k1: 40.0, k2: 7.2, fd: 0.045}   # ESTIMATE, min hysteresis (new)
   ky2: {k1: 50.0, k2: 6.85, fd: 0.058}  # ESTIMATE
   ky3: {k1: 60.0, k2: 6.5, fd: 0.070}   # ESTIMATE, average

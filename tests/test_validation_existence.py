@@ -36,6 +36,7 @@ def test_existence_variants_are_valid_down_ramps_from_250_kmh() -> None:
     assert nominal["arm"] == pytest.approx(nominal["h"] - cfg["geometry"]["link_height"])
     assert (nominal["mu_lsa"], nominal["a_al"]) == (0.4, 0.75)  # configs/suspension.yaml
     assert E.VARIANTS[0].overrides == {}  # the reference
+    assert E.LINK_REF == cfg["geometry"]["link_height"]
     arm = {v.value: v for v in E.VARIANTS if v.group == "arm"}
     for value, v in arm.items():  # the arm variants keep what their label says
         cfg = load_config("kbps_laden", v.overrides)
@@ -71,11 +72,12 @@ def _row(name: str, v_crit_kmh: float | None, amp_mm: float = 6.0, freq: float =
 def test_texts_follow_the_rows() -> None:
     rows = [_row("exist_h14", 110, 6.0, 2.05), _row("exist_h15", 115),
             _row("exist_h18", 145, 6.0, 1.95), _row("exist_h22", None),
-            _row("exist_h18_arm05", 110), _row("exist_h14_arm09", 140),
+            _row("exist_h17_armref", 110), _row("exist_h14_arm17", 135),
+            _row("exist_h17", 135),
             _row("exist_mu01", 130), _row("exist_mu00", 230, 1.9),
             _row("exist_aal060", 125), _row("exist_previous", 235, 1.9)]
     h = E.height_text(rows, {1.8: False})
-    assert "h = 1.4/1.5/1.8/2.2 m: v_crit 110/115/145/none to 250 km/h" in h
+    assert "h = 1.4/1.5/1.7/1.8/2.2 m: v_crit 110/115/135/145/none to 250 km/h" in h
     assert "follows the roll moment arm" in h
     assert "exists down to 145 km/h but the kick at 160 km/h does not reach it" in h
     assert "(145-250 km/h) the mean frequency is 2.05 Hz at h = 1.4 m and 1.95 Hz at 1.8 m " \
@@ -92,7 +94,7 @@ def test_texts_follow_the_rows() -> None:
     assert "a_al = 0.6 m: +15 km/h" in b
     # an arm result that contradicts the conclusion does not get it
     flipped = [r for r in rows if r.variant.group != "arm"] + [
-        _row("exist_h18_arm05", 145), _row("exist_h14_arm09", 110)]
+        _row("exist_h17_armref", 145), _row("exist_h14_arm17", 110)]
     assert "roll moment arm of" not in E.height_text(flipped)
     assert E.height_text([]) == "" and E.coupling_text([]) == "" and E.border_text([]) == ""
     lo, hi, means = E.common_frequencies([rows[0], rows[3]])  # h 2.2 never hunts

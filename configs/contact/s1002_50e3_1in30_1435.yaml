@@ -26,8 +26,9 @@ material:
   G: 8.0e10              # Pa, shear modulus (DESIGN.md: 80-82 GPa)
 friction:
   mu: 0.4                # thesis default coefficient of friction (sec. 5)
-  # The thesis reduces the Kalker coefficients "with the factor mu/..." (number lost in the
-  # text). Assumption: mu/0.6 = 0.67 with mu = 0.4, inside the 0.6-0.8 range commonly used
+  # The thesis reduces the Kalker coefficients "with the factor mu/..." (the seed text reads
+  # "reduced with the factor mu/", the denominator is lost). RECONSTRUCTED, not quoted:
+  # mu/0.6 = 0.67 with mu = 0.4, inside the 0.6-0.8 range commonly used
   # with FASTSIM tables to match measured creep curves; 1.0 = full Kalker theory (sec. 4.1 of
   # the thesis uses 1.0 for its validation case).
   kalker_reduction: 0.67

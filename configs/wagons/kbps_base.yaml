@@ -7,7 +7,10 @@ geometry:
   semi_wheelbase: 4.5         # m, a: 2a = 9 m axle distance (thesis Table 8, sec. 6.1)
   wheel_radius: 0.46          # m, r0: 920 mm new wheels (thesis sec. 5.1, Table 8)
   axle_height: 0.46           # m, axle centre above top of rail (= r0)
-  link_height: 0.90           # m, height of the link/carbody attachment above rail (est.: spring eye ~0.75 m + 150 mm link drop, Fig. 6)
+  link_height: 1.20           # m, height of the upper link pins (carbody brackets) above rail, where the lateral link force acts on the carbody:
+                              # the lever arm of Eq. 61-62, H_box + H_spring + l_g cos(alpha0), above the axle: 0.46 + 0.19 + 0.30 + 0.288 cos(31.4 deg) = 1.196 m
+                              # (configs/suspension.yaml geometry; the links hang from brackets above the spring eye, below the 1.235 m floor).
+                              # Was 0.90 ("spring eye ~0.75 m + 150 mm link drop"), which put the pins below the spring eye; corrected from the geometry (issue 13)
   floor_height: 1.235         # m, carbody floor (accelerometer) height above rail (Kbps flat wagon, est.)
   lateral_damper_height: 0.46 # m, lateral axlebox damper line of action above rail (axle height, Fig. 20a)
 
@@ -45,8 +48,10 @@ suspension_cases:             # names in configs/suspension.yaml (geometry, stop
 contact:                      # materials and profiles: configs/contact/<combination>.yaml
   combination: s1002_50e3_1in30_1435  # S1002 on BV50 (50E3) 1:30, 1435 mm (thesis reference, lambda_e ~ 0.12)
   mu: 0.4                     # -, wheel-rail friction (thesis sec. 5)
-  kalker_reduction: 0.667     # -, factor on Kalker's coefficients at kalker_reference_mu: thesis "reduced with the factor mu/0.6" (sec. 5, digits partly lost) -> 0.4/0.6
-  kalker_reference_mu: 0.4    # -, the factor follows mu (thesis: "mu/0.6"): kalker_reduction * mu / 0.4, at most 1 (0.5 at mu 0.3); null: constant
+  kalker_reduction: 0.667     # -, factor on Kalker's coefficients at kalker_reference_mu. The seed text reads only "reduced with the factor mu/" (sec. 5):
+                              # the denominator is lost; 0.6 is RECONSTRUCTED (an estimate, not a quote): 0.4/0.6 = 0.67, inside the 0.6-0.8 range used
+                              # with FASTSIM to match measured creep curves. The linear critical speed hardly depends on it (docs/model/analysis.md, stability)
+  kalker_reference_mu: 0.4    # -, the factor follows mu (reconstructed "mu/0.6"): kalker_reduction * mu / 0.4, at most 1 (0.5 at mu 0.3); null: constant
 
 track:
   rigid: false                # true: rails fixed (no track DOF), as in the DTU comparison (sec. 4.2)

@@ -69,16 +69,26 @@ def _h(h: float, **extra: Any) -> dict[str, Any]:
     return {"carbody.mass_centre_height": h, **extra}
 
 
-#: the reference (no overrides: h 1.4 m, link height 0.9 m) and one change each; the arm
+#: mass-centre height whose roll arm is swapped with the reference's: the highest scanned
+#: height for which both swaps keep the link height inside its allowed range (0.5-1.5 m)
+ARM_PARTNER = 1.7
+#: reference link height [m] (configs kbps_base, geometry.link_height; checked in the tests)
+LINK_REF = 1.2
+
+#: the reference (no overrides: h 1.4 m, link height 1.2 m) and one change each; the arm
 #: variants keep h - h_link of the other height (checked against the configs in the tests)
 VARIANTS: list[Variant] = (
     [Variant("exist_h14", "h", 1.4, {}, "h = 1.4 m")]
     + [Variant(f"exist_h{round(h * 10):02d}", "h", h, _h(h), f"h = {h:g} m")
        for h in (1.5, 1.6, 1.7, 1.8, 2.2)]
-    + [Variant("exist_h18_arm05", "arm", 0.5, _h(1.8, **{"geometry.link_height": 1.3}),
-               "h = 1.8 m, h_link = 1.3 m (arm 0.5 m as at 1.4 m)"),
-       Variant("exist_h14_arm09", "arm", 0.9, {"geometry.link_height": 0.5},
-               "h = 1.4 m, h_link = 0.5 m (arm 0.9 m as at 1.8 m)"),
+    + [Variant("exist_h17_armref", "arm", round(1.4 - LINK_REF, 3),
+               _h(ARM_PARTNER, **{"geometry.link_height": round(ARM_PARTNER - 1.4 + LINK_REF, 3)}),
+               f"h = {ARM_PARTNER:g} m, h_link = {ARM_PARTNER - 1.4 + LINK_REF:g} m "
+               f"(arm {1.4 - LINK_REF:g} m as at 1.4 m)"),
+       Variant("exist_h14_arm17", "arm", round(ARM_PARTNER - LINK_REF, 3),
+               {"geometry.link_height": round(1.4 - ARM_PARTNER + LINK_REF, 3)},
+               f"h = 1.4 m, h_link = {1.4 - ARM_PARTNER + LINK_REF:g} m "
+               f"(arm {ARM_PARTNER - LINK_REF:g} m as at {ARM_PARTNER:g} m)"),
        Variant("exist_h18_jxx14", "inertia", 1.8, _h(1.8, **{"carbody.low_height": 1.4}),
                "h = 1.8 m, roll inertia of h = 1.4 m (h_low 1.4 m)")]
     + [Variant(f"exist_mu{round(m * 10):02d}", "mu_lsa", m, {"suspension_cases.mu_lsa": m},
@@ -198,26 +208,28 @@ def height_text(rs: Sequence[Row], thesis_ramp_found: Mapping[float, bool] | Non
         return ""
     parts = [_preamble() + ": " + _series(hs, "h", " m")]
     by_h = {r.variant.value: r for r in hs}
-    arm = {r.variant.value: r for r in _group(rs, "arm")}
+    arm = {r.variant.name: r for r in _group(rs, "arm")}
     inertia = _group(rs, "inertia")
-    if 0.5 in arm and 0.9 in arm:
-        parts.append(f"h = 1.8 m with the arm h - h_link kept at 0.5 m: v_crit {_vc(arm[0.5])}"
-                     f" km/h; h = 1.4 m with the arm of 1.8 m (0.9 m): v_crit {_vc(arm[0.9])}"
-                     " km/h")
+    same, swapped = arm.get("exist_h17_armref"), arm.get("exist_h14_arm17")
+    if same is not None and swapped is not None:
+        parts.append(f"h = {ARM_PARTNER:g} m with the arm h - h_link of 1.4 m "
+                     f"({same.variant.value:g} m): v_crit {_vc(same)} km/h; h = 1.4 m with the "
+                     f"arm of {ARM_PARTNER:g} m ({swapped.variant.value:g} m): v_crit "
+                     f"{_vc(swapped)} km/h")
     if inertia:
         parts.append(f"h = 1.8 m with the roll inertia of 1.4 m: v_crit {_vc(inertia[0])} km/h")
-    ref, h18 = reference(rs), by_h.get(1.8)
+    ref, h18, partner = reference(rs), by_h.get(1.8), by_h.get(ARM_PARTNER)
     text = "; ".join(parts)
 
     def near(a: Row, b: Row) -> bool:
         both = math.isfinite(a.v_crit) and math.isfinite(b.v_crit)
         return both and abs(a.v_crit - b.v_crit) <= 10.0 * KMH
 
-    if ref is not None and h18 is not None and 0.5 in arm and 0.9 in arm and near(
-            arm[0.5], ref) and near(arm[0.9], h18) and not near(ref, h18):
+    if (ref is not None and partner is not None and same is not None and swapped is not None
+            and near(same, ref) and near(swapped, partner) and not near(ref, partner)):
         text += (". The critical speed follows the roll moment arm of the lateral link force "
                  "(the lower-sway coupling of Eq. 76), not the height or the roll inertia; the "
-                 "link height 0.9 m is an estimate (Fig. 6)")
+                 f"link height {LINK_REF:g} m is the bracket pin height of Eq. 61-62")
     if (h18 is not None and h18.below_thesis_range and thesis_ramp_found is not None
             and thesis_ramp_found.get(1.8) is False):
         text += (f". With h = 1.8 m the attractor exists down to {_vc(h18)} km/h but the "

@@ -32,7 +32,7 @@ STEP_VELOCITY = 1e-6
 STEP_DAMPER = 1e-2
 STEP_COMMAND = 1e-3
 #: chord-Newton steps from the state at rest to steady rolling at the speed
-REFINE_ITERATIONS = 6
+REFINE_ITERATIONS = 10
 
 
 @dataclass(frozen=True)

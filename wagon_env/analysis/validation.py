@@ -76,6 +76,8 @@ RAMPS: list[RampSpec] = [
              {"suspension_cases.variable_characteristics": True}),
     RampSpec("empty_halfdt_down", "kbps_empty"),  # dt / 2 (set in ramp_cases)
 ]
+#: the step-size ramps: dt / 2, the 160 km/h ramp and its 140 km/h twin
+HALF_DT = ("empty_halfdt_down", "empty_halfdt_cb_down")
 
 
 def branch_twin(name: str) -> str:
@@ -89,8 +91,7 @@ def branch_twin(name: str) -> str:
 # the carbody-hunting basin, so the 160 km/h ramp alone never sees carbody hunting
 # (docs/model/analysis.md). A critical speed is the lowest over a ramp and its twin.
 RAMPS += [RampSpec(branch_twin(s.name), s.config, dict(s.overrides), vmax=140.0)
-          for s in list(RAMPS) if s.name.startswith("empty") and s.name.endswith("_down")
-          and s.name != "empty_halfdt_down"]
+          for s in list(RAMPS) if s.name.startswith("empty") and s.name.endswith("_down")]
 
 
 def with_twins(names: Sequence[str], available: Container[str]) -> list[str]:
@@ -121,7 +122,7 @@ def ramp_cases(step_kmh: float = 2.0, convergence: ConvergenceCriterion | None =
         if only is not None and spec.name not in only:
             continue
         kw: dict[str, Any] = {"convergence": crit}
-        if spec.name == "empty_halfdt_down":
+        if spec.name in HALF_DT:
             base_dt = dt or float(load_config(spec.config)["simulation"]["dt"])
             kw["dt"] = 0.5 * base_dt
         elif dt is not None:
