@@ -70,10 +70,9 @@ def _row(name: str, v_crit_kmh: float | None, amp_mm: float = 6.0, freq: float =
 
 
 def test_texts_follow_the_rows() -> None:
-    rows = [_row("exist_h14", 110, 6.0, 2.05), _row("exist_h15", 115),
+    rows = [_row("exist_h14", 110, 6.0, 2.05), _row("exist_h15", 115), _row("exist_h17", 135),
             _row("exist_h18", 145, 6.0, 1.95), _row("exist_h22", None),
             _row("exist_h17_armref", 110), _row("exist_h14_arm17", 135),
-            _row("exist_h17", 135),
             _row("exist_mu01", 130), _row("exist_mu00", 230, 1.9),
             _row("exist_aal060", 125), _row("exist_previous", 235, 1.9)]
     h = E.height_text(rows, {1.8: False})
