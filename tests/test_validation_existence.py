@@ -96,7 +96,7 @@ def test_texts_follow_the_rows() -> None:
         _row("exist_h17_armref", 145), _row("exist_h14_arm17", 110)]
     assert "roll moment arm of" not in E.height_text(flipped)
     assert E.height_text([]) == "" and E.coupling_text([]) == "" and E.border_text([]) == ""
-    lo, hi, means = E.common_frequencies([rows[0], rows[3]])  # h 2.2 never hunts
+    lo, hi, means = E.common_frequencies([rows[0], rows[4]])  # h 2.2 never hunts
     assert math.isnan(lo) and math.isnan(means[0])
 
 
