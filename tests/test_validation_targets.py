@@ -9,8 +9,9 @@ import math
 import numpy as np
 import pytest
 
-from wagon_env.analysis import cli_validate
+from wagon_env.analysis import cli_validate, validation_hints, validation_report
 from wagon_env.analysis import existence as E
+from wagon_env.analysis import targets_stepsize as TS
 from wagon_env.analysis import validation as V
 from wagon_env.analysis.limit_cycle import KMH, RampResult
 
@@ -33,8 +34,8 @@ def _thesis_like_empty() -> dict[str, RampResult]:
     amp = np.where(down_v >= 74, 3.8 + 2.4 * (160 - down_v) / 86, 0.0)
     freq = np.where(down_v >= 74, 2.28 + (2.63 - 2.28) * (down_v - 80) / 80, math.nan)
     up_v = np.arange(50, 161, 2)
-    up_amp = np.where(up_v >= 130, 7.5, 0.0)
-    up_f = np.where(up_v >= 130, 5.2, math.nan)
+    up_amp = np.where(up_v >= 122, 7.5, 0.0)  # flange-to-flange "above 120 km/h"
+    up_f = np.where(up_v >= 122, 5.2, math.nan)
     return {"empty_down": _ramp("empty_down", down_v, amp, freq),
             "empty_up": _ramp("empty_up", up_v, up_amp, up_f, "up")}
 
@@ -114,7 +115,7 @@ def test_report_lists_every_target(tmp_path) -> None:
     targets = V.evaluate(_thesis_like_empty(), ontrack={"freq": 1.7, "freq_trailing": 1.8},
                          dt_rms=[{"speed_kmh": 80, "signal": "s", "rms_dt": 1.0,
                                   "rms_dt2": 1.001, "rel_change": -0.001}])
-    text = cli_validate.report(targets, _thesis_like_empty(), {}, {}, [], ["wagon_env.x"], 2.0,
+    text = validation_report.report(targets, _thesis_like_empty(), {}, {}, [], ["wagon_env.x"], 2.0,
                                False, "abc", 1.0)
     assert "PROVISIONAL MODEL" in text and "`wagon_env.x`" in text
     rows = [ln for ln in text.splitlines() if ln.startswith("| ") and ln[2].isdigit()]
@@ -167,7 +168,7 @@ def test_stopped_ramps_are_reported_not_fatal() -> None:
     t = _by_key(V.evaluate({"laden_down": base, "laden_hc_down": empty}))
     assert t["hc_gone_above_124"].met is False
     assert "static equilibrium" in t["hc_gone_above_124"].why
-    text = cli_validate.report(list(t.values()), {"laden_down": base, "laden_hc_down": empty},
+    text = validation_report.report(list(t.values()), {"laden_down": base, "laden_hc_down": empty},
                                {}, {}, [], [], 2.0, False, "k", 1.0)
     assert "STOPPED: set-up" in text
 
@@ -175,7 +176,7 @@ def test_stopped_ramps_are_reported_not_fatal() -> None:
 def test_dynamic_hints_explain_dead_ramps_and_unconverged_dt() -> None:
     v = np.arange(160, 49, -2)
     dead = _ramp("empty_down", v, np.zeros(v.size), math.nan)
-    hints = cli_validate.dynamic_hints({"empty_down": dead}, [
+    hints = validation_hints.dynamic_hints({"empty_down": dead}, [
         {"speed_kmh": 160, "signal": "Q11r", "rms_dt": 2.0, "rms_dt2": 1.0, "rel_change": 1.0}])
     assert "no oscillation survives" in hints["empty_vcrit"]
     assert "not converged" in hints["dt_rms"] and "+100.0 %" in hints["dt_rms"]
@@ -198,7 +199,7 @@ def test_empty_targets_use_the_carbody_branch_ramp_too() -> None:
     assert both["empty_vcrit"].met is True
     assert both["empty_vcrit"].simulated.startswith("76 km/h")
     assert both["empty_cb_freq"].met is True and both["empty_cb_amp"].met is True
-    hints = cli_validate.dynamic_hints({"empty_down": flange_only}, [])
+    hints = validation_hints.dynamic_hints({"empty_down": flange_only}, [])
     assert "empty_down: flange 126-160 km/h (7.0-7.0 mm, 5.0-5.0 Hz)" in hints["empty_vcrit"]
 
 
@@ -215,7 +216,7 @@ def test_step_size_criterion_judges_filtered_forces_not_raw_ones() -> None:
     fs = 2000.0
     tt = np.arange(0, 2.0, 1 / fs)
     x = np.sin(2 * np.pi * 2.0 * tt) + np.sin(2 * np.pi * 400.0 * tt)
-    y = V.lowpass(x, fs)
+    y = TS.lowpass(x, fs)
     assert np.std(y[500:-500] - np.sin(2 * np.pi * 2.0 * tt[500:-500])) < 0.01
 
 

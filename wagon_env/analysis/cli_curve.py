@@ -26,7 +26,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-progress", action="store_true")
 
 
-def _pendulum_stiffness(case) -> float | None:
+def pendulum_stiffness(case) -> float | None:
     """Longitudinal pendulum stiffness k2 [N/m] of a case (Table 3 k2/Fbox x Fbox), if the
     suspension module reports it."""
     from wagon_env.vehicle.params import load_config, static_loads, suspension_cases
@@ -66,7 +66,7 @@ def run(args: argparse.Namespace) -> int:
               r.result) for r in runs if r.case.name.startswith("kx5")]
     if fig50:
         plot_curve_longitudinal(fig50, out / "fig50_longitudinal.png",
-                                k2_line=_pendulum_stiffness(runs[-1].case),
+                                k2_line=pendulum_stiffness(runs[-1].case),
                                 title="kx5/ky1, leading wheelset (thesis Fig. 50)")
     print(f"{'run':<16}{'Q_out/Q0':>9}{'yaw1 mrad':>10}{'radial':>8}{'E_lo Nm/m':>11}")
     for s in summaries:
@@ -77,3 +77,6 @@ def run(args: argparse.Namespace) -> int:
     print(f"Eq. 81 needed dr = {s0.dr_needed * 1e3:.2f} mm, Eq. 82 radial x = "
           f"{s0.x_needed * 1e3:.2f} mm; wrote {out}/curve_summary.csv and PNGs")
     return 0
+
+
+_pendulum_stiffness = pendulum_stiffness  # TEMP alias while a validate run is in flight

@@ -369,7 +369,7 @@ def settle(sim: Any, criterion: ConvergenceCriterion, measure_windows: int = 2
     return measure_window(SimulationResult(data), v, fs, elapsed, status)
 
 
-def _model_fingerprint() -> str:
+def model_fingerprint() -> str:
     """Hash of the model sources and configs: a cached ramp is stale when they change."""
     root = Path(__file__).resolve().parents[1]
     h = hashlib.sha256()
@@ -382,9 +382,12 @@ def _model_fingerprint() -> str:
     return h.hexdigest()[:16]
 
 
+_model_fingerprint = model_fingerprint  # TEMP alias while a validate run is in flight
+
+
 def case_key(case: RampCase) -> str:
     """Cache key of a ramp: its spec and the model fingerprint."""
-    blob = json.dumps(case.spec(), sort_keys=True, default=str) + _model_fingerprint()
+    blob = json.dumps(case.spec(), sort_keys=True, default=str) + model_fingerprint()
     return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
 
