@@ -142,7 +142,7 @@ def carbody_modes(cfg: Mapping[str, Any], k_s: float, k_z: float, flexible: bool
     Mass and inertias from Eq. 66-70 (``carbody_properties``), h = mass-centre height minus
     link height, b = axlebox semi-distance b_l (suspension geometry), c_t* from
     ``carbody.torsional_stiffness``.
-    ``flexible`` adds k_ycar (Eq. 78) in series (Eq. 79).
+    ``flexible`` adds k_ycar (Eq. 78, with |h|; none at h = 0) in series (Eq. 79).
     """
     from wagon_env.sim import pindex as p
     from wagon_env.vehicle.params import carbody_properties, pack_parameters
@@ -152,9 +152,9 @@ def carbody_modes(cfg: Mapping[str, Any], k_s: float, k_z: float, flexible: bool
     b = float(pack_parameters(cfg)[p.BL])
     h = float(cfg["carbody"]["mass_centre_height"]) - float(cfg["geometry"]["link_height"])
     k_y = k_s
-    if flexible:
+    if flexible and abs(h) > 1e-6:  # at h = 0 the twist adds no lateral flexibility
         k_y = series_stiffness(carbody_lateral_stiffness(
-            float(cfg["carbody"]["torsional_stiffness"]), a, h), k_s)
+            float(cfg["carbody"]["torsional_stiffness"]), a, abs(h)), k_s)
     sway = lateral_roll_modes(cb["mass"], cb["J_xx"], k_y, k_z, h, b)
     return CarbodyModes(k_s, k_y, carbody_yaw_frequency(k_y, a, cb["J_zz"]), sway.f_low,
                         sway.f_high)
