@@ -7,6 +7,7 @@ Linearises the model at steady rolling (friction elements stuck, contact centred
 ``DIR/stability.csv`` (speed_kmh, mode, frequency_hz, damping_ratio, growth_rate,
 dominant_states), ``DIR/root_locus.png`` and ``DIR/damping.png``; prints
 ``linear critical speed: X km/h (mode ...)`` or ``linear critical speed: above Y km/h``.
+``--sensitivity`` adds ``DIR/sensitivity.md`` (one estimate changed at a time).
 """
 
 from __future__ import annotations
@@ -44,6 +45,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", default="runs/stability", help="output folder")
     parser.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
                         help="config override, e.g. --set geometry.link_height=1.1")
+    parser.add_argument("--sensitivity", action="store_true",
+                        help="also write DIR/sensitivity.md: v_lin of empty and laden with one "
+                             "estimate changed at a time (analysis.stability_sensitivity, "
+                             "~1 min)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -61,4 +66,11 @@ def run(args: argparse.Namespace) -> int:
     print(f"{speeds.size} speeds in {wall:.1f} s; wrote {out / 'stability.csv'}, "
           f"{out / 'root_locus.png'}, {out / 'damping.png'}")
     print(sweep.summary())
+    if args.sensitivity:
+        from wagon_env.analysis.stability_sensitivity import markdown, sensitivity_table
+        from wagon_env.io import atomic_write_text
+
+        lines = markdown(sensitivity_table())
+        atomic_write_text(out / "sensitivity.md", "\n".join(lines) + "\n")
+        print("\n".join(lines))
     return 0
