@@ -150,7 +150,9 @@ def test_validate_command_end_to_end_reduced(tmp_path, monkeypatch) -> None:
     args = parser.parse_args(["--out", str(tmp_path), "--quick", "--no-progress"])
     assert cli_validate.run(args) == 0
     text = (tmp_path / "VALIDATION.md").read_text()
-    assert "| 1 | empty 6.5 t (Fig. 25) | non-linear critical speed (" in text
+    assert "| 1 | empty 6.5 t (Fig. 25) | independent | non-linear critical speed (" in text
+    assert "independent targets met.**" in text and "### Calibration sources" in text
+    assert "## Linear stability (zero attractor)" in text
     for png in ("fig25_empty.png", "fig49_forces.png", "fig37_ontrack.png", "fig27_klingel.png"):
         assert (tmp_path / "validation" / png).stat().st_size > 10_000
     assert sorted(p.name for p in (tmp_path / "validation" / "cache").glob("*.csv")) == sorted(
