@@ -101,9 +101,10 @@ def _dt_rms(res: Results) -> Measurement | None:
 TARGETS: list[TargetSpec] = [
     TargetSpec("dt_vcrit", STEP, "consistency",
                "halving dt moves the empty critical speed (160 and 140 km/h ramps) < 1 km/h",
-               "DESIGN.md", _dt_vcrit, band=(0.0, 1.0), unit="km/h", thesis="< 1 km/h",
+               "DESIGN.md", _dt_vcrit, band=(0.0, 0.999), unit="km/h",
+               thesis="< 1 km/h (strict; the ramp step is 1 km/h)",
                figure="fig_dt.png"),
     TargetSpec("dt_rms", STEP, "consistency",
                "halving dt changes RMS outputs < 1 % (forces 20 Hz low-pass, EN 14363)",
-               "DESIGN.md", _dt_rms, band=(0.0, 1.0), unit="%", thesis="< 1 %"),
+               "DESIGN.md", _dt_rms, band=(0.0, 0.999), unit="%", thesis="< 1 % (strict)"),
 ]
