@@ -77,6 +77,3 @@ def run(args: argparse.Namespace) -> int:
     print(f"Eq. 81 needed dr = {s0.dr_needed * 1e3:.2f} mm, Eq. 82 radial x = "
           f"{s0.x_needed * 1e3:.2f} mm; wrote {out}/curve_summary.csv and PNGs")
     return 0
-
-
-_pendulum_stiffness = pendulum_stiffness  # TEMP alias while a validate run is in flight

@@ -382,9 +382,6 @@ def model_fingerprint() -> str:
     return h.hexdigest()[:16]
 
 
-_model_fingerprint = model_fingerprint  # TEMP alias while a validate run is in flight
-
-
 def case_key(case: RampCase) -> str:
     """Cache key of a ramp: its spec and the model fingerprint."""
     blob = json.dumps(case.spec(), sort_keys=True, default=str) + model_fingerprint()
