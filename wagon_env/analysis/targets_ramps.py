@@ -32,6 +32,8 @@ LADEN = "laden 22.5 t (Fig. 29-30)"
 EFFECT = "parameter effects"
 #: flange-to-flange motion of the empty wagon (sec. 5.2): "between 4.5 and 6 Hz"
 FLANGE_HZ = (4.5, 6.0)
+#: "considerable" influence of the carbody flexibility (sec. 5.4): at least 10 % more
+FLEX_CONSIDERABLE = 1.1
 #: share of the up-ramp speeds above 130 km/h that must be flange-to-flange [%]
 FLANGE_UP_SHARE = 90.0
 
@@ -69,31 +71,41 @@ def _flange_points(r, vlo: float, vhi: float) -> np.ndarray:
     return select(r, "flange", vlo, vhi) & (r.freq >= FLANGE_HZ[0]) & (r.freq <= FLANGE_HZ[1])
 
 
-def _branch_low_end(r) -> float:
-    """Lowest speed [km/h] of the flange-to-flange (4.5-6 Hz) branch that reaches the top
-    speed of ramp ``r`` without a gap; NaN when the top speed is not flange-to-flange."""
-    m = _flange_points(r, 0.0, 1e9)
-    low = math.nan
+def _branch(r) -> np.ndarray:
+    """Mask of the `flange` branch that reaches the top speed of ramp ``r`` without a gap."""
+    m = r.where("flange")
+    out = np.zeros(r.speed.size, dtype=bool)
     for i in np.argsort(-r.speed):  # from the top speed down while the branch continues
         if not m[i]:
             break
-        low = float(r.speed[i] / KMH)
-    return low
+        out[i] = True
+    return out
 
 
 def _empty_flange_exists(res: Results) -> Measurement | None:
-    """Where the flange-to-flange attractor exists: the lower end of the branch that reaches
-    160 km/h on the down-ramp from 160 km/h or on the up-ramp."""
-    ends = {n: _branch_low_end(res.ramps[n]) for n in ("empty_down", "empty_up")
-            if n in res.ramps}
-    if not ends:
+    """Where the flange-to-flange attractor exists: the lower end of the flange-bounded
+    branch that reaches 160 km/h on the down-ramp from 160 km/h or on the up-ramp; its
+    median frequency must be the thesis' 4.5-6 Hz."""
+    branches = {n: _branch(res.ramps[n]) for n in ("empty_down", "empty_up")
+                if n in res.ramps}
+    if not branches:
         return None
-    found = {n: v for n, v in ends.items() if math.isfinite(v)}
+    found = {n: b for n, b in branches.items() if b.any()}
     if not found:
         return Measurement("no flange-to-flange branch reaches 160 km/h", math.nan)
-    low = min(found.values())
-    text = "; ".join(f"{n}: flange-to-flange {v:.0f}-160 km/h" for n, v in found.items())
-    return Measurement(text, low)
+    parts, lows = [], []
+    for n, b in found.items():
+        r = res.ramps[n]
+        v, f = r.speed[b] / KMH, r.freq[b]
+        med = float(np.nanmedian(f))
+        parts.append(f"{n}: flange {v.min():.0f}-{v.max():.0f} km/h, {np.nanmin(f):.1f}-"
+                     f"{np.nanmax(f):.1f} Hz (median {med:.1f})")
+        if FLANGE_HZ[0] <= med <= FLANGE_HZ[1]:
+            lows.append(float(v.min()))
+    if not lows:
+        return Measurement("; ".join(parts), math.nan,
+                           why=f"median frequency outside {FLANGE_HZ[0]}-{FLANGE_HZ[1]} Hz")
+    return Measurement("; ".join(parts), min(lows))
 
 
 def _empty_flange_up(res: Results) -> Measurement | None:
@@ -299,7 +311,9 @@ def _flex_laden(res: Results) -> Measurement | None:
     why = no_effect(fx, rg) or ("" if both else "the comparison needs both to hunt (thesis "
                                 "sec. 5.4: the rigid wagon hunts too); the rigid laden ramp "
                                 "finds no oscillation")
-    return Measurement(f"max {af:.2f} vs {ar:.2f} m/s²", met=bool(both and af > ar), why=why)
+    ratio = af / ar if both and ar > 0 else math.nan
+    return Measurement(f"max {af:.2f} vs {ar:.2f} m/s² (ratio {ratio:.2f})", ratio, why=why,
+                       difference="-")
 
 
 def _flex_empty(res: Results) -> Measurement | None:
@@ -368,7 +382,9 @@ EFFECTS: list[TargetSpec] = [
                thesis="hunts (lower-sway resonance)", figure="fig36_flexibility.png"),
     TargetSpec("flex_laden", EFFECT, "independent",
                "laden: carbody flexibility raises lateral acceleration", "sec. 5.4, Fig. 36",
-               _flex_laden, thesis="flexible > rigid", figure="fig36_flexibility.png"),
+               _flex_laden, band=(FLEX_CONSIDERABLE, math.inf),
+               thesis=f"'considerable': flexible / rigid max. acceleration >= "
+                      f"{FLEX_CONSIDERABLE:g}", figure="fig36_flexibility.png"),
     TargetSpec("flex_empty", EFFECT, "independent",
                "empty: flexible vs rigid carbody, small difference", "sec. 5.4, Fig. 36",
                _flex_empty, band=(0.0, LIMITED), unit="km/h",
