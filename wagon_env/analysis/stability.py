@@ -287,13 +287,13 @@ def plot_stability(sweep: StabilitySweep, root_locus: Any, damping: Any,
     atomic_savefig(fig, root_locus, dpi=110)
     plt.close(fig)
 
-    fig, ax = plt.subplots(figsize=(8, 6))
-    names = sorted({m.name for m in ms})
-    for name in names:
+    fig, ax = plt.subplots(figsize=(11, 6))
+    names = sorted({m.name for m in ms if m.frequency > 0})
+    colours = plt.cm.tab20(np.linspace(0.0, 1.0, max(len(names), 1)))
+    for k, name in enumerate(names):
         sel = [m for m in ms if m.name == name and m.frequency > 0]
-        if sel:
-            ax.plot([m.speed * 3.6 for m in sel], [m.damping_ratio for m in sel], ".",
-                    ms=4, label=name)
+        ax.plot([m.speed * 3.6 for m in sel], [m.damping_ratio for m in sel], "os^vD<>"[k % 7],
+                ms=3, color=colours[k], ls="none", label=name)
     ax.axhline(0.0, color="k", lw=0.8)
     if math.isfinite(sweep.critical_speed):
         ax.axvline(sweep.critical_speed * 3.6, color="r", ls=":", label="v_lin")
@@ -301,7 +301,8 @@ def plot_stability(sweep: StabilitySweep, root_locus: Any, damping: Any,
     ax.set_xlabel("speed [km/h]")
     ax.set_ylabel("damping ratio [-]")
     ax.set_title(f"damping of the modes below {max_frequency:g} Hz, {title}", fontsize=9)
-    ax.legend(fontsize=7, ncol=2)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax.grid(alpha=0.3)
+    fig.tight_layout()
     atomic_savefig(fig, damping, dpi=110)
     plt.close(fig)

@@ -75,8 +75,8 @@ def plot_klingel(res: Any, path: Path) -> None:
 
 
 def plot_ontrack(res: Any, measures: dict, path: Path) -> None:
-    """Thesis Fig. 37: lateral carbody acceleration above both wheelsets (10 s window) and
-    their amplitude spectra."""
+    """Thesis sec. 4.1 / Fig. 22: lateral carbody acceleration above both wheelsets (10 s
+    window) and their amplitude spectra."""
     from wagon_env.analysis.plots import _plt
     from wagon_env.io import atomic_savefig
 
@@ -106,7 +106,7 @@ def plot_ontrack(res: Any, measures: dict, path: Path) -> None:
     for a in axes:
         a.grid(alpha=0.3)
         a.legend(fontsize=8)
-    fig.suptitle("kbps_test 18 t, h 1.3 m, QN2, 100 km/h (thesis Fig. 37)")
+    fig.suptitle("kbps_test 18 t, h 1.3 m, QN2 (seed 1), 100 km/h (thesis sec. 4.1, Fig. 22)")
     fig.tight_layout()
     atomic_savefig(fig, path)
     plt.close(fig)

@@ -149,7 +149,8 @@ def report(targets: list, ramps: dict, curves: dict, ontrack: dict, dt_rows: lis
                      f"{mark[t.met]}")
         L.append("")
     extra = [("fig27_klingel.png", "Klingel frequencies vs simulation (thesis Fig. 27)"),
-             ("fig37_ontrack.png", "on-track test wagon on QN2 at 100 km/h (thesis Fig. 37)"),
+             ("fig37_ontrack.png",
+              "on-track test wagon on QN2 at 100 km/h (thesis sec. 4.1, Fig. 22)"),
              ("fig49_forces.png", "R400 curve entry, Y and Q (thesis Fig. 49)"),
              ("fig50_longitudinal.png", "longitudinal suspension, kx5/ky1 with and without "
                                         "irregularities (thesis Fig. 50)")]
@@ -204,7 +205,7 @@ def stability_section(sweeps: dict) -> list[str]:
          "|---|---|---|"]
     for cfg, sw in sweeps.items():
         i = int(np.argmin(np.abs(sw.speeds - 100 * KMH)))
-        lat = [m for m in sw.modes[i] if m.frequency > 0.3 and any(
+        lat = [m for m in sw.modes[i] if 0.3 < m.frequency < 15.0 and any(
             k in m.name for k in ("hunting", "sway", "yaw"))]
         lat = sorted(lat, key=lambda m: m.damping_ratio)[:3]
         modes = "; ".join(f"{m.name} {m.frequency:.2f} Hz, zeta {m.damping_ratio:.3f}"
