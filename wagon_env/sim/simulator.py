@@ -15,14 +15,13 @@ from typing import Any
 
 import numpy as np
 
-from wagon_env.config import ConfigError
 from wagon_env.sim import kernel as K
 from wagon_env.sim import layout as L
 from wagon_env.sim import outputs as O
-from wagon_env.sim import pindex as p
 from wagon_env.sim.result import SimulationResult
 from wagon_env.sim.static import static_equilibrium
-from wagon_env.vehicle.params import load_config, pack_parameters
+from wagon_env.vehicle import pindex as p
+from wagon_env.vehicle.params import DEFAULT_SPEED, check_speed, load_config, pack_parameters
 from wagon_env.vehicle.parts import ContactArrays, build_contact, memory_size
 
 
@@ -36,7 +35,22 @@ def _ideal_track() -> np.ndarray:
 
 
 class SimulationError(RuntimeError):
-    """The integration diverged or a wheel left the contact tables."""
+    """The integration diverged or a wheel left the contact tables.
+
+    ``str(exc)`` is a one-paragraph message (time, distance, state name and value, likely
+    cause); ``result`` holds every output recorded up to the failure (``None`` where the
+    raiser had none), ``state``/``value`` the offending state entry, ``time`` [s].
+    """
+
+    def __init__(self, message: str, *, time: float = float("nan"), state: str = "",
+                 value: float = float("nan"), cause: str = "",
+                 result: SimulationResult | None = None) -> None:
+        super().__init__(message)
+        self.time = time
+        self.state = state
+        self.value = value
+        self.cause = cause
+        self.result = result
 
 
 class Simulator:
@@ -62,17 +76,13 @@ class Simulator:
         self.dt = float(sim_cfg["dt"])
         self.record_every = max(1, int(round(float(sim_cfg["output_interval"]) / self.dt)))
         if speed is None:
-            speed = float(self.config.get("run", {}).get("speed", 100.0 / 3.6))
-        if not (0.0 < speed <= 400.0 / 3.6):
-            raise ConfigError(f"speed = {speed!r} m/s is outside the allowed range (0, 111.1] m/s"
-                              " (0-400 km/h)")
+            speed = float(self.config.get("run", {}).get("speed", DEFAULT_SPEED))
+        speed = check_speed(speed)
         self._track_spec = track
         self._track_seed = track_seed
         self.track = build_track(track, seed=track_seed)
         self.contact = build_contact(self.config) if contact is None else contact
-        self.P = pack_parameters(self.config, speed)
-        self.P[p.R0] = self.contact.r0
-        self.P[p.G_SHEAR] = self.contact.model.G
+        self.P = pack_parameters(self.config, speed, self.contact)
         self._record = record
         self.x = np.zeros(L.N_STATE)
         self.mem = np.zeros(memory_size())
@@ -90,9 +100,7 @@ class Simulator:
 
     @speed.setter
     def speed(self, value: float) -> None:
-        if not (0.0 < value <= 400.0 / 3.6):
-            raise ValueError(f"speed = {value!r} m/s is outside (0, 111.1] m/s")
-        self.P[p.SPEED] = value
+        self.P[p.SPEED] = check_speed(value)
 
     @property
     def state(self) -> np.ndarray:
@@ -122,8 +130,16 @@ class Simulator:
         if self._x_static is None:
             # at rest on the ideal track: the same start for every irregularity seed
             mem = np.zeros(memory_size())
-            self._x_static = static_equilibrium(self.P, mem, self.contact.geo, self.contact.creep,
-                                                _ideal_track(), self._initial_guess())
+            try:
+                self._x_static = static_equilibrium(self.P, mem, self.contact.geo,
+                                                    self.contact.creep, _ideal_track(),
+                                                    self._initial_guess())
+            except RuntimeError as exc:
+                cause = ("the parameters leave the wagon without a rest position (a very soft, "
+                         "zero or negative stiffness, a load beyond the suspension travel, "
+                         "e.g. from a --set override)")
+                raise SimulationError(f"no static equilibrium at rest: {exc}. Likely cause: "
+                                      f"{cause}.", time=0.0, cause=cause) from None
             self._mem_static = mem
         self.x[:] = self._x_static
         self.mem[:] = self._mem_static
@@ -191,7 +207,7 @@ class Simulator:
         if self._record and count[0]:
             self._chunks.append(rec[:count[0]])
         if status != K.OK:
-            raise SimulationError(self._failure_text(status))
+            raise self._failure(status)
 
     def run(self, duration: float, progress: bool = False, chunk: float = 1.0) -> SimulationResult:
         """Reset-free integration for ``duration`` seconds; returns the result so far."""
@@ -203,14 +219,16 @@ class Simulator:
 
             bar = tqdm(total=n_total, unit="step", desc="simulate", leave=False)
         done = 0
-        while done < n_total:
-            n = min(n_chunk, n_total - done)
-            self.step(n)
-            done += n
+        try:
+            while done < n_total:
+                n = min(n_chunk, n_total - done)
+                self.step(n)
+                done += n
+                if bar is not None:
+                    bar.update(n)
+        finally:
             if bar is not None:
-                bar.update(n)
-        if bar is not None:
-            bar.close()
+                bar.close()
         return self.result()
 
     def result(self) -> SimulationResult:
@@ -238,20 +256,39 @@ class Simulator:
         x[L.CB_Z] = x[L.ws(0, L.WS_Z)]
         return x
 
-    def _failure_text(self, status: int) -> str:
+    def _failure(self, status: int) -> SimulationError:
+        """The SimulationError of a failed step: offending state, likely cause, the outputs
+        recorded so far."""
         names = L.state_names()
         bad = ~np.isfinite(self.x)
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
             what = f"state {names[i]} is {self.x[i]}"
+        elif status == K.RUNAWAY:
+            lat = [L.ws(w, L.WS_Y) for w in range(2)]
+            i = max(lat, key=lambda j: abs(self.x[j]))
+            what = f"state {names[i]} = {self.x[i] * 1e3:.1f} mm"
         else:
             i = int(np.argmax(np.abs(self.x[:L.N_POS])))
             what = f"largest displacement {names[i]} = {self.x[i]:.4g}"
-        kind = {K.NONFINITE: "non-finite state", K.RUNAWAY: "runaway: a wheel left the "
-                "contact range (|wheelset - rail| lateral > "
-                f"{self.P[p.MAX_LAT] * 1e3:.0f} mm)"}.get(status, f"status {status}")
-        return (f"simulation stopped at t = {self.time:.4f} s, s = {self.distance:.2f} m: {kind};"
-                f" {what}")
+        if status == K.NONFINITE:
+            kind = "non-finite state"
+            cause = ("the fixed-step integration diverged: an element faster than dt = "
+                     f"{self.dt:g} s (very stiff spring or damper, e.g. from a --set override) "
+                     "or an extreme speed; check the overrides or lower simulation.dt")
+        elif status == K.RUNAWAY:
+            kind = ("runaway: a wheel left the contact range (|wheelset - rail| lateral > "
+                    f"{self.P[p.MAX_LAT] * 1e3:.0f} mm)")
+            cause = ("the wheelset ran beyond the flange (derailment): hunting or flange "
+                     "climbing at this speed, too little yaw/lateral damping, a very "
+                     "large irregularity or kick, or a runaway limit "
+                     "simulation.max_lateral_displacement below the flange clearance")
+        else:
+            kind, cause = f"integrator status {status}", "unknown integrator status"
+        text = (f"simulation stopped at t = {self.time:.4f} s, s = {self.distance:.2f} m: "
+                f"{kind}; {what}. Likely cause: {cause}.")
+        return SimulationError(text, time=self.time, state=names[i], value=float(self.x[i]),
+                               cause=cause, result=self.result())
 
 
 def simulate(config: str | Mapping[str, Any] = "kbps_laden", *, speed: float | None = None,

@@ -78,3 +78,72 @@ def plot_track(track: Track, path: str | os.PathLike) -> Path:
     out = atomic_savefig(fig, path)
     plt.close(fig)
     return out
+
+
+def plot_route(track: Track, path: str | os.PathLike) -> Path:
+    """Write a PNG of a route: plan view, curvature, cant and the speed window per section
+    (km/h) with the route's running speed, against distance."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from wagon_env.track.routes import plan_view
+
+    s = track.s
+    pv = plan_view(s, track.design.kappa)
+    route = track.route
+    fig, ax = plt.subplots(4, 1, figsize=(10, 11), constrained_layout=True,
+                           gridspec_kw={"height_ratios": [1.4, 1, 1, 1.2]})
+    ax[0].plot(pv.x * 1e-3, pv.y * 1e-3, color="k")
+    ax[0].set_aspect("equal", adjustable="datalim")
+    ax[0].set_xlabel("x [km]")
+    ax[0].set_ylabel("y [km]")
+    ax[0].set_title("plan view (start at the origin, heading +x)", fontsize=9)
+    ax[1].plot(s, track.design.kappa * 1e3, color="k")
+    ax[1].set_ylabel("curvature [1/km]  (+ left)")
+    ax[2].plot(s, track.design.cant * 1e3, color="k")
+    ax[2].set_ylabel("cant h [mm]  (signed like the curve)")
+    for w in route.windows:
+        ax[3].fill_between([w.start, w.end], [w.v_min * 3.6] * 2, [w.v_max * 3.6] * 2,
+                           color="tab:green", alpha=0.25, lw=0)
+        ax[3].plot([w.start, w.end], [w.v_max * 3.6] * 2, color="tab:green")
+    ax[3].plot([], [], color="tab:green", label="allowed speed window (cant deficiency, "
+               f"excess, cant rate; I_lim {route.limits.cant_deficiency * 1e3:.0f} mm)")
+    if route.speed is not None:
+        ax[3].axhline(route.speed * 3.6, color="tab:red", ls="--",
+                      label=f"running speed {route.speed * 3.6:.1f} km/h")
+    ax[3].set_ylabel("speed [km/h]")
+    ax[3].set_ylim(0.0, 1.35 * max(w.v_max for w in route.windows) * 3.6)
+    ax[3].legend(loc="upper right", fontsize=8, ncol=2)
+    for a in ax[1:]:
+        a.set_xlabel("s [m]")
+        a.grid(alpha=0.3)
+    fig.suptitle(f"route '{track.name}': {track.spec['description']}", fontsize=10)
+    out = atomic_savefig(fig, path)
+    plt.close(fig)
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m wagon_env.track.plot TRACK [--seed N] --out PNG [--route]``."""
+    import argparse
+
+    from wagon_env.track.track import build_track
+
+    parser = argparse.ArgumentParser(prog="python -m wagon_env.track.plot",
+                                     description="PNG of a track config (configs/tracks)")
+    parser.add_argument("track", help="track config name or path")
+    parser.add_argument("--seed", type=int, default=None, help="irregularity / route seed")
+    parser.add_argument("--out", required=True, help="PNG path")
+    parser.add_argument("--route", action="store_true",
+                        help="route view: plan, curvature, cant, speed window [km/h]")
+    args = parser.parse_args(argv)
+    track = build_track(args.track, seed=args.seed)
+    out = (plot_route if args.route else plot_track)(track, args.out)
+    print(f"wrote {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
