@@ -182,7 +182,7 @@ class WagonDims:
 
 def wagon_dims(sim: Any) -> WagonDims:
     """:class:`WagonDims` of a Simulator (parameter vector and contact model)."""
-    from wagon_env.sim import pindex as p
+    from wagon_env.vehicle import pindex as p
 
     return WagonDims(a=float(sim.P[p.A]), b_l=float(sim.P[p.BL]), r0=float(sim.contact.r0),
                      b0=float(getattr(sim.contact, "b0", B0)), mu=float(sim.P[p.MU]))
@@ -239,7 +239,7 @@ def run_curve(case: CurveCase) -> CurveRun:
     sim = Simulator(case.config, speed=case.speed, track=case.track, overrides=overrides,
                     track_seed=case.seed)
     sim.reset()
-    from wagon_env.sim import pindex as p
+    from wagon_env.vehicle import pindex as p
 
     q0 = float(sim.P[p.Q0])  # static wheel load (params); not static_outputs() on this track
     failure = ""

@@ -144,7 +144,7 @@ def carbody_modes(cfg: Mapping[str, Any], k_s: float, k_z: float, flexible: bool
     ``carbody.torsional_stiffness``.
     ``flexible`` adds k_ycar (Eq. 78, with |h|; none at h = 0) in series (Eq. 79).
     """
-    from wagon_env.sim import pindex as p
+    from wagon_env.vehicle import pindex as p
     from wagon_env.vehicle.params import carbody_properties, pack_parameters
 
     cb = carbody_properties(cfg)

@@ -59,7 +59,7 @@ class Mode:
 def modal_masses(P: np.ndarray) -> np.ndarray:
     """Mass or inertia [kg, kg m^2] of every position entry: kinetic energy ~ m |q|^2."""
     from wagon_env.sim import layout as L
-    from wagon_env.sim import pindex as p
+    from wagon_env.vehicle import pindex as p
 
     m = np.empty(L.N_POS)
     m[:L.N_CB] = [P[p.M_C], P[p.M_C], P[p.M_C], P[p.J_CX], P[p.J_CY], P[p.J_CZ],
@@ -103,7 +103,7 @@ def name_mode(vector: np.ndarray, P: np.ndarray, names: Sequence[str],
     """(mode name, dominant states, their shares) of one eigenvector; ``oscillatory``:
     complex eigenvalue (a real one is named "aperiodic")."""
     from wagon_env.sim import layout as L
-    from wagon_env.sim import pindex as p
+    from wagon_env.vehicle import pindex as p
 
     energy = modal_masses(P) * np.abs(vector[:L.N_POS]) ** 2
     if energy.sum() < 1e-6 * float(np.sum(np.abs(vector) ** 2)):  # first-order mode

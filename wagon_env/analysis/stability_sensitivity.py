@@ -65,9 +65,9 @@ SOFT_BASE = Change("both k1 x 0.25", k1_x=0.25, k1_y=0.25)
 def scale_initial_stiffness(builder: LinearModelBuilder, k1_x: float, k1_y: float) -> None:
     """Re-pack the link elements of ``builder``'s parameter vector with k1 scaled (k2 and the
     break-out force kept; k1 not below k2)."""
-    from wagon_env.sim import pindex as p
     from wagon_env.suspension import horizontal as H
     from wagon_env.suspension.coupling import params_from_characteristics
+    from wagon_env.vehicle import pindex as p
     from wagon_env.vehicle.params import suspension_cases
 
     cfg = builder.sim.config
