@@ -68,6 +68,7 @@ TARGET_RAMPS = {
     "height_freq": ["laden_down", "laden_h18_down", "laden_h22_down"],
     "flex_laden": ["laden_down", "laden_rigid_down"],
     "rigid_laden_hunts": ["laden_rigid_down"],
+    "v6_direction": ["laden_down", "laden_v6_down"],
     "empty_flange": ["empty_down"],
     "empty_flange_up": ["empty_up"],
     "load_freq": ["empty_down", "laden_down"],
