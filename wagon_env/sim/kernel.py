@@ -16,7 +16,7 @@ writing its outputs: per wheelset the track lookup and apparent forces, the whee
 contact of both wheels, the moving track, the vertical leaf springs, the horizontal (link)
 suspension, the supplementary dampers and the gyroscopic coupling; then the carbody modes,
 the accelerations and the carbody outputs. Scratch slots are named in ``sim/scratch.py``,
-parameters by ``sim/pindex.py``. Adding an element type: one function reading its parameter
+parameters by ``vehicle/pindex.py``. Adding an element type: one function reading its parameter
 block, one call here. The order of the calls is the order in which forces are summed, so it
 is part of the numerics (bit-identical results need the same order).
 """
