@@ -52,7 +52,7 @@ ZOO_KEYS = ("policy", "n_envs", "n_timesteps", "normalize", "env_kwargs", "noise
 NOISE_TYPES = ("normal", "ornstein-uhlenbeck")
 
 
-def _zoo_mapping(field: str, value: Any) -> dict[str, Any]:
+def zoo_mapping(field: str, value: Any) -> dict[str, Any]:
     """A mapping, or rl-zoo3's string form of one (``"dict(a=1)"`` / ``"{'a': 1}"``),
     parsed without eval (literals only)."""
     import ast
@@ -102,7 +102,7 @@ def load_config(algo: str, path: str | Path | None = None) -> dict[str, Any]:
     norm = block.get("normalize", False)
     if norm is True:
         norm = {}
-    norm = None if norm is False or norm is None else _zoo_mapping("normalize", norm)
+    norm = None if norm is False or norm is None else zoo_mapping("normalize", norm)
     if norm is not None and "gamma" in hyper:
         norm["gamma"] = hyper["gamma"]
     noise = None
@@ -114,10 +114,10 @@ def load_config(algo: str, path: str | Path | None = None) -> dict[str, Any]:
         noise = {"type": kind, "sigma": float(block["noise_std"])}
     return {"policy": block["policy"], "n_envs": int(block.get("n_envs", 1)),
             "n_timesteps": int(float(block["n_timesteps"])), "normalize": norm,
-            "env_kwargs": _zoo_mapping("env_kwargs", block.get("env_kwargs") or {}),
+            "env_kwargs": zoo_mapping("env_kwargs", block.get("env_kwargs") or {}),
             "action_noise": noise,
             "policy_kwargs": (None if block.get("policy_kwargs") is None else
-                              _zoo_mapping("policy_kwargs", block["policy_kwargs"])),
+                              zoo_mapping("policy_kwargs", block["policy_kwargs"])),
             "hyperparams": hyper}
 
 

@@ -7,7 +7,7 @@ import csv
 import numpy as np
 import pytest
 
-from agents.train import ALGOS, _zoo_mapping, load_config
+from agents.train import ALGOS, load_config, zoo_mapping
 from wagon_env.config import CONFIG_ROOT
 from wagon_env.envs import ENV_ID
 from wagon_env.envs.rewards import TERMS
@@ -37,11 +37,11 @@ def test_agent_configs_are_rl_zoo3_blocks_under_the_env_id(name: str) -> None:
 
 
 def test_agent_config_reader_rejects_what_rl_zoo3_would_not_read(tmp_path) -> None:
-    assert _zoo_mapping("policy_kwargs", "dict(net_arch=[64, 64], log_std_init=-1.0)") == {
+    assert zoo_mapping("policy_kwargs", "dict(net_arch=[64, 64], log_std_init=-1.0)") == {
         "net_arch": [64, 64], "log_std_init": -1.0}
-    assert _zoo_mapping("normalize", "{'norm_obs': True}") == {"norm_obs": True}
+    assert zoo_mapping("normalize", "{'norm_obs': True}") == {"norm_obs": True}
     with pytest.raises(ValueError, match="policy_kwargs"):
-        _zoo_mapping("policy_kwargs", "dict(activation_fn=nn.ReLU)")  # not a literal
+        zoo_mapping("policy_kwargs", "dict(activation_fn=nn.ReLU)")  # not a literal
     old = tmp_path / "old.yml"
     old.write_text("policy: MlpPolicy\ntotal_timesteps: 10\nhyperparams: {}\n")
     with pytest.raises(ValueError, match="rl-zoo3 format"):

@@ -115,9 +115,9 @@ def test_report_lists_every_target(tmp_path) -> None:
     targets = V.evaluate(_thesis_like_empty(), ontrack={"freq": 1.7, "freq_trailing": 1.8},
                          dt_rms=[{"speed_kmh": 80, "signal": "s", "rms_dt": 1.0,
                                   "rms_dt2": 1.001, "rel_change": -0.001}])
-    text = validation_report.report(targets, _thesis_like_empty(), {}, {}, [], ["wagon_env.x"], 2.0,
-                               False, "abc", 1.0)
-    assert "PROVISIONAL MODEL" in text and "`wagon_env.x`" in text
+    text = validation_report.report(targets, _thesis_like_empty(), {}, {}, [], 2.0, False,
+                                    "abc", 1.0)
+    assert "PROVISIONAL" not in text and "QUICK SMOKE RUN" not in text
     rows = [ln for ln in text.splitlines() if ln.startswith("| ") and ln[2].isdigit()]
     assert len(rows) == len(targets)
     assert "![fig25_empty.png](validation/fig25_empty.png)" in text
@@ -171,7 +171,7 @@ def test_stopped_ramps_are_reported_not_fatal() -> None:
     assert t["hc_gone_above_124"].met is False
     assert "static equilibrium" in t["hc_gone_above_124"].why
     text = validation_report.report(list(t.values()), {"laden_down": base, "laden_hc_down": empty},
-                               {}, {}, [], [], 2.0, False, "k", 1.0)
+                                    {}, {}, [], 2.0, False, "k", 1.0)
     assert "STOPPED: set-up" in text
 
 

@@ -35,21 +35,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-progress", action="store_true")
 
 
-def provisional_parts() -> list[str]:
-    """Modules of main that still declare themselves PROVISIONAL stand-ins."""
-    import importlib
-
-    out = []
-    for name in ("wagon_env.sim.interfaces", "wagon_env.vehicle.parts"):
-        try:
-            mod = importlib.import_module(name)
-        except ImportError:
-            continue
-        if "PROVISIONAL" in (mod.__doc__ or ""):
-            out.append(name)
-    return out
-
-
 def run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
@@ -100,10 +85,7 @@ def run(args: argparse.Namespace) -> int:
                                                                          "kbps_laden")}
     stability = {c: s.critical_speed for c, s in sweeps.items()}
     stability["vmax"] = speeds[-1] / 3.6
-    prov = provisional_parts()
     hints: dict[str, str] = {}
-    if prov:
-        hints["*"] = "provisional stand-ins in main (" + ", ".join(prov) + ")"
     facts = [V.contact_facts(c) for c in V.conicity_combinations()]
     empty_hc = [ramps[n] for n in V.with_twins(["empty_hc_down"], ramps) if n in ramps]
     if all(facts):
@@ -118,10 +100,6 @@ def run(args: argparse.Namespace) -> int:
         hints[key] = f"{hints[key]}. {text}" if key in hints and key != "*" else text
     targets = V.evaluate(ramps, curves, ontrack, dt_rows, hints,
                          conicity=V.conicity_function("kbps_empty"), stability=stability)
-    if prov:
-        for t in targets:
-            if t.met is False and "provisional" not in t.why:
-                t.why = (t.why + "; " if t.why else "") + "provisional contact/suspension"
 
     # ------------------------------------------------------------ figures
     for name, members, title in tqdm(FIGURES, desc="figures", unit="png",
@@ -152,7 +130,7 @@ def run(args: argparse.Namespace) -> int:
         E.plot_existence(scan_rows, vdir / "existence_laden.png")
 
     # ------------------------------------------------------------ report
-    text = report(targets, ramps, curves, ontrack, dt_rows, prov, step, quick,
+    text = report(targets, ramps, curves, ontrack, dt_rows, step, quick,
                   model_fingerprint(), time.perf_counter() - t0, scan_rows, stats, sweeps)
     atomic_write_text(out / "VALIDATION.md", text)
     atomic_write_text(vdir / "targets.csv", targets_csv(targets))

@@ -52,7 +52,7 @@ def _md(s: str) -> str:
 
 
 def report(targets: list, ramps: dict, curves: dict, ontrack: dict, dt_rows: list,
-           provisional: list[str], step: float, quick: bool, fingerprint: str,
+           step: float, quick: bool, fingerprint: str,
            wall: float, scan_rows: list | None = None,
            stats: dict[str, int] | None = None, sweeps: dict | None = None) -> str:
     """Markdown text of docs/VALIDATION.md."""
@@ -74,11 +74,6 @@ def report(targets: list, ramps: dict, curves: dict, ontrack: dict, dt_rows: lis
     if quick:
         L += ["> **QUICK SMOKE RUN** (20 km/h steps, 0.5 s windows): the numbers below are "
               "not meaningful.", ""]
-    if provisional:
-        L += ["> **PROVISIONAL MODEL.** These modules are still stand-ins: "
-              + ", ".join(f"`{p}`" for p in provisional) + ". Contact geometry (constant "
-              "conicity) and suspension characteristics (Table 3 cases) are not the final ones, "
-              "so the numbers are not the calibration; rerun after they land.", ""]
     dt_bad = [t for t in targets if t.key in ("dt_rms", "dt_vcrit") and t.met is False]
     if dt_bad:
         L += ["> **STEP SIZE NOT CONVERGED.** Halving dt changes the results (see the "

@@ -133,9 +133,9 @@ from wagon_env.suspension.horizontal import (
     HQ_YLS_L,
     HQ_YLS_R,
     HQ_YWS,
-    _deflections,
     horizontal_wheelset_forces_work,
     horizontal_wheelset_update_work,
+    link_deflections,
 )
 from wagon_env.track.track import N_OUT as N_TK
 from wagon_env.track.track import OUT_DKAPPA as TK_DKAPPA
@@ -161,7 +161,7 @@ OK, NONFINITE, RUNAWAY = 0, 1, 2
 @njit(cache=True, error_model="numpy")
 def _freeze_horizontal(hq, hp, mem_h, hd):
     """Static solve: friction parts zero at the current deflections, sliders unloaded."""
-    _deflections(hq, hp, hd)
+    link_deflections(hq, hp, hd)
     for k in range(6):
         coupling_init(mem_h[k * CM_SIZE:(k + 1) * CM_SIZE], hd[k], 0.0)
     mem_h[HM_THETA_L] = hd[6]

@@ -107,7 +107,7 @@ HW_SIZE = 16  # scratch: 8 deflections, 8 load scales
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _deflections(q: np.ndarray, p: np.ndarray, d: np.ndarray) -> None:
+def link_deflections(q: np.ndarray, p: np.ndarray, d: np.ndarray) -> None:
     """Element deflections (body minus carbody), Eq. 36-47, into d[0:8]."""
     a_al = p[HP_A_AL]
     b_l = p[HP_B_L]
@@ -166,7 +166,7 @@ def horizontal_wheelset_forces_work(q: np.ndarray, p: np.ndarray, mem: np.ndarra
     so the time loop allocates nothing."""
     d = work[0:8]
     sc = work[8:16]
-    _deflections(q, p, d)
+    link_deflections(q, p, d)
     _scales(p, mem, loads, d, sc)
     cx = p[HP_CX:HP_CX + CP_SIZE]
     cy = p[HP_CY:HP_CY + CP_SIZE]
@@ -228,7 +228,7 @@ def horizontal_wheelset_update_work(q: np.ndarray, p: np.ndarray, mem: np.ndarra
     """As :func:`horizontal_wheelset_update` with a caller-provided scratch array."""
     d = work[0:8]
     sc = work[8:16]
-    _deflections(q, p, d)
+    link_deflections(q, p, d)
     _scales(p, mem, loads, d, sc)  # scales with the memory valid during the step
     cx = p[HP_CX:HP_CX + CP_SIZE]
     cy = p[HP_CY:HP_CY + CP_SIZE]
