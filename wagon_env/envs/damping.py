@@ -23,8 +23,10 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
+from numba.typed import List
 
 from wagon_env.envs import observations as obs_mod
+from wagon_env.envs.curving_info import CURVING_INFO, curvatures, curving_info
 from wagon_env.envs.episode import EpisodeFactory
 from wagon_env.envs.layouts import ACTIONS, N_LATERAL_DAMPERS, N_YAW_DAMPERS, observation_layout
 from wagon_env.envs.presets import load_preset
@@ -130,6 +132,8 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
         self.episode = params
         self._P = sim.P[None, :].copy()
         self._const = self.model.episode_constants(self._P)
+        self._tracks = List([sim.track.array])  # for the curvatures of the curving info
+        self._a = self._P[:, p.A].copy()
         self._x_static = x_static[None, :]
         self._inv_scale = obs_mod.inverse_scale(self._P, self.full)
         speed = float(params["speed"])
@@ -171,6 +175,7 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
             code = NUMERICAL
             obs = self._last_obs
             diag = dict.fromkeys(DIAGNOSTICS, float("nan"))
+            diag.update(dict.fromkeys(CURVING_INFO, float("nan")))
             self.last_row = np.full_like(self.last_row, np.nan)
         else:
             row = self.sim.measure()[None, :]
@@ -185,6 +190,8 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
                                         self._lift_count)[0])
             obs = self._observe(row, x, box_acc)
             diag = {k: float(v[0]) for k, v in self.model.diagnostics(row, self._P).items()}
+            kappa = curvatures(self._tracks, np.zeros(1, dtype=np.int64), row, self._a)
+            diag.update({k: float(v[0]) for k, v in curving_info(row, kappa, self._a).items()})
             if self._renderer is not None:
                 self._renderer.add(self.sim, row[0], a)
         terminated = code != NONE

@@ -1,6 +1,7 @@
 """Reward terms and derailment criteria of the damping env, for N wagons at once.
 
-Reward = -(w_h hunting + w_a carbody_acc + w_f track_force + w_u effort + w_t termination),
+Reward = -(w_h hunting + w_a carbody_acc + w_f track_force + w_u effort + w_w wear
++ w_t termination),
 each term dimensionless, sampled at the end of every control period. Each term is declared
 once in ``REWARD_TERMS`` (function, normalising reference, default weight, the settings it
 reads): the reward, the ``info["reward_<term>"]`` keys, the preset defaults and their
@@ -17,6 +18,11 @@ validation (``envs/presets.py``) and the table in docs/model/env.md derive from 
 - effort: mean over the six dampers of (F_act / F_max)^2 ("force"), or of
   |F_act v| / (F_max v_ref) ("power"); F_act the actuator force (the lagged force state in
   active mode, the damper force in semi-active mode), F_max the actuator force limit.
+- wear: sum over the four wheels of T*gamma / T*gamma_ref, T*gamma the wear number (contact
+  energy dissipated per metre run, Eq. 80 over the speed) and T*gamma_ref =
+  ``sim.curving.WEAR_REFERENCE`` (103.1 Nm/m, the leading outer wheel in the thesis' R400
+  quasi-static case): linear, since wear grows with the dissipated energy. Weight 0 by
+  default (tangent presets), on in the route presets.
 - termination: the number of control steps left to the end of the episode on the step that
   terminates it (derailment criterion or numerical failure), else 0: stopping early never
   saves cost.
@@ -39,6 +45,7 @@ import numpy as np
 from wagon_env.envs.observations import force_reference
 from wagon_env.sim import layout as L
 from wagon_env.sim import outputs as O
+from wagon_env.sim.curving import WEAR_REFERENCE
 from wagon_env.vehicle import pindex as p
 
 REASONS = ("", "y_over_q", "wheel_lift", "flange_climb", "numerical")
@@ -100,6 +107,15 @@ def _track_force(rows: np.ndarray, x: np.ndarray, const: Mapping[str, np.ndarray
     return _row_mean((O.sum_y(rows) * const["inv_ylim"][:, None]) ** 2)
 
 
+def _wear(rows: np.ndarray, x: np.ndarray, const: Mapping[str, np.ndarray],
+          reward: Mapping[str, Any]) -> np.ndarray:
+    e = rows[:, O.S_EDISS]
+    total = e[:, 0]
+    for k in range(1, e.shape[1]):  # left to right: the same bits for one wagon and N
+        total = total + e[:, k]
+    return total * (1.0 / reward["wear_reference"])
+
+
 def _effort(rows: np.ndarray, x: np.ndarray, const: Mapping[str, np.ndarray],
             reward: Mapping[str, Any]) -> np.ndarray:
     f_act = np.where(const["semi"][:, None], rows[:, O.S_DAMP_F],
@@ -131,6 +147,12 @@ REWARD_TERMS: tuple[RewardTerm, ...] = (
                "(active) or damper force (semi-active)", _effort,
                (Setting("effort", "force", choices=("force", "power")),
                 Setting("velocity_reference", 0.1, 1e-3, 10.0, "m/s"))),
+    RewardTerm("wear", 0.0, "sum over the four wheels of T*gamma / T*gamma_ref, T*gamma the "
+               "wear number (Eq. 80 per metre run, all contact points of the wheel)",
+               f"T*gamma_ref = {WEAR_REFERENCE:g} Nm/m, the leading outer wheel in the thesis' "
+               "R400 quasi-static case (laden, 92 km/h, 150 mm cant, mu 0.4; "
+               "sim/curving.py WEAR_REFERENCE); 0 by default, on in the route presets",
+               _wear, (Setting("wear_reference", WEAR_REFERENCE, 1.0, 1.0e5, "N"),)),
     RewardTerm("termination", 1.0, "1 + control steps left, on the step that terminates "
                "(set by the env)", "stopping early never pays", None),
 )

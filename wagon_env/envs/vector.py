@@ -26,6 +26,7 @@ from gymnasium.vector.utils import batch_space
 from numba.typed import List
 
 from wagon_env.envs import observations as obs_mod
+from wagon_env.envs.curving_info import CURVING_INFO, curvatures, curving_info
 from wagon_env.envs.damping import configure, episode_steps
 from wagon_env.envs.layouts import ACTIONS
 from wagon_env.envs.rewards import DIAGNOSTICS, INFO_TERMS, NONE, NUMERICAL, REASONS, TERM_INDEX
@@ -218,6 +219,8 @@ class WagonDampingVectorEnv(VectorEnv):
             self._yq_count[sel], self._lift_count[sel] = yq, lift
             o = self._observe(sel, rows, box_acc, x)
             diag = self.model.diagnostics(rows, self._P[sel])
+            a_half = self._P[sel, p.A]
+            diag.update(curving_info(rows, curvatures(self._track, ids, rows, a_half), a_half))
             if failed.any():
                 terms[failed] = 0.0
                 code[failed] = NUMERICAL
@@ -279,7 +282,7 @@ class WagonDampingVectorEnv(VectorEnv):
                          "contact range)" for st in self._status[idx][bad]]
         put("failure", fail, object)
         put("action_clipped", clipped, bool)
-        for key in DIAGNOSTICS:
+        for key in (*DIAGNOSTICS, *CURVING_INFO):
             put(key, diag[key], np.float64)
         return out
 
