@@ -21,9 +21,10 @@ import gymnasium
 import numpy as np
 
 from wagon_env.config import ConfigError, check_range, load_yaml, set_path
-from wagon_env.envs.presets import MIN_TRACK_FEATURE_START
+from wagon_env.envs.presets import MIN_TRACK_FEATURE_START, ROUTE_SPEED
 from wagon_env.sim import layout as L
 from wagon_env.sim.simulator import Simulator
+from wagon_env.track.routes import RouteSpec, expand_generator
 from wagon_env.track.track import build_track, validate_track_config
 from wagon_env.vehicle.params import check_speed, load_config, pack_friction
 from wagon_env.vehicle.parts import build_contact
@@ -104,6 +105,39 @@ class EpisodeFactory:
             except ConfigError as exc:
                 raise ConfigError(f"contact combination {combo!r}: {exc}") from None
 
+    def route(self, params: Mapping[str, Any]) -> RouteSpec:
+        """Speed limits of the episode's track (routes.py ``RouteSpec``: its speed windows and
+        the route speed; a random route drawn with the episode's ``track_seed``)."""
+        cfg = self.track_config(params)
+        if "generator" in cfg:
+            cfg = expand_generator(cfg, params["track_seed"])
+        return validate_track_config(cfg)["route"]
+
+    def _check_speeds(self, name: str, params: Mapping[str, Any]) -> None:
+        """The preset's speeds on a route: ``randomise.speed: route`` needs the route's speed;
+        fixed speeds or a speed band on a track with a ``route`` (or ``generator``) block
+        must lie in the route's speed window (cant deficiency / excess limits)."""
+        raw = self._tracks[name]
+        speed = self.spec["randomise"]["speed"]
+        if speed != ROUTE_SPEED and "route" not in raw and "generator" not in raw:
+            return
+        route = self.route({**params, "track_seed": None})
+        if speed != ROUTE_SPEED and "generator" in raw:
+            raise ConfigError(f"randomise.speed = [{speed[0]:g}, {speed[1]:g}] m/s on the "
+                              f"random route {name!r}: its curves are drawn for its own "
+                              "speed; use randomise.speed: route")
+        if speed == ROUTE_SPEED:
+            if route.speed is None:
+                raise ConfigError(f"randomise.speed = 'route': track {name!r} gives no "
+                                  "route.speed")
+            return
+        lo, hi = route.speed_window
+        if speed[0] < lo - 1e-9 or speed[1] > hi + 1e-9:
+            raise ConfigError(f"randomise.speed = [{speed[0]:g}, {speed[1]:g}] m/s on route "
+                              f"{name!r}: outside its speed window [{lo:g}, {hi:g}] m/s (cant "
+                              "deficiency / excess and line speed limits); use 'route' for "
+                              "the route's own speed")
+
     def _check_tracks(self) -> None:
         for name in self._tracks:
             dist = self.spec["disturbance"]
@@ -116,6 +150,7 @@ class EpisodeFactory:
                     validate_track_config(self.track_config(params))
                 except ConfigError as exc:
                     raise ConfigError(f"track {name!r} with the disturbance: {exc}") from None
+            self._check_speeds(name, params)
 
     # ------------------------------------------------------------------ drawing
     def draw(self, rng: np.random.Generator, options: Mapping[str, Any] | None = None
@@ -137,7 +172,7 @@ class EpisodeFactory:
 
         params: dict[str, Any] = {
             "load_case": choice(rnd["load_case"]),
-            "speed": uniform(rnd["speed"]),
+            "speed": None if rnd["speed"] == ROUTE_SPEED else uniform(rnd["speed"]),
             "suspension_longitudinal": choice(rnd["suspension_longitudinal"]),
             "suspension_lateral": choice(rnd["suspension_lateral"]),
             "contact_combination": choice(rnd["contact_combination"]),
@@ -156,6 +191,8 @@ class EpisodeFactory:
         params["disturbance_length"] = dist["length"]
         if options:
             self._apply_options(params, options)
+        if params["speed"] is None:  # the route's speed, once track and seed are known
+            params["speed"] = self.route(params).speed
         return params
 
     def _apply_options(self, params: dict[str, Any], options: Mapping[str, Any]) -> None:

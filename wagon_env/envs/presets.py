@@ -26,6 +26,8 @@ DISTURBANCES = ("kick", "initial_state", "none")
 # kicks and irregularities must start ahead of the leading wheelset (at +a <= 7 m, the
 # semi-wheelbase limit of the wagon configs) so that the static equilibrium is on ideal track
 MIN_TRACK_FEATURE_START = 10.0  # m
+#: ``randomise.speed`` value: run each episode at its route's speed (``track.route.speed``)
+ROUTE_SPEED = "route"
 
 DEFAULTS: dict[str, Any] = {
     "name": "custom",
@@ -172,7 +174,10 @@ def validate_preset(cfg: Mapping[str, Any]) -> dict[str, Any]:
     _unknown("randomise", rnd, DEFAULTS["randomise"])
     r: dict[str, Any] = {}
     r["load_case"] = _names("randomise.load_case", rnd["load_case"], allow_none=False)
-    r["speed"] = _interval("randomise.speed", rnd["speed"], 0.0, MAX_SPEED, "m/s", check_speed)
+    # "route": each episode runs at its route's speed (track config ``route.speed``, the
+    # generator's drawn speed on random routes; checked against the tracks by the factory)
+    r["speed"] = (ROUTE_SPEED if rnd["speed"] == ROUTE_SPEED else
+                  _interval("randomise.speed", rnd["speed"], 0.0, MAX_SPEED, "m/s", check_speed))
     for key in ("suspension_longitudinal", "suspension_lateral", "contact_combination"):
         r[key] = _names(f"randomise.{key}", rnd[key])
     r["mu"] = None if rnd["mu"] is None else _interval("randomise.mu", rnd["mu"], 0.05, 0.8, "-")
