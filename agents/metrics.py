@@ -77,3 +77,38 @@ def metrics(episodes: Sequence[Mapping[str, Any]]) -> dict[str, float]:
         "mean_actuator_power": float(np.mean(cat["P"].sum(axis=1))),
         "critical_speed": float("nan"),
     }
+
+
+# --------------------------------------------------------------------------- zones (issue 18)
+#: quantities of an EN 14363-style zone (``agents.zones``), pooled over the samples whose
+#: leading wheelset runs in the zone: "qst" the quasi-static value (50 % quantile), "max" the
+#: 99.85 % quantile (EN 14363's estimators, here over the pooled samples, not per section)
+ZONE_METRICS: tuple[tuple[str, str], ...] = (
+    ("qst_Y", "N"), ("max_Y", "N"),                # guiding force, leading outer wheel
+    ("qst_sumY", "N"), ("max_sumY", "N"),          # sum Y of the leading wheelset, outward +
+    ("qst_Y_over_Q", "-"), ("max_Y_over_Q", "-"),  # largest Y/Q of the four wheels
+    ("rms_carbody_acc", "m/s^2"), ("max_carbody_acc", "m/s^2"),  # max |a_y| of the floor points
+    ("mean_Tgamma", "N"),                          # T*gamma of the leading outer wheel [Nm/m]
+    ("zone_samples", "-"),
+)
+_ZONE_SOURCES = {"Y": "guiding_force", "sumY": "sum_y_lead", "Y_over_Q": "y_over_q"}
+
+
+def zone_metrics(episodes: Sequence[Mapping[str, Any]], zone: str) -> dict[str, float]:
+    """``ZONE_METRICS`` of the samples of ``zone`` in episodes of
+    ``agents.zones.run_zone_episode`` (NaN where the zone has no samples)."""
+    pick = [np.asarray(e["zone"]) == zone for e in episodes]
+    cat = {k: np.concatenate([np.asarray(e[k])[m] for e, m in zip(episodes, pick)])
+           for k in ("guiding_force", "sum_y_lead", "y_over_q", "acc", "wear_lead_outer")}
+    n = len(cat["acc"])
+    if n == 0:
+        return {**{m: float("nan") for m, _ in ZONE_METRICS}, "zone_samples": 0.0}
+    out: dict[str, float] = {}
+    for name, key in _ZONE_SOURCES.items():
+        out[f"qst_{name}"] = float(np.percentile(cat[key], 50.0))
+        out[f"max_{name}"] = float(np.percentile(cat[key], 99.85))
+    out["rms_carbody_acc"] = float(np.sqrt(np.mean(cat["acc"] ** 2)))
+    out["max_carbody_acc"] = float(np.percentile(cat["acc"], 99.85))
+    out["mean_Tgamma"] = float(np.mean(cat["wear_lead_outer"]))
+    out["zone_samples"] = float(n)
+    return {m: out[m] for m, _ in ZONE_METRICS}

@@ -25,6 +25,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "train": ("agents.train", "train an SB3 agent on the damping env"),
     "evaluate": ("agents.evaluate", "passive vs active evaluation"),
     "passive-sweep": ("agents.passive_sweep", "best viscous damper setting (viscous-best)"),
+    "tradeoff": ("agents.tradeoff", "critical speed vs curving wear, passive and active"),
+    "zones": ("agents.zones", "EN 14363-style zone table on the route presets"),
     "select-checkpoint": ("agents.select_checkpoint",
                           "pick a training run's checkpoint on validation seeds"),
 }

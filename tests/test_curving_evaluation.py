@@ -1,0 +1,83 @@
+"""Zone evaluation and the stability-vs-curving trade-off (issue 18 items 3, 4): the zone of
+each sample, the zone metrics on synthetic episodes, a zone episode on a route, the
+trade-off's settings and its CSV / PNG."""
+
+from __future__ import annotations
+
+import gymnasium
+import numpy as np
+import pytest
+
+from agents import tradeoff as T
+from agents.controllers import PassivePolicy
+from agents.metrics import ZONE_METRICS, zone_metrics
+from agents.zones import leading_zones, run_zone_episode
+from wagon_env.envs import ENV_ID
+from wagon_env.track.track import build_track
+
+
+def test_leading_zones_classify_the_small_radius_route() -> None:
+    track = build_track("route_small_radius")  # tangent 150, tr 100, R450 250, tr 100, ...
+    zones = leading_zones(track, np.array([100.0, 146.0, 300.0, 560.0, 640.0, 900.0, 1300.0]), 4.5)
+    assert list(zones) == ["tangent", "transition", "small_radius", "transition", "tangent",
+                           "very_small_radius", "tangent"]
+
+
+def test_zone_metrics_pool_only_the_zone_samples() -> None:
+    n = 2000
+    rng = np.random.default_rng(0)
+    ep = {"zone": np.array(["tangent"] * n + ["small_radius"] * n, dtype=object),
+          "guiding_force": np.r_[np.full(n, 5e3), 40e3 + 1e3 * rng.standard_normal(n)],
+          "sum_y_lead": np.r_[np.zeros(n), np.full(n, 20e3)],
+          "y_over_q": np.r_[np.full(n, 0.05), np.linspace(0.2, 0.4, n)],
+          "acc": np.r_[np.full(n, 0.3), np.full(n, 0.5)],
+          "wear_lead_outer": np.r_[np.full(n, 2.0), np.full(n, 100.0)]}
+    m = zone_metrics([ep, ep], "small_radius")
+    assert set(m) == {k for k, _ in ZONE_METRICS}
+    assert m["zone_samples"] == 2 * n
+    assert m["qst_Y"] == pytest.approx(40e3, rel=0.01)
+    assert 42e3 < m["max_Y"] < 45e3  # 99.85 % of N(40 kN, 1 kN): about +3 sigma
+    assert m["qst_sumY"] == pytest.approx(20e3)
+    assert m["qst_Y_over_Q"] == pytest.approx(0.3, rel=1e-3)
+    assert m["max_Y_over_Q"] == pytest.approx(0.4, abs=1e-3)
+    assert m["rms_carbody_acc"] == pytest.approx(0.5) and m["mean_Tgamma"] == pytest.approx(100)
+    empty = zone_metrics([ep], "very_small_radius")
+    assert empty["zone_samples"] == 0 and np.isnan(empty["mean_Tgamma"])
+
+
+def test_zone_episode_wears_more_in_the_r450_curve_than_on_tangent() -> None:
+    env = gymnasium.make(ENV_ID, preset="route_small_radius", episode={"distance": 430.0},
+                         disturbance={"kind": "none"})
+    ep = run_zone_episode(env, PassivePolicy(), 0, {"load_case": "kbps_laden",
+                                                     "track_seed": 5})
+    env.close()
+    zones = ep["zone"]
+    assert {"tangent", "transition", "small_radius"} <= set(zones)
+    curve = zones == "small_radius"
+    tangent = zones == "tangent"
+    assert ep["wear_lead_outer"][curve].mean() > 2.0 * ep["wear_lead_outer"][tangent].mean()
+    assert ep["guiding_force"][curve].mean() > 5e3  # the outer wheel is pushed outward
+
+
+def test_tradeoff_settings_cover_none_kbps_and_the_sweep_grid() -> None:
+    coarse = T.settings(coarse=True)
+    names = [s[0] for s in coarse]
+    assert names[:2] == ["passive", "kbps"] and len(names) == len(set(names)) == 2 + 8
+    full = T.settings(coarse=False)
+    assert len(full) == 2 + len(T.C_LATERAL) * len(T.C_YAW) - 1
+    assert ("viscous_cl120_cy400", "viscous", 120e3, 400e3) in full
+
+
+def test_tradeoff_writes_csv_with_a_policy_column_and_a_png(tmp_path) -> None:
+    rows = [{"policy": p, "kind": k, "c_lateral": cl, "c_yaw": cy, "critical_speed_kmh": v,
+             "mean_Tgamma_Nm_m": t, "min_episode_Tgamma_Nm_m": t - 1,
+             "max_episode_Tgamma_Nm_m": t + 1, "std_Tgamma_Nm_m": 5.0,
+             "mean_guiding_force_kN": 10.0, "curve_samples": 100, "curve_stops": 0}
+            for p, k, cl, cy, v, t in (("passive", "passive", 0.0, 0.0, 100.0, 50.0),
+                                       ("viscous_cl10_cy30", "passive", 1e4, 3e4, 120.0, 60.0),
+                                       ("lqr", "active", np.nan, np.nan, 130.0, 55.0))]
+    paths = T.write(rows, tmp_path, "test note")
+    text = (tmp_path / "tradeoff.csv").read_text().splitlines()
+    assert text[0] == "# test note" and text[1].split(",")[0] == "policy"
+    assert [line.split(",")[0] for line in text[2:]] == ["passive", "viscous_cl10_cy30", "lqr"]
+    assert (tmp_path / "tradeoff.png").stat().st_size > 1000 and len(paths) == 2
