@@ -49,7 +49,8 @@ CURVE_PRESET = "route_small_radius"
 CURVE_ZONE = "small_radius"  # R400-R600
 RAMP_PRESET = "laden_120"
 ACTIVE = ("lqr", "reference")
-COLUMNS = ("policy", "kind", "c_lateral", "c_yaw", "critical_speed_kmh", "mean_Tgamma_Nm_m",
+COLUMNS = ("policy", "kind", "c_lateral", "c_yaw", "critical_speed_kmh", "stable_over_ramp",
+           "mean_Tgamma_Nm_m",
            "min_episode_Tgamma_Nm_m", "max_episode_Tgamma_Nm_m", "std_Tgamma_Nm_m",
            "mean_guiding_force_kN", "curve_samples", "curve_stops")
 
@@ -92,7 +93,10 @@ def measure(spec: str, cl: float = 0.0, cy: float = 0.0, *, episodes: int = 1,
     curve_tg = [np.asarray(e["wear_lead_outer"])[np.asarray(e["zone"]) == CURVE_ZONE]
                 for e in eps]
     cat = np.concatenate(curve_tg) if curve_tg else np.zeros(0)
-    return {"critical_speed_kmh": res["critical_speed"] * 3.6,
+    # NaN: no oscillation survived at any ramp speed, the critical speed is above the start
+    stable = bool(np.isnan(res["critical_speed"]))
+    return {"critical_speed_kmh": res["critical_speed"] * 3.6, "stable_over_ramp": stable,
+            "ramp_start_kmh": float(res["speed"][0]) * 3.6,
             "mean_Tgamma_Nm_m": zm["mean_Tgamma"],
             "min_episode_Tgamma_Nm_m": float(np.nanmin(per_ep)),
             "max_episode_Tgamma_Nm_m": float(np.nanmax(per_ep)),
@@ -140,16 +144,24 @@ def write(rows: Sequence[dict[str, Any]], out: str | Path, note: str) -> list[Pa
         if not sel:
             continue
         x = np.array([r["mean_Tgamma_Nm_m"] for r in sel])
-        y = np.array([r["critical_speed_kmh"] for r in sel])
+        # stable over the whole ramp: drawn at the ramp's start speed with an up arrow
+        y = np.array([r["ramp_start_kmh"] if r["stable_over_ramp"] else r["critical_speed_kmh"]
+                      for r in sel])
+        up = np.array([r["stable_over_ramp"] for r in sel])
+        if up.any():
+            ax.plot(x[up], y[up] + 4.0, "^", color=color, ms=7,
+                    label=f"{kind}: stable over the whole ramp (critical speed above)")
         err = np.array([[xi - r["min_episode_Tgamma_Nm_m"], r["max_episode_Tgamma_Nm_m"] - xi]
                         for r, xi in zip(sel, x)]).T
         ax.errorbar(x, y, xerr=err, fmt=marker, color=color, ms=8 if kind == "active" else 5,
                     capsize=2, label=kind)
         for r, xi, yi in zip(sel, x, y):
-            ax.annotate(r["policy"].replace("viscous_", ""), (xi, yi), fontsize=6,
+            ax.annotate(r["policy"].replace("viscous_", "") + (" (>)" if r["stable_over_ramp"]
+                                                                else ""), (xi, yi), fontsize=6,
                         xytext=(3, 3), textcoords="offset points")
     # passive front: settings no other passive setting beats on both axes
-    pas = [r for r in rows if r["kind"] == "passive" and np.isfinite(r["critical_speed_kmh"])]
+    pas = [r for r in rows if r["kind"] == "passive" and np.isfinite(r["critical_speed_kmh"])
+           and not r["stable_over_ramp"]]
     front = [r for r in pas if not any(
         o["critical_speed_kmh"] >= r["critical_speed_kmh"]
         and o["mean_Tgamma_Nm_m"] <= r["mean_Tgamma_Nm_m"] and o is not r

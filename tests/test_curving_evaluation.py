@@ -70,14 +70,16 @@ def test_tradeoff_settings_cover_none_kbps_and_the_sweep_grid() -> None:
 
 def test_tradeoff_writes_csv_with_a_policy_column_and_a_png(tmp_path) -> None:
     rows = [{"policy": p, "kind": k, "c_lateral": cl, "c_yaw": cy, "critical_speed_kmh": v,
+             "stable_over_ramp": bool(np.isnan(v)), "ramp_start_kmh": 160.0,
              "mean_Tgamma_Nm_m": t, "min_episode_Tgamma_Nm_m": t - 1,
              "max_episode_Tgamma_Nm_m": t + 1, "std_Tgamma_Nm_m": 5.0,
              "mean_guiding_force_kN": 10.0, "curve_samples": 100, "curve_stops": 0}
             for p, k, cl, cy, v, t in (("passive", "passive", 0.0, 0.0, 100.0, 50.0),
                                        ("viscous_cl10_cy30", "passive", 1e4, 3e4, 120.0, 60.0),
-                                       ("lqr", "active", np.nan, np.nan, 130.0, 55.0))]
+                                       ("lqr", "active", np.nan, np.nan, np.nan, 55.0))]
     paths = T.write(rows, tmp_path, "test note")
     text = (tmp_path / "tradeoff.csv").read_text().splitlines()
     assert text[0] == "# test note" and text[1].split(",")[0] == "policy"
     assert [line.split(",")[0] for line in text[2:]] == ["passive", "viscous_cl10_cy30", "lqr"]
+    assert text[-1].split(",")[4:6] == ["nan", "True"]  # above the ramp, said so
     assert (tmp_path / "tradeoff.png").stat().st_size > 1000 and len(paths) == 2
