@@ -53,7 +53,8 @@ def run_zone_episode(env: Any, policy: Any, seed: int,
     """One episode on a route; per control step: the leading wheelset's zone, the guiding
     force [N], sum Y of the leading wheelset [N] (outward +), the largest Y/Q of the four
     wheels (outward +), the largest |carbody floor lateral acceleration| [m/s^2] and the
-    leading outer wheel's T*gamma [N] (``info`` of the env, ``envs/curving_info.py``)."""
+    leading outer wheel's T*gamma [N] (``info`` of the env, ``envs/curving_info.py``); and
+    the episode's ``termination_reason`` ("" when it ran to its end)."""
     obs, _ = env.reset(seed=seed, options=dict(options or {}))
     base = env.unwrapped
     a = float(base.sim.P[p.A])
@@ -74,8 +75,9 @@ def run_zone_episode(env: Any, policy: Any, seed: int,
         rec["y_over_q"].append(float(np.max(O.y_over_q(row))))
         rec["acc"].append(float(np.max(np.abs(row[O.S_ACC_Y]))))
         rec["wear_lead_outer"].append(info["wear_lead_outer"])
-    out = {key: np.array(v, dtype=float) for key, v in rec.items()}
+    out: dict[str, Any] = {key: np.array(v, dtype=float) for key, v in rec.items()}
     out["zone"] = leading_zones(base.sim.track, out["zone"], a)
+    out["termination_reason"] = info["termination_reason"] or info["failure"]
     return out
 
 
@@ -98,9 +100,10 @@ def evaluate_zones(policies: Sequence[str], *, episodes: int = 1, seed: int = 0,
                                           "track_seed": HELD_OUT_SEED + seed + i})
                         for i in range(episodes)]
                 env.close()
+            stops = ";".join(e["termination_reason"] or "-" for e in eps)
             for zone in ZONES:
                 rows.append({"policy": policy_name(spec), "load": load, "zone": zone,
-                             **zone_metrics(eps, zone)})
+                             **zone_metrics(eps, zone), "terminations": stops})
             bar.update(1)
     bar.close()
     return rows
@@ -112,14 +115,16 @@ def write_zones(rows: Sequence[Mapping[str, Any]], path: str | Path) -> Path:
     head = ["policy", "load", "zone"]
     for m, unit in ZONE_METRICS:
         f, u = scale.get(unit, (1.0, unit))
-        head.append(f"{m}_{'Nm_m' if m == 'mean_Tgamma' else u.replace('/', '_')}"
-                    if m != "zone_samples" else m)
+        suffix = "Nm_m" if m == "mean_Tgamma" else u.replace("/", "_")
+        head.append(m if unit == "-" else f"{m}_{suffix}")
+    head.append("terminations")  # per episode (mainline, small radius): reason or -
     lines = [",".join(head)]
     for r in rows:
         vals = [str(r["policy"]), str(r["load"]), str(r["zone"])]
         for m, unit in ZONE_METRICS:
             f = 1.0 if m == "mean_Tgamma" else scale.get(unit, (1.0, unit))[0]
             vals.append(f"{r[m] * f:.6g}")
+        vals.append(str(r["terminations"]))
         lines.append(",".join(vals))
     return atomic_write_text(Path(path), "\n".join(lines) + "\n")
 

@@ -83,3 +83,15 @@ def test_tradeoff_writes_csv_with_a_policy_column_and_a_png(tmp_path) -> None:
     assert [line.split(",")[0] for line in text[2:]] == ["passive", "viscous_cl10_cy30", "lqr"]
     assert text[-1].split(",")[4:6] == ["nan", "True"]  # above the ramp, said so
     assert (tmp_path / "tradeoff.png").stat().st_size > 1000 and len(paths) == 2
+
+
+def test_zone_table_csv_has_edge_units_and_the_terminations(tmp_path) -> None:
+    from agents.zones import write_zones
+
+    row = {m: 2000.0 if unit == "N" else 0.5 for m, unit in ZONE_METRICS}
+    row.update(policy="passive", load="laden", zone="small_radius", terminations="-;y_over_q")
+    write_zones([row], tmp_path / "zones.csv")
+    head, line = (tmp_path / "zones.csv").read_text().splitlines()
+    values = dict(zip(head.split(","), line.split(",")))
+    assert values["qst_Y_kN"] == "2" and values["mean_Tgamma_Nm_m"] == "2000"
+    assert values["max_Y_over_Q"] == "0.5" and values["terminations"] == "-;y_over_q"
