@@ -134,7 +134,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--policies", nargs="+", default=["passive", "kbps", "lqr", "reference"])
     parser.add_argument("--episodes", type=int, default=1, help="episodes per route preset")
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--out", default="docs/results/zones.csv")
+    parser.add_argument("--out", default="docs/results", help="folder for zones.csv")
     parser.add_argument("--no-progress", action="store_true")
 
 
@@ -144,7 +144,7 @@ def run(args: argparse.Namespace) -> int:
         raise SystemExit(f"--episodes = {args.episodes}: must be >= 1")
     rows = evaluate_zones(args.policies, episodes=args.episodes, seed=args.seed,
                           progress=not args.no_progress)
-    print(f"wrote {write_zones(rows, args.out)}")
+    print(f"wrote {write_zones(rows, Path(args.out) / 'zones.csv')}")
     return 0
 
 
