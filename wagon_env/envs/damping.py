@@ -28,7 +28,8 @@ from numba.typed import List
 from wagon_env.envs import observations as obs_mod
 from wagon_env.envs.curving_info import CURVING_INFO, curvatures, curving_info
 from wagon_env.envs.episode import EpisodeFactory
-from wagon_env.envs.layouts import ACTIONS, N_LATERAL_DAMPERS, N_YAW_DAMPERS, observation_layout
+from wagon_env.envs.inputs import check_actions, check_options
+from wagon_env.envs.layouts import ACTIONS, observation_layout
 from wagon_env.envs.presets import load_preset
 from wagon_env.envs.render import Renderer, display_available
 from wagon_env.envs.rewards import (
@@ -126,6 +127,7 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
     # ------------------------------------------------------------------ gym API
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
               ) -> tuple[np.ndarray, dict[str, Any]]:
+        options = check_options(options) or None
         super().reset(seed=seed)
         params, sim, x_static = self.factory.episode(self.np_random, options)
         self.sim = sim
@@ -242,25 +244,12 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
 
     # ------------------------------------------------------------------ helpers
     def _check_action(self, action: Any) -> tuple[np.ndarray, bool]:
-        """Validate an action: shape (ACTIONS.size,), finite; outside [-1, 1] it is clipped
-        (or raises with ``action_bounds: raise``). Returns a new float64 array and the clip
-        flag."""
-        n = ACTIONS.size
-        try:
-            a = np.array(action, dtype=np.float64)
-        except (TypeError, ValueError) as exc:
-            raise ValueError(f"action must be {n} numbers in [-1, 1], got {action!r}") from exc
-        if a.shape != (n,):
-            raise ValueError(f"action must have shape ({n},) ({N_LATERAL_DAMPERS} lateral + "
-                             f"{N_YAW_DAMPERS} yaw dampers), got shape {a.shape}")
-        if not np.all(np.isfinite(a)):
-            raise ValueError(f"action must be finite, got {a}")
-        clipped = bool(np.any(a < -1.0) or np.any(a > 1.0))
-        if clipped:
-            if self.preset["action_bounds"] == "raise":
-                raise ValueError(f"action {a} is outside the action space [-1, 1]")
-            np.clip(a, -1.0, 1.0, out=a)
-        return a, clipped
+        """Validate an action: shape (ACTIONS.size,), numbers, finite; outside [-1, 1] it is
+        clipped (or raises with ``action_bounds: raise``). Returns a new float64 array and
+        the clip flag."""
+        a, outside = check_actions(action, (ACTIONS.size,), self.preset["action_bounds"])
+        np.clip(a, -1.0, 1.0, out=a)
+        return a, bool(outside)
 
     def _observe(self, row: np.ndarray, x: np.ndarray, box_acc: np.ndarray) -> np.ndarray:
         return obs_mod.observe(self.full, row, x, box_acc, self._x_static, self._inv_scale,
