@@ -178,7 +178,7 @@ def test_observations_never_share_memory(env: WagonDampingEnv) -> None:
 
 
 def test_reward_is_the_weighted_sum_of_the_info_terms() -> None:
-    weights = {"hunting": 2.0, "carbody_acc": 0.5, "track_force": 3.0, "effort": 0.7,
+    weights = {"hunting": 2.0, "carbody_acc": 0.5, "track_force": 3.0, "effort": 0.7, "wear": 0.3,
                "termination": 1.0}
     for effort in ("force", "power"):
         e = WagonDampingEnv("empty_100", reward={"weights": weights, "effort": effort}, **SHORT)

@@ -49,13 +49,14 @@ def test_env_curving_info_equals_the_r400_study(env_r400) -> None:
                                                                   rel=0.02)
     # left curve: outer = right wheel, recorded Y < 0 pushes it outward
     assert env_r400["guiding_force"][m].mean() == pytest.approx(-summ.Y[summ.outer], rel=0.02)
-    assert env_r400["radial_ratio_lead"][m].mean() == pytest.approx(summ.radial_ratio[0],
-                                                                    rel=0.02)
+    ratio = env_r400["yaw_rel_lead"][m] / env_r400["radial_yaw_lead"][m]  # Eq. 82 ratio
+    assert ratio.mean() == pytest.approx(summ.radial_ratio[0], rel=0.02)
     assert env_r400["yaw_lead"][m].mean() == pytest.approx(summ.ws_yaw[0], rel=0.02, abs=2e-6)
     assert env_r400["radial_yaw_lead"][m].mean() == pytest.approx(4.5 / 400, rel=1e-9)
     assert env_r400["sum_y_lead"][m].mean() > 0 and env_r400["y_over_q_lead_outer"][m].mean() > 0
-    # on the tangent ahead of the transition nothing is curving: radial ratio undefined
-    assert np.isnan(env_r400["radial_ratio_lead"][s < 40.0]).all()
+    # on the tangent ahead of the transition nothing is curving; every value finite
+    assert (env_r400["radial_yaw_lead"][s < 40.0] == 0.0).all()
+    assert all(np.isfinite(env_r400[k]).all() for k in CURVING_INFO)
 
 
 def test_wear_term_is_the_wheels_wear_over_the_reference(env_r400) -> None:

@@ -13,9 +13,11 @@ leading wheelset is wheelset 0 (the env runs at positive speed). SI units:
   the curve (towards the left on tangent).
 - ``y_over_q_lead_outer`` [-]: Y/Q of the leading outer wheel, Y outward positive.
 - ``yaw_lead`` [rad]: the leading wheelset's yaw against the radial position (0 = radial);
-  ``radial_yaw_lead`` [rad]: the relative yaw of a radial wheelset, a kappa (Eq. 82);
-  ``radial_ratio_lead`` [-]: yaw relative to the carbody over that (1 radial, 0 parallel to the
-  carbody, NaN on tangent).
+  ``radial_yaw_lead`` [rad]: the yaw of a radial wheelset relative to the carbody, a kappa
+  (Eq. 82, kappa averaged between carbody centre and wheelset); ``yaw_rel_lead`` [rad]: the
+  leading wheelset's yaw relative to the carbody (= ``radial_yaw_lead`` when radial, 0 when
+  parallel to the carbody; their ratio is ``sim.curving.radial_ratio``, left to the reader
+  because it is undefined on tangent and info values stay finite).
 """
 
 from __future__ import annotations
@@ -31,9 +33,10 @@ from wagon_env.track.track import OUT_KAPPA, track_at
 
 CURVING_INFO = ("wear_w0", "wear_w1", "wear_w2", "wear_w3", "wear_lead_outer", "guiding_force",
                 "sum_y_lead", "sum_y_trail", "y_over_q_lead_outer", "yaw_lead",
-                "radial_yaw_lead", "radial_ratio_lead")
+                "radial_yaw_lead", "yaw_rel_lead")
 _I_DIST = FIELDS["distance"][0]
 _I_YAW = FIELDS["ws_yaw"][0]  # leading wheelset
+_I_CB_YAW = FIELDS["cb_yaw"][0]
 
 
 @njit(cache=True)
@@ -68,19 +71,13 @@ def curving_info(rows: np.ndarray, kappa: np.ndarray, a: np.ndarray) -> dict[str
     lead_outer = outer[:, None]
     sum_y = C.sum_y(rows, k_lead)
     yq = C.y_over_q(rows)
-    if rows.shape[0] and np.all(a == a[0]):  # one wagon geometry (the usual case)
-        ratio = C.radial_ratio(rows, kappa[:, 0], kappa[:, 1:], float(a[0]))
-    else:
-        ratio = np.array([C.radial_ratio(rows[k:k + 1], kappa[k, 0], kappa[k:k + 1, 1:],
-                                         float(a[k]))[0] for k in range(rows.shape[0])]
-                         ).reshape(-1, 2)
+    radial_yaw = a * 0.5 * (kappa[:, 0] + k_lead)  # x_w kappa_bar of wheelset 0 (x_w = +a)
     out = {f"wear_w{w}": wear[:, w] for w in range(4)}
     out.update(
         wear_lead_outer=np.take_along_axis(wear[:, 0:2], lead_outer, axis=1)[:, 0],
         guiding_force=C.guiding_force(rows, k_lead),
         sum_y_lead=sum_y[:, 0], sum_y_trail=sum_y[:, 1],
         y_over_q_lead_outer=np.take_along_axis(yq[:, 0:2], lead_outer, axis=1)[:, 0],
-        yaw_lead=rows[:, _I_YAW],
-        radial_yaw_lead=a * 0.5 * (kappa[:, 0] + k_lead),
-        radial_ratio_lead=ratio[:, 0])
+        yaw_lead=rows[:, _I_YAW], radial_yaw_lead=radial_yaw,
+        yaw_rel_lead=rows[:, _I_YAW] - rows[:, _I_CB_YAW] + radial_yaw)
     return {k: np.array(v, dtype=np.float64) for k, v in out.items()}  # copies, not views

@@ -192,6 +192,8 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
                                         self._lift_count)[0])
             obs = self._observe(row, x, box_acc)
             diag = {k: float(v[0]) for k, v in self.model.diagnostics(row, self._P).items()}
+            if self._tracks is None:  # after unpickling (a typed list does not pickle)
+                self._tracks = List([self.sim.track.array])
             kappa = curvatures(self._tracks, np.zeros(1, dtype=np.int64), row, self._a)
             diag.update({k: float(v[0]) for k, v in curving_info(row, kappa, self._a).items()})
             if self._renderer is not None:
@@ -258,4 +260,5 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
     def __getstate__(self) -> dict[str, Any]:
         state = self.__dict__.copy()
         state["_renderer"] = None  # a display window does not pickle; traces restart
+        state["_tracks"] = None  # numba typed list: rebuilt from sim.track on the next step
         return state
