@@ -28,6 +28,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "evaluate": ("agents.evaluate", "passive vs active evaluation"),
     "robustness": ("agents.robustness", "a policy under sensor noise, latency, actuator faults"),
     "passive-sweep": ("agents.passive_sweep", "best viscous damper setting (viscous-best)"),
+    "tradeoff": ("agents.tradeoff", "critical speed vs curving wear, passive and active"),
+    "zones": ("agents.zones", "EN 14363-style zone table on the route presets"),
     "select-checkpoint": ("agents.select_checkpoint",
                           "pick a training run's checkpoint on validation seeds"),
 }

@@ -23,9 +23,11 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
+from numba.typed import List
 
 from wagon_env.envs import observations as obs_mod
 from wagon_env.envs import realism
+from wagon_env.envs.curving_info import CURVING_INFO, curvatures, curving_info
 from wagon_env.envs.episode import EpisodeFactory
 from wagon_env.envs.inputs import check_actions, check_options
 from wagon_env.envs.layouts import ACTIONS, observation_layout
@@ -140,6 +142,8 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
         self.episode = params
         self._P = sim.P[None, :].copy()
         self._const = self.model.episode_constants(self._P)
+        self._tracks = List([sim.track.array])  # for the curvatures of the curving info
+        self._a = self._P[:, p.A].copy()
         self._x_static = x_static[None, :]
         self._inv_scale = obs_mod.inverse_scale(self._P, self.full)
         speed = float(params["speed"])
@@ -189,6 +193,7 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
             code = NUMERICAL
             obs = self._last_obs
             diag = dict.fromkeys(DIAGNOSTICS, float("nan"))
+            diag.update(dict.fromkeys(CURVING_INFO, float("nan")))
             self.last_row = np.full_like(self.last_row, np.nan)
         else:
             row = self.sim.measure()[None, :]
@@ -205,6 +210,10 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
             if self._real is not None:
                 obs = self._real.observe(_ONE, obs[None, :])[0]
             diag = {k: float(v[0]) for k, v in self.model.diagnostics(row, self._P).items()}
+            if self._tracks is None:  # after unpickling (a typed list does not pickle)
+                self._tracks = List([self.sim.track.array])
+            kappa = curvatures(self._tracks, np.zeros(1, dtype=np.int64), row, self._a)
+            diag.update({k: float(v[0]) for k, v in curving_info(row, kappa, self._a).items()})
             if self._renderer is not None:
                 self._renderer.add(self.sim, row[0], a)
         terminated = code != NONE
@@ -269,4 +278,5 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
     def __getstate__(self) -> dict[str, Any]:
         state = self.__dict__.copy()
         state["_renderer"] = None  # a display window does not pickle; traces restart
+        state["_tracks"] = None  # numba typed list: rebuilt from sim.track on the next step
         return state

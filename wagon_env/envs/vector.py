@@ -27,6 +27,7 @@ from numba.typed import List
 
 from wagon_env.envs import observations as obs_mod
 from wagon_env.envs import realism
+from wagon_env.envs.curving_info import CURVING_INFO, curvatures, curving_info
 from wagon_env.envs.damping import configure, episode_steps
 from wagon_env.envs.inputs import check_actions, check_options
 from wagon_env.envs.layouts import ACTIONS
@@ -240,6 +241,8 @@ class WagonDampingVectorEnv(VectorEnv):
             if self._real is not None:
                 o = self._real.observe(ids, o)
             diag = self.model.diagnostics(rows, self._P[sel])
+            a_half = self._P[sel, p.A]
+            diag.update(curving_info(rows, curvatures(self._track, ids, rows, a_half), a_half))
             if failed.any():
                 terms[failed] = 0.0
                 code[failed] = NUMERICAL
@@ -301,7 +304,7 @@ class WagonDampingVectorEnv(VectorEnv):
                          "contact range)" for st in self._status[idx][bad]]
         put("failure", fail, object)
         put("action_clipped", clipped, bool)
-        for key in DIAGNOSTICS:
+        for key in (*DIAGNOSTICS, *CURVING_INFO):
             put(key, diag[key], np.float64)
         return out
 
