@@ -18,6 +18,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "simulate": ("wagon_env.sim.cli_simulate", "run the passive wagon, write npz + PNG"),
     "bifurcation": ("wagon_env.analysis.cli_bifurcation", "speed-ramp limit cycles (Fig. 25)"),
     "curve": ("wagon_env.analysis.cli_curve", "quasi-static curving, R400 (Fig. 49)"),
+    "scan": ("wagon_env.analysis.cli_scan", "critical-speed map over a grid of config values"),
+    "warm-cache": ("wagon_env.warm", "build the tables and compile the kernels a job needs"),
     "validate": ("wagon_env.analysis.cli_validate", "write docs/VALIDATION.md against the thesis"),
     "contact": ("wagon_env.contact.report", "PNGs of delta-r, contact angle, conicity, EN 15302"),
     "suspension": ("wagon_env.suspension.report", "PNGs of the suspension hysteresis loops"),

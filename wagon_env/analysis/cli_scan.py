@@ -1,0 +1,124 @@
+"""``wagon-env scan``: critical-speed map over a grid of config values (thesis ch. 5 ramps).
+
+    wagon-env scan --config kbps_laden --grid suspension_cases.longitudinal=kx1,kx2,kx3,kx4,kx5
+        --grid suspension_cases.lateral=ky1,ky2,ky3,ky4,ky5 --out runs/scan
+        [--step 2] [--vmax 160 --vmin 50] [--policy NAME] [--executor local|ray]
+
+Writes ``scan.csv`` (rewritten atomically after every point; finished points are kept, so an
+interrupted scan resumes) and ``scan.png`` (heat map for two grid fields, line plot for one).
+"""
+
+from __future__ import annotations
+
+import argparse
+import functools
+import math
+from pathlib import Path
+
+from wagon_env.executor import add_executor_arguments, executor_from_args
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--config", default="kbps_laden", help="wagon config (configs/wagons)")
+    parser.add_argument("--grid", action="append", default=[], metavar="FIELD=V1,V2,...",
+                        help="scanned config field and its values (once or twice)")
+    parser.add_argument("--out", default="runs/scan", help="output folder")
+    parser.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
+                        help="config override for every point")
+    parser.add_argument("--track", default="tangent_kick", help="track with the kick")
+    parser.add_argument("--step", type=float, default=2.0, help="ramp speed step [km/h]")
+    parser.add_argument("--vmax", type=float, default=160.0, help="top of the ramp [km/h]")
+    parser.add_argument("--vmin", type=float, default=50.0, help="bottom of the ramp [km/h]")
+    parser.add_argument("--window", type=float, default=2.0, help="convergence window [s]")
+    parser.add_argument("--tmin", type=float, default=6.0, help="minimum time per speed [s]")
+    parser.add_argument("--tmax", type=float, default=30.0, help="maximum time per speed [s]")
+    parser.add_argument("--twin", choices=("auto", "on", "off"), default="auto",
+                        help="also the 140 km/h carbody-branch twin ramp (auto: for empty "
+                             "wagons, as the validation does)")
+    parser.add_argument("--policy", default=None,
+                        help="controller in the loop: a policy name of the evaluation "
+                             "(passive, kbps, skyhook, lqr, reference, ...) or a model zip; "
+                             "runs the evaluation's controlled ramp (--step, --hold)")
+    parser.add_argument("--hold", type=float, default=6.0,
+                        help="seconds per speed of the controlled ramp (--policy)")
+    parser.add_argument("--fresh", action="store_true",
+                        help="ignore finished points in --out/scan.csv")
+    parser.add_argument("--no-progress", action="store_true")
+    add_executor_arguments(parser)
+
+
+def build_tasks(args: argparse.Namespace) -> tuple[object, list]:
+    """(grid, tasks) of the command line, every config checked before any run."""
+    from wagon_env.analysis.limit_cycle import ConvergenceCriterion
+    from wagon_env.analysis.scan import PolicyRamp, parse_grid, scan_tasks
+    from wagon_env.vehicle.params import load_config
+    from wagon_env.warm import parse_overrides
+
+    for name, val in (("--step", args.step), ("--window", args.window), ("--hold", args.hold)):
+        if not (math.isfinite(val) and val > 0):
+            raise ValueError(f"{name} = {val}: must be a finite value > 0")
+    if not 0 < args.vmin < args.vmax:
+        raise ValueError(f"--vmin {args.vmin} / --vmax {args.vmax} km/h: need 0 < vmin < vmax")
+    grid = parse_grid(args.grid)
+    policy = None
+    if args.policy is not None:
+        from agents.evaluate import check_policy_spec
+
+        check_policy_spec(args.policy)
+        policy = PolicyRamp(args.policy, args.step, args.hold)
+    crit = ConvergenceCriterion(window=args.window, t_min=args.tmin, t_max=args.tmax)
+    twin = {"auto": None, "on": True, "off": False}[args.twin]
+    tasks = scan_tasks(args.config, grid, overrides=parse_overrides(args.set),
+                       vmax_kmh=args.vmax, vmin_kmh=args.vmin, step_kmh=args.step,
+                       convergence=crit, track=args.track, twin=twin, policy=policy)
+    for t in tasks:  # bad grid values fail here, naming the field, before the long run
+        load_config(t.config, t.overrides)
+    return grid, tasks
+
+
+def run(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from wagon_env.analysis.scan import (
+        contact_jobs,
+        plot_scan,
+        read_csv,
+        run_point,
+        write_csv,
+    )
+    from wagon_env.warm import warm_cache
+
+    grid, tasks = build_tasks(args)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    csv_path, png = out / "scan.csv", out / "scan.png"
+    rows = {} if args.fresh else read_csv(csv_path, grid, tasks)
+    todo = [t for t in tasks if t.index not in rows]
+    warm = functools.partial(warm_cache, contact_jobs(tasks))
+    executor = executor_from_args(args, warm=warm)
+    title = f"{args.config}" + (f", policy {args.policy}" if args.policy else ", passive")
+    title += f": ramp {args.vmax:g} -> {args.vmin:g} km/h, step {args.step:g} km/h"
+    bar = tqdm(total=len(tasks), initial=len(tasks) - len(todo), unit="point", desc="scan",
+               disable=args.no_progress)
+
+    def finished(_: int, row: dict) -> None:
+        rows[row["index"]] = row
+        write_csv(csv_path, grid, rows)
+        vc = row["critical_speed"] * 3.6
+        bar.set_postfix_str(f"{row['point']}: " + (f"{vc:.0f} km/h" if math.isfinite(vc)
+                                                   else "stable"))
+        bar.update(1)
+
+    try:
+        executor.map(run_point, todo, on_result=finished)
+    finally:
+        bar.close()
+        if hasattr(executor, "shutdown"):
+            executor.shutdown()
+        write_csv(csv_path, grid, rows)
+        if rows:
+            plot_scan(grid, rows, png, title=title, vmax_kmh=args.vmax)
+    wall = sum(r["wall_time"] for r in rows.values())
+    print(f"{len(rows)} points ({len(tasks) - len(todo)} kept from an earlier run), "
+          f"{wall:.0f} s of ramp wall time; wrote {csv_path} and {png}")
+    return 0

@@ -1,0 +1,209 @@
+"""Where independent tasks run: a local process pool or a Ray cluster, same results on either.
+
+An executor maps a module-level function over picklable items and returns the results in
+the order of the items; ``on_result(index, result)`` is called as each one finishes (for
+progress bars and incremental writes). Every worker runs numba single-threaded
+(``NUMBA_NUM_THREADS=1``), so a pool of N workers uses N cores and a task's floating-point
+result does not depend on where it ran.
+
+>>> ex = make_executor("local", workers=4)          # or make_executor("ray", address="auto")
+>>> squares = ex.map(pow2, [1, 2, 3])                # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+from collections.abc import Callable, Sequence
+from typing import Any, Protocol
+
+#: environment every worker runs with (set before numba is imported there)
+WORKER_ENV = {"NUMBA_NUM_THREADS": "1"}
+EXECUTORS = ("local", "ray")
+RAY_INSTALL = ("--executor ray needs the optional Ray extra: pip install -e \".[ray]\" "
+               "(or pip install 'ray[default]')")
+
+OnResult = Callable[[int, Any], None]
+
+
+class Executor(Protocol):
+    """Maps ``fn`` over ``items``; results in item order."""
+
+    name: str
+
+    def map(self, fn: Callable[[Any], Any], items: Sequence[Any],
+            on_result: OnResult | None = None) -> list[Any]: ...
+
+
+def _init_worker() -> None:
+    os.environ.update(WORKER_ENV)
+
+
+class LocalExecutor:
+    """A spawn-context process pool of ``workers`` processes (default: every core); with one
+    worker or one item the tasks run in this process."""
+
+    name = "local"
+
+    def __init__(self, workers: int | None = None) -> None:
+        n = (os.cpu_count() or 1) if workers is None else int(workers)
+        if n < 1:
+            raise ValueError(f"workers = {workers}: must be >= 1")
+        self.workers = n
+
+    def map(self, fn: Callable[[Any], Any], items: Sequence[Any],
+            on_result: OnResult | None = None) -> list[Any]:
+        items = list(items)
+        out: list[Any] = [None] * len(items)
+        if self.workers <= 1 or len(items) <= 1:
+            for i, item in enumerate(items):
+                out[i] = fn(item)
+                if on_result is not None:
+                    on_result(i, out[i])
+            return out
+        import multiprocessing as mp
+        from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+
+        ctx = mp.get_context("spawn")
+        with ProcessPoolExecutor(max_workers=min(self.workers, len(items)), mp_context=ctx,
+                                 initializer=_init_worker) as pool:
+            futures = {pool.submit(fn, item): i for i, item in enumerate(items)}
+            pending = set(futures)
+            while pending:
+                done, pending = wait(pending, return_when=FIRST_COMPLETED)
+                for f in sorted(done, key=futures.__getitem__):
+                    i = futures[f]
+                    out[i] = f.result()
+                    if on_result is not None:
+                        on_result(i, out[i])
+        return out
+
+
+def import_ray() -> Any:
+    """The ``ray`` module, or a ModuleNotFoundError saying how to install it."""
+    try:
+        import ray
+    except ImportError as exc:
+        raise ModuleNotFoundError(RAY_INSTALL) from exc
+    return ray
+
+
+class RayExecutor:
+    """Ray core tasks (one CPU each). ``address``: None starts a private local instance on the
+    loopback (``num_cpus`` CPUs, no dashboard); ``"auto"`` or ``"host:port"`` / ``"ray://..."``
+    joins a running cluster. ``warm`` (a module-level function) runs once on every node before
+    the tasks, e.g. :func:`wagon_env.warm.warm_cache` for the job's tables and kernels."""
+
+    name = "ray"
+
+    def __init__(self, address: str | None = None, num_cpus: int | None = None,
+                 warm: Callable[[], Any] | None = None) -> None:
+        self.ray = import_ray()
+        self.address = address
+        self.num_cpus = num_cpus
+        self.warm = warm
+        self._started = False
+
+    def _init(self) -> None:
+        ray = self.ray
+        if ray.is_initialized():
+            return
+        runtime_env = {"env_vars": {**WORKER_ENV, **_forwarded_env()}}
+        if self.address is None:
+            ray.init(num_cpus=self.num_cpus, include_dashboard=False,
+                     _node_ip_address="127.0.0.1", runtime_env=runtime_env,
+                     log_to_driver=False, configure_logging=False)
+            self._started = True
+        else:
+            ray.init(address=self.address, runtime_env=runtime_env, log_to_driver=False)
+
+    def warm_nodes(self) -> int:
+        """Run ``warm`` once on every alive node (hard node affinity); returns the count."""
+        if self.warm is None:
+            return 0
+        ray = self.ray
+        from ray.util.scheduling_strategies import NodeAffinitySchedulingStrategy
+
+        task = ray.remote(num_cpus=1)(_call)
+        nodes = [n["NodeID"] for n in ray.nodes() if n.get("Alive")]
+        ray.get([task.options(scheduling_strategy=NodeAffinitySchedulingStrategy(n, soft=False)
+                              ).remote(self.warm) for n in nodes])
+        return len(nodes)
+
+    def map(self, fn: Callable[[Any], Any], items: Sequence[Any],
+            on_result: OnResult | None = None) -> list[Any]:
+        items = list(items)
+        self._init()
+        self.warm_nodes()
+        ray = self.ray
+        task = ray.remote(num_cpus=1)(_apply)
+        refs = [task.remote(fn, item) for item in items]
+        index = {r: i for i, r in enumerate(refs)}
+        out: list[Any] = [None] * len(items)
+        pending = list(refs)
+        while pending:
+            done, pending = ray.wait(pending, num_returns=1)
+            for r in done:
+                i = index[r]
+                out[i] = ray.get(r)
+                if on_result is not None:
+                    on_result(i, out[i])
+        return out
+
+    def shutdown(self) -> None:
+        """Stop the private local instance (a joined cluster keeps running)."""
+        if self._started and self.ray.is_initialized():
+            self.ray.shutdown()
+            self._started = False
+
+
+def _call(fn: Callable[[], Any]) -> Any:
+    return fn()
+
+
+def _apply(fn: Callable[[Any], Any], item: Any) -> Any:
+    return fn(item)
+
+
+def _forwarded_env() -> dict[str, str]:
+    """Driver settings the workers of a local instance need (cache folder, import path)."""
+    return {k: os.environ[k] for k in ("WAGON_ENV_CACHE", "PYTHONPATH", "NUMBA_CACHE_DIR")
+            if k in os.environ}
+
+
+def make_executor(kind: str = "local", *, workers: int | None = None,
+                  address: str | None = None, warm: Callable[[], Any] | None = None
+                  ) -> LocalExecutor | RayExecutor:
+    """Executor by name (``--executor``): ``local`` (``workers`` processes, default every
+    core) or ``ray`` (``address`` None: a private local instance of ``workers`` CPUs)."""
+    if kind == "local":
+        return LocalExecutor(workers)
+    if kind == "ray":
+        return RayExecutor(address, num_cpus=workers, warm=warm)
+    raise ValueError(f"--executor = {kind!r}: choose one of {list(EXECUTORS)}")
+
+
+def add_executor_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--executor``, ``--ray-address`` and ``--workers`` of a command."""
+    parser.add_argument("--executor", choices=EXECUTORS, default="local",
+                        help="where the tasks run: a local process pool (default) or Ray")
+    parser.add_argument("--ray-address", default=None, metavar="auto|ADDRESS",
+                        help="Ray cluster to join ('auto': the one on this node); default: "
+                             "start a private local instance")
+    parser.add_argument("--workers", type=int, default=None,
+                        help="local processes / CPUs of a private Ray instance "
+                             "(default: every core)")
+
+
+def executor_from_args(args: argparse.Namespace, warm: Callable[[], Any] | None = None
+                       ) -> LocalExecutor | RayExecutor:
+    """The executor a command line asks for (clear errors before any work)."""
+    if args.workers is not None and args.workers < 1:
+        raise ValueError(f"--workers = {args.workers}: must be >= 1")
+    if args.ray_address is not None and args.executor != "ray":
+        raise ValueError("--ray-address needs --executor ray")
+    try:
+        return make_executor(args.executor, workers=args.workers, address=args.ray_address,
+                             warm=warm)
+    except ModuleNotFoundError as exc:
+        raise ValueError(str(exc)) from None

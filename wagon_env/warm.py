@@ -1,0 +1,82 @@
+"""``wagon-env warm-cache``: build every contact table and compile every kernel a job needs.
+
+    wagon-env warm-cache [--config kbps_laden ...] [--set field=value ...] [--preset laden_120 ...]
+
+For worker images and once per Ray node before the tasks (the Ray executor calls
+:func:`warm_cache` on every node): afterwards a worker loads the tables memory-mapped from the
+cache and the kernels from numba's cache instead of building and compiling them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+DEFAULT_CONFIGS = ("kbps_laden", "kbps_empty")
+
+
+def warm_cache(configs: Sequence[tuple[str, Mapping[str, Any]]] = (),
+               presets: Sequence[str] = (), progress: bool = False) -> dict[str, float]:
+    """Build (or verify) the tables of every distinct contact combination of ``configs``
+    ((config, overrides) pairs) and compile the simulator's kernels by one short run per
+    distinct combination; reset and step each env ``preset``. Returns seconds per item."""
+    from wagon_env.contact import load_contact_model
+    from wagon_env.vehicle.params import load_config
+
+    times: dict[str, float] = {}
+    combos: dict[str, tuple[str, Mapping[str, Any]]] = {}
+    for config, overrides in configs:
+        cfg = load_config(config, overrides)
+        combos.setdefault(str(cfg["contact"]["combination"]), (config, overrides))
+    from wagon_env.sim.simulator import Simulator
+
+    for combo, (config, overrides) in combos.items():
+        t0 = time.perf_counter()
+        load_contact_model(combo, progress=progress)
+        sim = Simulator(config, overrides=overrides, track="tangent_kick", record=True)
+        sim.reset()
+        sim.step(4)
+        sim.result()
+        times[f"{config} ({combo})"] = time.perf_counter() - t0
+    for preset in presets:
+        t0 = time.perf_counter()
+        import gymnasium
+
+        import wagon_env  # noqa: F401  (registers the env ids)
+
+        env = gymnasium.make("wagon_env/WagonDamping-v0", preset=preset)
+        env.reset(seed=0)
+        env.step(env.action_space.sample() * 0.0)
+        env.close()
+        times[f"preset {preset}"] = time.perf_counter() - t0
+    return times
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--config", action="append", default=None,
+                        help=f"wagon config (repeatable; default {', '.join(DEFAULT_CONFIGS)} "
+                             "unless --preset is given)")
+    parser.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
+                        help="config override for every --config")
+    parser.add_argument("--preset", action="append", default=[],
+                        help="env preset (configs/env) to reset and step once (repeatable)")
+
+
+def parse_overrides(items: list[str]) -> dict[str, Any]:
+    """``--set`` items -> overrides (the simulate command's parser, wherever it lives)."""
+    try:
+        from wagon_env.config import parse_overrides as parse
+    except ImportError:
+        from wagon_env.sim.cli_simulate import parse_overrides as parse
+    return dict(parse(items))
+
+
+def run(args: argparse.Namespace) -> int:
+    over = parse_overrides(args.set)
+    configs = args.config or ([] if args.preset else list(DEFAULT_CONFIGS))
+    times = warm_cache([(c, over) for c in configs], args.preset, progress=True)
+    for item, t in times.items():
+        print(f"warm: {item} in {t:.1f} s")
+    return 0
