@@ -158,6 +158,8 @@ def test_damaged_geometry_table_end_to_end(tmp_path, monkeypatch):
 
     monkeypatch.setenv("WAGON_ENV_CACHE", str(tmp_path))
     clean_model = load_contact_model(SMALL, progress=False)
+    # private copies: the model's arrays map the file that is damaged in place below
+    clean = {n: np.array(getattr(clean_model, n)) for n in ("geo", "rigid", "creep")}
     geo_path = tmp_path / "contact" / f"geo_{SETUP.geo_key()}.npz"
     with np.load(geo_path) as z:
         arrays = {n: z[n] for n in z.files}
@@ -167,9 +169,9 @@ def test_damaged_geometry_table_end_to_end(tmp_path, monkeypatch):
     damaged = rf"{geo_path.name} is damaged or stale: array 'geo'"
     with pytest.warns(CacheWarning, match=damaged):
         healed = load_contact_model(SMALL, progress=False)
-    assert np.array_equal(healed.geo, clean_model.geo, equal_nan=True)
-    assert np.array_equal(healed.rigid, clean_model.rigid, equal_nan=True)
-    assert np.array_equal(healed.creep, clean_model.creep)
+    assert np.array_equal(healed.geo, clean["geo"], equal_nan=True)
+    assert np.array_equal(healed.rigid, clean["rigid"], equal_nan=True)
+    assert np.array_equal(healed.creep, clean["creep"])
 
 
 # --------------------------------------------------------------------- several processes

@@ -18,10 +18,13 @@ import fcntl
 import hashlib
 import json
 import os
+import struct
 import sys
 import warnings
+import zipfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import IO
 
 import numpy as np
 
@@ -57,13 +60,51 @@ def manifest(kind: str, key: str, arrays: Arrays) -> str:
                        "arrays": {n: _describe(a) for n, a in sorted(arrays.items())}})
 
 
+def _member_offset(fh: IO[bytes], info: zipfile.ZipInfo) -> int:
+    """File offset of a stored zip member's data (after its local header)."""
+    fh.seek(info.header_offset)
+    local = fh.read(30)
+    if len(local) != 30 or local[:4] != b"PK\x03\x04":
+        raise ValueError(f"bad local header of {info.filename}")
+    n_name, n_extra = struct.unpack("<HH", local[26:30])
+    return info.header_offset + 30 + n_name + n_extra
+
+
+def load_npz(path: Path, mmap: bool = True) -> Arrays:
+    """Arrays of an uncompressed ``.npz`` (as :func:`numpy.savez` writes it), the large ones
+    memory-mapped read-only (``mmap``): every process mapping the file shares its pages in
+    the page cache instead of holding a private copy. Small arrays (< 64 KiB) are read.
+
+    This module only ever replaces a cache file by rename, so a mapped table never changes
+    under its readers; a file overwritten in place by another program would."""
+    out: Arrays = {}
+    with zipfile.ZipFile(path) as zf, open(path, "rb") as fh:
+        for info in zf.infolist():
+            name = info.filename[:-4] if info.filename.endswith(".npy") else info.filename
+            if not mmap or info.compress_type != zipfile.ZIP_STORED or info.file_size < 65536:
+                with zf.open(info) as member:
+                    out[name] = np.lib.format.read_array(member, allow_pickle=False)
+                continue
+            fh.seek(_member_offset(fh, info))
+            version = np.lib.format.read_magic(fh)
+            if version == (1, 0):
+                shape, fortran, dtype = np.lib.format.read_array_header_1_0(fh)
+            else:
+                shape, fortran, dtype = np.lib.format.read_array_header_2_0(fh)
+            if dtype.hasobject:
+                raise ValueError(f"array {name!r} holds Python objects")
+            arr = np.memmap(path, dtype=dtype, mode="r", offset=fh.tell(), shape=shape,
+                            order="F" if fortran else "C")
+            out[name] = arr.view(np.ndarray)  # a plain read-only array on the mapping
+    return out
+
+
 def read_verified(path: Path, kind: str, key: str,
                   check: Callable[[Arrays], str | None] | None = None
                   ) -> tuple[Arrays | None, str]:
     """(arrays, "") of a valid cache file, else (None, what is wrong with it)."""
     try:
-        with np.load(path, allow_pickle=False) as data:
-            arrays = {n: data[n] for n in data.files}
+        arrays = load_npz(path)
     except Exception as exc:  # noqa: BLE001 - any unreadable file is damage, never a crash
         return None, f"unreadable ({type(exc).__name__}: {exc})"
     if MANIFEST not in arrays:
@@ -138,6 +179,8 @@ def _build(builder: Callable[[], Arrays], check: Callable[[Arrays], str | None] 
     problem = check(arrays) if check is not None else None
     if problem:  # the check and the builder disagree: a bug, not damage
         raise RuntimeError(f"freshly built table {path.name} fails its layout check: {problem}")
+    for arr in arrays.values():  # read-only like a mapped table: one kernel signature
+        arr.setflags(write=False)
     return arrays
 
 
@@ -187,6 +230,7 @@ def load_or_build(kind: str, key: str, builder: Callable[[], Arrays],
         arrays = _build(builder, check, path)
         try:
             write_table(path, kind, key, arrays)
+            arrays = load_npz(path)  # the mapped file, shared with every other process
         except OSError as exc:
             warnings.warn(f"cannot write cache file {path} ({exc}); the table is kept in "
                           "memory only", CacheWarning, stacklevel=2)

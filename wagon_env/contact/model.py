@@ -302,6 +302,15 @@ class ContactModel:
     creep: np.ndarray
     rigid: np.ndarray
     meta: dict
+    #: what :func:`load_contact_model` was given (a pickle carries only this and reloads)
+    source: Any = None
+
+    def __reduce_ex__(self, protocol: Any) -> Any:
+        """Pickle as the table key: unpickling loads the cached (memory-mapped) tables again,
+        or rebuilds them under the cache lock; a model of unknown source pickles whole."""
+        if self.source is None:
+            return super().__reduce_ex__(protocol)
+        return (load_contact_model, (self.source, False))
 
     # --- metadata ---------------------------------------------------------------------------
     @property
@@ -436,7 +445,8 @@ def load_contact_model(name_or_cfg: str | dict | os.PathLike, progress: bool = T
     c = load_or_build("creep", setup.creep_key(), build_creep, creep_check(setup),
                       progress=progress)
     meta = json.loads(str(g["meta"]))
-    return ContactModel(setup.name, setup, g["geo"], c["creep"], g["rigid"], meta)
+    source = name_or_cfg if isinstance(name_or_cfg, str | dict) else os.fspath(name_or_cfg)
+    return ContactModel(setup.name, setup, g["geo"], c["creep"], g["rigid"], meta, source)
 
 
 def conicity_from_profiles(wheel: Profile | str, rail: Profile | str, gauge: float,

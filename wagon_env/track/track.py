@@ -237,6 +237,8 @@ class Track:
     rails: np.ndarray  # (8, n): y_L, y_R, z_L, z_R, dy_L, dy_R, dz_L, dz_R
     array: np.ndarray
     irregularities: IrregularityComponents | None = None
+    #: the config :func:`build_track` was given (seed applied); a pickle carries only this
+    source: dict[str, Any] | None = None
 
     @property
     def s(self) -> np.ndarray:
@@ -253,6 +255,13 @@ class Track:
         """Irregularity seed used (None without irregularities)."""
         irr = self.spec["irregularities"]
         return None if irr is None else int(irr["seed"])
+
+    def __reduce_ex__(self, protocol: Any) -> Any:
+        """Pickle as the config it was built from (seed included): unpickling builds the same
+        track (a pure function of it); a track of unknown source pickles whole."""
+        if self.source is None:
+            return super().__reduce_ex__(protocol)
+        return (build_track, (self.source,))
 
     def at(self, s: float) -> np.ndarray:
         """``track_at`` at one position; returns the N_OUT values (see ``OUT_NAMES``)."""
@@ -295,4 +304,4 @@ def build_track(cfg: Mapping[str, Any] | str | os.PathLike, seed: int | None = N
         rails[5] += dy
     arr = pack_track(s0, ds, rails, design.kappa, design.phi)
     return Track(name=spec["name"], spec=spec, design=design, rails=rails, array=arr,
-                 irregularities=comps)
+                 irregularities=comps, source=raw)

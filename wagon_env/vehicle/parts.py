@@ -30,6 +30,14 @@ class ContactArrays:
     nominal_contact_angle: float
     model: Any
 
+    def __getstate__(self) -> dict[str, Any]:
+        """The tables travel as the model's key (``ContactModel`` pickles as its source)."""
+        return {k: v for k, v in self.__dict__.items() if k not in ("geo", "creep")}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        self.geo, self.creep = self.model.geo, self.model.creep
+
 
 def build_contact(cfg: Mapping[str, Any], progress: bool = True) -> ContactArrays:
     """Load (or build and cache) the contact tables of ``contact.combination``."""
