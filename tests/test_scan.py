@@ -129,9 +129,14 @@ def test_scan_cli_writes_map_and_resumes(tmp_path, capsys):
     capsys.readouterr()
     assert main(["scan", *TINY, "--out", str(out), "--workers", "1"]) == 0
     assert "1 kept from an earlier run" in capsys.readouterr().out
-    assert (out / "scan.csv").read_text() .splitlines()[1:] == lines[1:] or \
-        [ln.rsplit(",", 3)[0] for ln in (out / "scan.csv").read_text().splitlines()] == \
-        [ln.rsplit(",", 3)[0] for ln in lines]
+    again = (out / "scan.csv").read_text().splitlines()
+    assert again[1] == lines[1]  # kept as it was, wall time included
+    assert _no_wall(again[2]) == _no_wall(lines[2])  # recomputed: the same numbers
+
+
+def _no_wall(line: str) -> list[str]:
+    cells = line.split(",")
+    return cells[:-3] + cells[-2:]  # all but wall_time_s (then key, failure)
 
 
 def _drop_wall(row):

@@ -34,6 +34,8 @@ class Executor(Protocol):
     def map(self, fn: Callable[[Any], Any], items: Sequence[Any],
             on_result: OnResult | None = None) -> list[Any]: ...
 
+    def shutdown(self) -> None: ...
+
 
 def _init_worker() -> None:
     os.environ.update(WORKER_ENV)
@@ -77,6 +79,9 @@ class LocalExecutor:
                     if on_result is not None:
                         on_result(i, out[i])
         return out
+
+    def shutdown(self) -> None:
+        """Nothing to stop: the pool of each :meth:`map` is closed when it returns."""
 
 
 def import_ray() -> Any:
@@ -183,13 +188,15 @@ def make_executor(kind: str = "local", *, workers: int | None = None,
     raise ValueError(f"--executor = {kind!r}: choose one of {list(EXECUTORS)}")
 
 
-def add_executor_arguments(parser: argparse.ArgumentParser) -> None:
-    """``--executor``, ``--ray-address`` and ``--workers`` of a command."""
+def add_executor_arguments(parser: argparse.ArgumentParser, workers: bool = True) -> None:
+    """``--executor``, ``--ray-address`` and (``workers``) ``--workers`` of a command."""
     parser.add_argument("--executor", choices=EXECUTORS, default="local",
                         help="where the tasks run: a local process pool (default) or Ray")
     parser.add_argument("--ray-address", default=None, metavar="auto|ADDRESS",
                         help="Ray cluster to join ('auto': the one on this node); default: "
                              "start a private local instance")
+    if not workers:  # the command has its own --workers
+        return
     parser.add_argument("--workers", type=int, default=None,
                         help="local processes / CPUs of a private Ray instance "
                              "(default: every core)")

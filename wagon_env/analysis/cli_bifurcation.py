@@ -51,6 +51,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--reuse", action="store_true",
                         help="reuse CSVs in --out whose case and model sources are unchanged")
     parser.add_argument("--no-progress", action="store_true")
+    from wagon_env.executor import add_executor_arguments
+
+    add_executor_arguments(parser, workers=False)
 
 
 def parse_variant(text: str) -> tuple[str, dict[str, Any]]:
@@ -105,8 +108,18 @@ def run(args: argparse.Namespace) -> int:
         load_config(c.config, c.overrides)
     load_yaml(args.track, folder="tracks")
     out = Path(args.out)
-    results = run_cached(cases, out, reuse=args.reuse, workers=args.workers,
-                         progress=not args.no_progress, desc="bifurcation")
+    executor = None
+    if args.executor != "local" or args.ray_address is not None:
+        from wagon_env.executor import executor_from_args
+
+        executor = executor_from_args(args)
+    try:
+        results = run_cached(cases, out, reuse=args.reuse, workers=args.workers,
+                             progress=not args.no_progress, desc="bifurcation",
+                             executor=executor)
+    finally:
+        if executor is not None:
+            executor.shutdown()
     downs = [r.critical_speed for r in results if r.direction == "down"]
     png = out / "bifurcation.png"
     title = ", ".join(sorted({c.config for c in cases}))

@@ -113,8 +113,7 @@ def run(args: argparse.Namespace) -> int:
         executor.map(run_point, todo, on_result=finished)
     finally:
         bar.close()
-        if hasattr(executor, "shutdown"):
-            executor.shutdown()
+        executor.shutdown()
         write_csv(csv_path, grid, rows)
         if rows:
             plot_scan(grid, rows, png, title=title, vmax_kmh=args.vmax)

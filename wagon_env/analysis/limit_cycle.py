@@ -453,14 +453,20 @@ def _worker(case: RampCase, index: int, q: Any) -> RampResult:
 
 
 def run_ramps(cases: Sequence[RampCase], workers: int = 2, progress: bool = True,
-              desc: str = "ramps") -> list[RampResult]:
+              desc: str = "ramps", executor: Any = None) -> list[RampResult]:
     """Run independent ramps in ``workers`` processes (each loads the numba cache once);
-    one tqdm bar counts speeds over all ramps. Results in the order of ``cases``."""
+    one tqdm bar counts speeds over all ramps. Results in the order of ``cases``. An
+    ``executor`` (:mod:`wagon_env.executor`, e.g. Ray) runs them instead, the bar then
+    advancing per finished ramp."""
     from tqdm import tqdm
 
     total = sum(len(c.resolved_settings().speed_list()) for c in cases)
     bar = tqdm(total=total, unit="speed", desc=desc, disable=not progress, smoothing=0.05)
     try:
+        if executor is not None:
+            return executor.map(run_ramp, cases, on_result=lambda i, r: (
+                bar.update(len(cases[i].resolved_settings().speed_list())),
+                bar.set_postfix_str(cases[i].name)))
         if workers <= 1 or len(cases) <= 1:
             out = []
             for c in cases:
@@ -490,7 +496,8 @@ def run_ramps(cases: Sequence[RampCase], workers: int = 2, progress: bool = True
 
 def run_cached(cases: Sequence[RampCase], folder: str | Path, reuse: bool = True,
                workers: int = 2, progress: bool = True, desc: str = "ramps",
-               stats: dict[str, int] | None = None) -> list[RampResult]:
+               stats: dict[str, int] | None = None, executor: Any = None
+               ) -> list[RampResult]:
     """:func:`run_ramps` with a CSV cache per case in ``folder`` (``<name>.csv``): with
     ``reuse`` a cached file whose key matches (same case spec and model sources) is read
     instead of recomputed. Fresh results are written atomically. ``stats`` (if given) gets
@@ -515,7 +522,8 @@ def run_cached(cases: Sequence[RampCase], folder: str | Path, reuse: bool = True
     if stats is not None:
         stats["cached"] = stats.get("cached", 0) + len(out)
         stats["computed"] = stats.get("computed", 0) + len(todo)
-    fresh = run_ramps([cases[i] for i in todo], workers=workers, progress=progress, desc=desc)
+    fresh = run_ramps([cases[i] for i in todo], workers=workers, progress=progress, desc=desc,
+                      executor=executor)
     for i, res in zip(todo, fresh):
         res.save_csv(folder / f"{cases[i].name}.csv")
         out[i] = res
