@@ -303,23 +303,29 @@ def plot_scan(grid: Grid, rows: Mapping[int, Mapping[str, Any]], path: str | os.
         ax.legend()
     else:
         fig, ax = plt.subplots(figsize=(7, 5.5))
-        im = ax.imshow(vc.T, origin="lower", cmap="viridis", aspect="auto")
+        cmap = plt.get_cmap("viridis").copy()
+        cmap.set_bad("0.92")  # stable or not run: light grey, hatched below
+        im = ax.imshow(np.ma.masked_invalid(vc.T), origin="lower", cmap=cmap, aspect="auto")
         fig.colorbar(im, ax=ax, label="non-linear critical speed [km/h]")
         for (a, b), v in np.ndenumerate(vc):
             if stable[a, b]:
-                text = f"> {vmax_kmh:g}\n(stable)"
+                text = f"stable\nto {vmax_kmh:g}"
             elif not done[a, b]:
                 text = "not run"
             else:
                 text = f"{v:.0f}"
+            dark = math.isfinite(v) and v < np.nanmean(vc)  # viridis: low values are dark
             ax.text(a, b, text, ha="center", va="center", fontsize=8,
-                    color="w" if not math.isfinite(v) or v < np.nanmean(vc) else "k")
+                    color="w" if dark else "k")
             if stable[a, b] or not done[a, b]:
                 ax.add_patch(plt.Rectangle((a - 0.5, b - 0.5), 1, 1, fill=False,
                                            hatch="//" if stable[a, b] else "..",
                                            edgecolor="0.5", linewidth=0))
         ax.set_xticks(range(grid.shape[0]), labels[0])
         ax.set_yticks(range(grid.shape[1]), labels[1])
+        if stable.any():
+            fig.text(0.01, 0.01, f"hatched: no oscillation survives anywhere on the ramp "
+                     f"(stable up to its top, {vmax_kmh:g} km/h)", fontsize=8)
         ax.set_xlabel(grid.fields[0])
         ax.set_ylabel(grid.fields[1])
     ax.set_title(title or "critical-speed map (speed ramp, thesis ch. 5)", fontsize=10)
