@@ -12,18 +12,29 @@ from __future__ import annotations
 import copy
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
-from wagon_env.config import ConfigError, check_choice, check_range, deep_merge, load_yaml, set_path
+from wagon_env.config import (
+    ConfigError,
+    KeyTree,
+    check_choice,
+    check_dotted,
+    check_flag,
+    check_keys,
+    check_range,
+    check_tree,
+    deep_merge,
+    load_yaml,
+    set_path,
+)
+from wagon_env.envs.rewards import TERMS, WEIGHT_RANGE, reward_defaults, reward_settings
+from wagon_env.vehicle.params import MAX_SPEED, check_speed
 
 DAMPER_MODES = ("active", "semi-active", "active+passive")
 OBSERVATIONS = ("sensors", "full")
 ACTION_BOUNDS = ("clip", "raise")
 DISTURBANCES = ("kick", "initial_state", "none")
-EFFORTS = ("force", "power")
-REWARD_TERMS = ("hunting", "carbody_acc", "track_force", "effort", "termination")
-MAX_SPEED = 400.0 / 3.6  # m/s, the simulator's limit
 # kicks and irregularities must start ahead of the leading wheelset (at +a <= 7 m, the
 # semi-wheelbase limit of the wagon configs) so that the static equilibrium is on ideal track
 MIN_TRACK_FEATURE_START = 10.0  # m
@@ -50,16 +61,7 @@ DEFAULTS: dict[str, Any] = {
     "disturbance": {"kind": "kick", "amplitude": 0.006, "random_sign": False,
                     "position": 20.0, "length": 20.0},
     "wagon_overrides": {},
-    "reward": {
-        "weights": {"hunting": 1.0, "carbody_acc": 1.0, "track_force": 1.0, "effort": 0.1,
-                    "termination": 1.0},
-        "hunting_reference": 0.007,
-        "carbody_acc_reference": 1.3,
-        "prudhomme_alpha": 0.85,
-        "effort": "force",
-        "velocity_reference": 0.1,
-        "term_clip": 100.0,
-    },
+    "reward": reward_defaults(),  # from the term declarations (envs/rewards.py)
     "termination": {
         "y_over_q_limit": 0.8,
         "y_over_q_distance": 2.0,
@@ -69,29 +71,46 @@ DEFAULTS: dict[str, Any] = {
     },
 }
 
-TOP_KEYS = tuple(DEFAULTS)
+
+def _key_tree(node: Mapping[str, Any]) -> KeyTree:
+    return {k: _key_tree(v) if isinstance(v, Mapping) and k != "wagon_overrides" else None
+            for k, v in node.items()}
+
+
+#: every key a preset may hold (``wagon_overrides``: dotted wagon-config paths, checked
+#: against the wagon schema)
+PRESET_TREE: KeyTree = _key_tree(DEFAULTS)
 
 
 def _unknown(field: str, given: Mapping[str, Any], allowed: Mapping[str, Any]) -> None:
-    extra = sorted(set(given) - set(allowed))
-    if extra:
-        raise ConfigError(f"{field}: unknown keys {extra}; allowed {sorted(allowed)}")
+    check_keys("" if field == "preset" else field, given, allowed)
 
 
-def _interval(field: str, value: Any, lo: float, hi: float, unit: str) -> tuple[float, float]:
-    """A scalar (fixed) or a [low, high] pair, both inside [lo, hi]."""
+def _check_preset_file(data: Mapping[str, Any], path: Any) -> None:
+    """Unknown keys of one preset YAML file (before its ``base`` is merged)."""
+    check_tree(data, {**PRESET_TREE, "base": None}, path)
+
+
+def _interval(field: str, value: Any, lo: float, hi: float, unit: str,
+              check: Callable[[Any, str], float] | None = None) -> tuple[float, float]:
+    """A scalar (fixed) or a [low, high] pair, both inside [lo, hi] (or passing
+    ``check(value, field)``)."""
+    if check is None:
+        def check(v: Any, f: str) -> float:
+            return check_range(f, v, lo, hi, unit)
+
     if isinstance(value, Mapping):
         _unknown(field, value, {"low": 0, "high": 0})
         value = [value.get("low"), value.get("high")]
     if isinstance(value, list | tuple):
         if len(value) != 2:
             raise ConfigError(f"{field} = {value!r} must be a number or a [low, high] pair")
-        a = check_range(f"{field}[0]", value[0], lo, hi, unit)
-        b = check_range(f"{field}[1]", value[1], lo, hi, unit)
+        a = check(value[0], f"{field}[0]")
+        b = check(value[1], f"{field}[1]")
         if a > b:
             raise ConfigError(f"{field} = {value!r}: low must not exceed high")
         return (a, b)
-    x = check_range(field, value, lo, hi, unit)
+    x = check(value, field)
     return (x, x)
 
 
@@ -122,9 +141,7 @@ def _seed_range(field: str, value: Any) -> tuple[int, int] | None:
 
 
 def _flag(field: str, value: Any) -> bool:
-    if not isinstance(value, bool):
-        raise ConfigError(f"{field} = {value!r} must be true or false")
-    return value
+    return check_flag(field, value)
 
 
 def load_preset(preset: str | os.PathLike | Mapping[str, Any] = "laden_120",
@@ -137,16 +154,14 @@ def load_preset(preset: str | os.PathLike | Mapping[str, Any] = "laden_120",
         raw = copy.deepcopy(dict(preset))
         raw.pop("base", None)
     else:
-        raw = load_yaml(preset, folder="env")
-    _unknown("preset", raw, DEFAULTS)
+        raw = load_yaml(preset, folder="env", check=_check_preset_file)
+    check_tree(raw, PRESET_TREE)
     merged = deep_merge(DEFAULTS, raw)
     over = dict(overrides or {})
-    _unknown("environment keyword arguments", over, DEFAULTS)
+    check_tree(over, PRESET_TREE, "environment keyword arguments")
     merged = deep_merge(merged, over)
     for key, value in (dotted or {}).items():
-        if key.split(".")[0] not in DEFAULTS:
-            raise ConfigError(f"override {key!r}: unknown preset key {key.split('.')[0]!r}; "
-                              f"allowed {sorted(DEFAULTS)}")
+        check_dotted(key, PRESET_TREE)
         set_path(merged, key, value)
     return validate_preset(merged)
 
@@ -158,7 +173,10 @@ def validate_preset(cfg: Mapping[str, Any]) -> dict[str, Any]:
     cases, dt multiples, mu range) are checked by ``episode.EpisodeFactory``.
     """
     _unknown("preset", cfg, DEFAULTS)
-    out: dict[str, Any] = {"name": str(cfg["name"]), "description": str(cfg["description"])}
+    for key in ("name", "description"):
+        if not isinstance(cfg[key], str):
+            raise ConfigError(f"{key} = {cfg[key]!r} must be a string")
+    out: dict[str, Any] = {"name": cfg["name"], "description": cfg["description"]}
     out["damper_mode"] = check_choice("damper_mode", cfg["damper_mode"], DAMPER_MODES)
     out["control_period"] = check_range("control_period", cfg["control_period"], 1e-3, 1.0, "s")
     out["observation"] = check_choice("observation", cfg["observation"], OBSERVATIONS)
@@ -177,7 +195,7 @@ def validate_preset(cfg: Mapping[str, Any]) -> dict[str, Any]:
     _unknown("randomise", rnd, DEFAULTS["randomise"])
     r: dict[str, Any] = {}
     r["load_case"] = _names("randomise.load_case", rnd["load_case"], allow_none=False)
-    r["speed"] = _interval("randomise.speed", rnd["speed"], 0.1, MAX_SPEED, "m/s")
+    r["speed"] = _interval("randomise.speed", rnd["speed"], 0.0, MAX_SPEED, "m/s", check_speed)
     for key in ("suspension_longitudinal", "suspension_lateral", "contact_combination"):
         r[key] = _names(f"randomise.{key}", rnd[key])
     r["mu"] = None if rnd["mu"] is None else _interval("randomise.mu", rnd["mu"], 0.05, 0.8, "-")
@@ -206,7 +224,12 @@ def validate_preset(cfg: Mapping[str, Any]) -> dict[str, Any]:
     wo = cfg["wagon_overrides"] or {}
     if not isinstance(wo, Mapping):
         raise ConfigError(f"wagon_overrides = {wo!r} must be a mapping of dotted config paths")
+    from wagon_env.vehicle.schema import check_override_path
+
     for key in wo:
+        if not isinstance(key, str):
+            raise ConfigError(f"wagon_overrides key {key!r} must be a dotted config path")
+        check_override_path(key, what="wagon_overrides")
         if key.split(".")[0] == "dampers" and key.split(".")[-1] in ("mode", "passive_base"):
             raise ConfigError(f"wagon_overrides.{key}: set the damper mode with damper_mode "
                               f"(one of {list(DAMPER_MODES)})")
@@ -217,20 +240,12 @@ def validate_preset(cfg: Mapping[str, Any]) -> dict[str, Any]:
     weights = rw["weights"]
     _unknown("reward.weights", weights, DEFAULTS["reward"]["weights"])
     weights = {**DEFAULTS["reward"]["weights"], **weights}
-    out["reward"] = {
-        "weights": {k: check_range(f"reward.weights.{k}", weights[k], 0.0, 1.0e6)
-                    for k in REWARD_TERMS},
-        "hunting_reference": check_range("reward.hunting_reference", rw["hunting_reference"],
-                                         1e-4, 0.05, "m"),
-        "carbody_acc_reference": check_range("reward.carbody_acc_reference",
-                                             rw["carbody_acc_reference"], 0.01, 20.0, "m/s^2"),
-        "prudhomme_alpha": check_range("reward.prudhomme_alpha", rw["prudhomme_alpha"],
-                                       0.1, 2.0, "-"),
-        "effort": check_choice("reward.effort", rw["effort"], EFFORTS),
-        "velocity_reference": check_range("reward.velocity_reference",
-                                          rw["velocity_reference"], 1e-3, 10.0, "m/s"),
-        "term_clip": check_range("reward.term_clip", rw["term_clip"], 1.0, 1.0e6, "-"),
-    }
+    out["reward"] = {"weights": {k: check_range(f"reward.weights.{k}", weights[k], *WEIGHT_RANGE)
+                                 for k in TERMS}}
+    for st in reward_settings():
+        field = f"reward.{st.key}"
+        out["reward"][st.key] = (check_choice(field, rw[st.key], st.choices) if st.choices else
+                                 check_range(field, rw[st.key], st.low, st.high, st.unit))
 
     te = cfg["termination"]
     _unknown("termination", te, DEFAULTS["termination"])

@@ -5,12 +5,14 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from wagon_env.config import parse_overrides
 from wagon_env.sim.plots import plot_time_series, summary
+from wagon_env.vehicle.params import DEFAULT_SPEED
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--config", default="kbps_laden", help="wagon config (configs/wagons)")
-    parser.add_argument("--speed", type=float, default=100.0, help="speed [km/h]")
+    parser.add_argument("--speed", type=float, default=DEFAULT_SPEED * 3.6, help="speed [km/h]")
     parser.add_argument("--duration", type=float, default=10.0, help="simulated time [s]")
     parser.add_argument("--track", default="tangent_kick", help="track config (configs/tracks)")
     parser.add_argument("--seed", type=int, default=None, help="irregularity seed")
@@ -18,19 +20,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="config override, e.g. --set contact.mu=0.3 (repeatable)")
     parser.add_argument("--out", default="runs/run.npz", help="output npz (PNG written beside)")
     parser.add_argument("--no-progress", action="store_true")
-
-
-def parse_overrides(items: list[str]) -> dict[str, object]:
-    """``FIELD=VALUE`` strings -> dict, values parsed as YAML scalars."""
-    import yaml
-
-    out: dict[str, object] = {}
-    for item in items:
-        if "=" not in item:
-            raise ValueError(f"override {item!r} must look like FIELD=VALUE")
-        key, value = item.split("=", 1)
-        out[key.strip()] = yaml.safe_load(value)
-    return out
 
 
 def run(args: argparse.Namespace) -> int:
