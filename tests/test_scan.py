@@ -207,3 +207,11 @@ def test_scan_path_is_not_needed_for_import():
     import wagon_env.analysis.scan  # noqa: F401
 
     assert "agents" not in sys.modules or Path(sys.modules["agents"].__file__).exists()
+
+
+def test_scan_policy_is_checked_before_any_run(tmp_path, capsys):
+    """An unknown --policy fails at once (the controlled ramp imports agents lazily)."""
+    assert main(["scan", *TINY, "--out", str(tmp_path / "s"), "--policy", "no-such-policy"]
+                ) == 2
+    assert "no-such-policy" in capsys.readouterr().err
+    assert not (tmp_path / "s" / "scan.csv").exists()

@@ -193,7 +193,9 @@ _RESET_OPTIONS = {"suspension_cases.longitudinal": "suspension_longitudinal",
 
 def _policy_point(task: ScanTask) -> dict[str, Any]:
     """Controlled ramp of the evaluation at this point (agents imported lazily)."""
-    from agents.evaluate import LOAD_PRESETS, critical_speed, make_policy
+    from agents.episodes import SURVIVAL_AMPLITUDE, critical_speed
+    from agents.evaluate import make_policy
+    from agents.scenarios import LOAD_PRESETS
 
     p = task.policy
     assert p is not None
@@ -205,8 +207,6 @@ def _policy_point(task: ScanTask) -> dict[str, Any]:
                          env_kwargs=env_kwargs, step_kmh=p.step_kmh, hold=p.hold,
                          v_start_kmh=task.vmax_kmh, v_stop_kmh=task.vmin_kmh)
     amp = np.asarray(res["amplitude"], dtype=float)
-    from agents.evaluate import SURVIVAL_AMPLITUDE
-
     alive = amp > SURVIVAL_AMPLITUDE
     stopped = sorted({s for s in res["stopped"] if s})
     return {"critical_speed": float(res["critical_speed"]),
