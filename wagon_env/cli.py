@@ -43,7 +43,8 @@ EXIT_SIMULATION = 3
 
 
 def _top_parser() -> argparse.ArgumentParser:
-    lines = "\n".join(f"  {name:<12} {text}" for name, (_, text) in COMMANDS.items())
+    width = max(map(len, COMMANDS)) + 1
+    lines = "\n".join(f"  {name:<{width}} {text}" for name, (_, text) in COMMANDS.items())
     return argparse.ArgumentParser(
         prog="wagon-env",
         description="Two-axle freight wagon simulator and active-damping environment.",
