@@ -176,9 +176,9 @@ def best_viscous_setting(path: str | Path | None = None) -> dict[str, float]:
     ``configs/agents/viscous_best.yml``."""
     import yaml
 
-    from wagon_env.config import CONFIG_ROOT
+    from wagon_env.config import config_path
 
-    p = Path(path) if path is not None else CONFIG_ROOT / "agents" / "viscous_best.yml"
+    p = Path(path) if path is not None else config_path("viscous_best", "agents")
     if not p.exists():
         raise FileNotFoundError(f"{p}: run 'python -m agents.passive_sweep' first")
     data = yaml.safe_load(p.read_text())

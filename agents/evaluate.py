@@ -39,6 +39,7 @@ from typing import Any
 import numpy as np
 
 from wagon_env.envs.rewards import OUTWARD
+from wagon_env.resources import package_dir
 
 METRICS: tuple[tuple[str, str], ...] = (
     ("rms_carbody_lat_acc", "m/s^2"),   # rms over both floor points and all samples
@@ -67,7 +68,8 @@ HELD_OUT_SEED = 900_000
 #: first irregularity seed of the validation set (passive sweep, checkpoint selection):
 #: inside the training range, disjoint from the held-out seeds
 VALIDATION_SEED = 100_000
-REFERENCE_MODEL = Path(__file__).resolve().parent / "reference" / "model.zip"
+#: the committed reference policy, package data of ``agents`` (with its vecnormalize.pkl)
+REFERENCE_MODEL = package_dir("agents") / "reference" / "model.zip"
 #: oscillation amplitude of the leading wheelset that counts as surviving on a ramp [m]
 SURVIVAL_AMPLITUDE = 5.0e-4
 

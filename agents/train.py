@@ -37,9 +37,9 @@ def load_config(algo: str, path: str | Path | None = None) -> dict[str, Any]:
     """Hyperparameter file of ``algo`` (or ``path``) as a dict."""
     if algo not in ALGOS:
         raise ValueError(f"unknown algo {algo!r}: {', '.join(ALGOS)}")
-    from wagon_env.config import CONFIG_ROOT
+    from wagon_env.config import config_path
 
-    with open(path or CONFIG_ROOT / "agents" / f"{algo}.yml", encoding="utf-8") as f:
+    with open(path or config_path(algo, "agents"), encoding="utf-8") as f:
         cfg = yaml.safe_load(f)
     for key in ("policy", "hyperparams"):
         if key not in cfg:

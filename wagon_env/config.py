@@ -1,9 +1,16 @@
 """Configuration: YAML files under ``configs/``, merged and validated into plain dicts.
 
-A config file may name ``base: other_name`` to start from another file of the same folder and
-override selected keys (deep merge). Validation happens once, before any run starts: every
-numeric field with a declared range is checked and a ``ValueError`` names the field, the
-value and the allowed range.
+Config names are looked up in the folders of ``config_roots()``: the user's own folder named by
+the environment variable ``WAGON_ENV_CONFIGS`` (laid out like ``configs/``: ``wagons/``,
+``tracks/``, ``env/``, ...), then the configs shipped with the package (``CONFIG_ROOT``); a
+path to a YAML file is read as it is.
+
+A config file may name ``base: other_name`` to start from another file and override selected
+keys (deep merge). The base is looked up beside the file first, then in the config roots'
+folder of the same kind, so a config copied out of ``configs/`` still finds its base in the
+package configs. Validation happens once, before any run starts: every numeric field with a
+declared range is checked and a ``ValueError`` names the field, the value and the allowed
+range.
 """
 
 from __future__ import annotations
@@ -17,26 +24,92 @@ from typing import Any
 
 import yaml
 
-CONFIG_ROOT = Path(
-    os.environ.get("WAGON_ENV_CONFIGS", Path(__file__).resolve().parents[1] / "configs"))
+from wagon_env.resources import packaged_configs
+
+#: environment variable naming a user's own config folder, searched before the package's
+CONFIGS_ENV = "WAGON_ENV_CONFIGS"
+#: the configs shipped with the package (``configs/`` of a checkout, ``wagon_env/configs`` of
+#: a wheel install)
+CONFIG_ROOT = packaged_configs()
+_SUFFIXES = (".yaml", ".yml")
 
 
 class ConfigError(ValueError):
     """Invalid configuration value (a ValueError naming field, value and allowed range)."""
 
 
+def config_roots() -> list[Path]:
+    """Folders searched for config names, first match wins: ``$WAGON_ENV_CONFIGS`` (if set;
+    it must exist), then the package configs ``CONFIG_ROOT``."""
+    roots = []
+    user = os.environ.get(CONFIGS_ENV)
+    if user:
+        folder = Path(user).expanduser()
+        if not folder.is_dir():
+            raise ConfigError(f"{CONFIGS_ENV} = {user!r}: no such folder (it names your own "
+                              "config folder, laid out like configs/: wagons/, tracks/, env/, "
+                              "...; unset it to use the package configs)")
+        roots.append(folder.resolve())
+    if CONFIG_ROOT.resolve() not in roots:
+        roots.append(CONFIG_ROOT.resolve())
+    return roots
+
+
+def _looks_like_path(p: Path) -> bool:
+    return p.suffix in _SUFFIXES or len(p.parts) > 1
+
+
+def _candidates(name: str, folders: list[Path]) -> list[Path]:
+    return [d / f"{name}{suffix}" for d in folders for suffix in _SUFFIXES]
+
+
+def _search_folders(folder: str) -> list[Path]:
+    """``<root>/<folder>`` then ``<root>`` for each config root."""
+    return [d for root in config_roots() for d in (root / folder, root)]
+
+
+def _available(folder: str) -> list[str]:
+    return sorted({f.stem for root in config_roots() for f in (root / folder).glob("*.y*ml")})
+
+
 def config_path(name_or_path: str | os.PathLike, folder: str = "wagons") -> Path:
-    """Resolve a config name (``kbps_laden``) or a path to a YAML file."""
-    p = Path(name_or_path)
-    if p.suffix in (".yaml", ".yml") and p.exists():
-        return p
-    for cand in (CONFIG_ROOT / folder / f"{p.name}.yaml", CONFIG_ROOT / folder / f"{p.name}.yml",
-                 CONFIG_ROOT / f"{p.name}.yaml", CONFIG_ROOT / f"{p.name}.yml"):
-        if cand.exists():
+    """Resolve a config name (``kbps_laden``, searched in ``config_roots()``) or a path to a
+    YAML file (``my/wagon.yaml``, read as it is)."""
+    p = Path(name_or_path).expanduser()
+    if _looks_like_path(p):
+        if p.is_file():
+            return p
+        raise ConfigError(f"config file {str(name_or_path)!r} not found "
+                          f"(resolved to {p.absolute()})")
+    folders = _search_folders(folder)
+    for cand in _candidates(p.name, folders):
+        if cand.is_file():
             return cand
-    available = sorted(f.stem for f in (CONFIG_ROOT / folder).glob("*.y*ml"))
-    raise ConfigError(f"config {str(name_or_path)!r} not found in {CONFIG_ROOT / folder}; "
-                      f"available: {available}")
+    raise ConfigError(f"config {str(name_or_path)!r} not found; looked in "
+                      f"{', '.join(str(d) for d in folders)}; available in {folder}/: "
+                      f"{_available(folder)}")
+
+
+def _base_path(base: Any, path: Path, folder: str) -> Path:
+    """The file a ``base:`` of ``path`` names: beside ``path`` first, then in the config
+    roots (a file never is its own base, so a user config may extend the package config of
+    the same name)."""
+    if not isinstance(base, str) or not base.strip():
+        raise ConfigError(f"{path}: base = {base!r} must be the name of a config "
+                          f"(or a YAML path relative to {path.parent})")
+    b = Path(base).expanduser()
+    if _looks_like_path(b):
+        cand = b if b.is_absolute() else path.parent / b
+        if cand.is_file():
+            return cand
+        raise ConfigError(f"{path}: base = {base!r}: file {cand} not found")
+    folders = [path.parent, *(d for d in _search_folders(folder) if d != path.parent)]
+    for cand in _candidates(b.name, folders):
+        if cand.is_file() and cand.resolve() != path.resolve():
+            return cand
+    raise ConfigError(f"{path}: base = {base!r} not found; looked in "
+                      f"{', '.join(str(d) for d in folders)}; available in {folder}/: "
+                      f"{_available(folder)}")
 
 
 def deep_merge(base: Mapping[str, Any], override: Mapping[str, Any]) -> dict[str, Any]:
@@ -50,9 +123,13 @@ def deep_merge(base: Mapping[str, Any], override: Mapping[str, Any]) -> dict[str
     return out
 
 
-def load_yaml(name_or_path: str | os.PathLike, folder: str = "wagons") -> dict[str, Any]:
-    """Load a YAML config, resolving ``base:`` chains within its folder."""
+def load_yaml(name_or_path: str | os.PathLike, folder: str = "wagons",
+              _chain: tuple[Path, ...] = ()) -> dict[str, Any]:
+    """Load a YAML config, resolving its ``base:`` chain (see ``_base_path``)."""
     path = config_path(name_or_path, folder)
+    if path.resolve() in _chain:
+        loop = " -> ".join(str(p) for p in (*_chain, path.resolve()))
+        raise ConfigError(f"{path}: base chain loops: {loop}")
     with open(path, encoding="utf-8") as fh:
         try:
             data = yaml.safe_load(fh) or {}
@@ -60,9 +137,9 @@ def load_yaml(name_or_path: str | os.PathLike, folder: str = "wagons") -> dict[s
             raise ConfigError(f"{path}: not valid YAML: {exc}") from exc
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: top level must be a mapping, got {type(data).__name__}")
-    base = data.pop("base", None)
-    if base:
-        data = deep_merge(load_yaml(base, folder=path.parent.name), data)
+    if "base" in data:
+        base = _base_path(data.pop("base"), path, folder)
+        data = deep_merge(load_yaml(base, folder, (*_chain, path.resolve())), data)
     return data
 
 

@@ -1,4 +1,4 @@
-# EN 15302 Annex E case E1: UIC 519 wheel A on rail A (files in shared/reference/uic519),
+# EN 15302 Annex E case E1: UIC 519 wheel A on rail A (package data wagon_env/data/uic519),
 # gauge 1435.16 mm. The rail file is already canted (a 60E1 head at 1:20 fits it within
 # 0.05 mm), so no further inclination; its gauge point is given in the file frame.
 base: s1002_50e3_1in30_1435

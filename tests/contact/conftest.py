@@ -1,18 +1,7 @@
 """Shared fixtures of the contact tests: the reference model is built once per session
 (and then read from the disk cache, ``WAGON_ENV_CACHE``)."""
 
-from pathlib import Path
-
 import pytest
-
-# repo_root/../shared/reference (CI clones the repository with shared/ beside it)
-REF = Path(__file__).resolve().parents[3] / "shared" / "reference"
-
-
-@pytest.fixture(scope="session")
-def ref_dir() -> Path:
-    assert REF.is_dir(), f"shared reference data not found at {REF}"
-    return REF
 
 
 @pytest.fixture(scope="session")

@@ -11,9 +11,9 @@ from wagon_env.contact.conicity import (
 
 
 @pytest.mark.parametrize("case", [f"E{i}" for i in range(1, 10)])
-def test_en15302_all_answerable_amplitudes_inside_tolerance(ref_dir, case):
-    y, dr = read_en15302_dr(ref_dir / "en15302" / f"dr_{case}.dat")
-    ben = read_en15302_ben(ref_dir / "en15302" / f"ben_{case}.dat")
+def test_en15302_all_answerable_amplitudes_inside_tolerance(data_dir, case):
+    y, dr = read_en15302_dr(data_dir / "en15302" / f"dr_{case}.dat")
+    ben = read_en15302_ben(data_dir / "en15302" / f"ben_{case}.dat")
     answered = 0
     for amp, ref, upper, lower, *_ in ben:
         try:

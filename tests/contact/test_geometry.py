@@ -144,22 +144,22 @@ def test_worn_high_conicity_case():
     assert lam == pytest.approx(0.42, abs=0.03)
 
 
-def test_uic519_e1_from_profiles(ref_dir):
+def test_uic519_e1_from_profiles(data_dir):
     """E1 from the profile files: delta_r agrees with dr_E1 only to ~0.4 mm (the files'
     placement convention could not be pinned down, see docs), but the conicity from our
     delta_r lies inside the EN 15302 tolerance band for the E1 amplitudes up to 6 mm."""
-    w = read_profile_file(ref_dir / "uic519" / "RUIC519A.dat", "wheel")
-    r = read_profile_file(ref_dir / "uic519" / "SUIC519A.dat", "rail")
+    w = read_profile_file(data_dir / "uic519" / "RUIC519A.dat", "wheel")
+    r = read_profile_file(data_dir / "uic519" / "SUIC519A.dat", "rail")
     side = g.side_setup(w, r, 0.46, 1.360, 0.0, 1.43516, gauge_point=(-0.0325, -0.014))
     h0 = g.nominal_height(side, side)
-    y_ref, dr_ref = read_en15302_dr(ref_dir / "en15302" / "dr_E1.dat")
+    y_ref, dr_ref = read_en15302_dr(data_dir / "en15302" / "dr_E1.dat")
     rig = g.rigid_pair(side, side, h0, y_ref, build_hertz_table(), e_star_of())
     dr = rig[:, g.R_RL] - rig[:, g.R_RR]
     m = np.abs(y_ref) <= 0.006 + 1e-9
     dev = np.max(np.abs(dr[m] - dr_ref[m]))
     assert dev < 0.4e-3
     assert np.sqrt(np.mean((dr[m] - dr_ref[m]) ** 2)) < 0.12e-3
-    ben = read_en15302_ben(ref_dir / "en15302" / "ben_E1.dat")
+    ben = read_en15302_ben(data_dir / "en15302" / "ben_E1.dat")
     for amp, _ref, upper, lower, *_ in ben:
         if amp > 6.0:
             break

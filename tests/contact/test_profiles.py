@@ -6,8 +6,8 @@ import pytest
 from wagon_env.contact.profiles import rail_head, read_profile_file, s1002, s1002_F
 
 
-def test_s1002_matches_manchester_benchmark_points(ref_dir):
-    text = (ref_dir / "manchester_contact" / "MBench_S1002_v3.prw").read_text()
+def test_s1002_matches_manchester_benchmark_points(test_data_dir):
+    text = (test_data_dir / "manchester_contact" / "MBench_S1002_v3.prw").read_text()
     body = text.split("point.begin")[1].split("point.end")[0]
     pts = np.array([[float(v) for v in line.split()[:2]] for line in body.splitlines()
                     if line.strip() and not line.strip().startswith("!")])
@@ -62,9 +62,9 @@ def test_profile_file_errors_name_file_and_line(tmp_path):
         read_profile_file(tmp_path / "none.dat", "rail")
 
 
-def test_profile_file_is_smooth_and_faithful(ref_dir):
-    w = read_profile_file(ref_dir / "uic519" / "RUIC519A.dat", "wheel")
-    d = np.loadtxt(ref_dir / "uic519" / "RUIC519A.dat")
+def test_profile_file_is_smooth_and_faithful(data_dir):
+    w = read_profile_file(data_dir / "uic519" / "RUIC519A.dat", "wheel")
+    d = np.loadtxt(data_dir / "uic519" / "RUIC519A.dat")
     assert np.max(np.abs(np.interp(d[:, 0] * 1e-3, w.y, w.z) - d[:, 1] * 1e-3)) < 2e-6
     assert w.meta["flange_back"] == pytest.approx(-0.070)
     # curvature finite and moderate on the tread (|kappa| < 1/5 mm)

@@ -39,6 +39,7 @@ from wagon_env.analysis.signals import (
     half_peak_to_peak,
     outward_percentile,
 )
+from wagon_env.config import config_roots
 from wagon_env.io import atomic_write_text
 
 KMH = 1.0 / 3.6  # m/s per km/h
@@ -375,7 +376,7 @@ def _model_fingerprint() -> str:
     h = hashlib.sha256()
     files = sorted(p for sub in ("sim", "vehicle", "contact", "suspension", "track")
                    for p in (root / sub).rglob("*.py"))
-    files += sorted((root.parent / "configs").rglob("*.yaml"))
+    files += sorted(p for folder in config_roots() for p in folder.rglob("*.yaml"))
     for p in files:
         h.update(p.name.encode())
         h.update(p.read_bytes())

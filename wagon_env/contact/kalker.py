@@ -25,15 +25,13 @@ import numpy as np
 _NU_TAB = np.array([0.0, 0.25, 0.5])
 
 
-def reference_dir() -> Path:
-    """``<repo>/../shared/reference`` (the shared data beside the repository)."""
-    return Path(__file__).resolve().parents[3] / "shared" / "reference"
-
-
 @lru_cache(maxsize=4)
 def load_kalker_table(path: str | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """(a_over_b[n], C[n, 3 nu, 3 coefficient]) from the CSV; ValueError names file/line."""
-    p = Path(path) if path else reference_dir() / "kalker_linear_coefficients.csv"
+    """(a_over_b[n], C[n, 3 nu, 3 coefficient]) from the CSV (default: the packaged
+    ``wagon_env/data/kalker_linear_coefficients.csv``); ValueError names file/line."""
+    from wagon_env.resources import data_dir
+
+    p = Path(path) if path else data_dir() / "kalker_linear_coefficients.csv"
     if not p.exists():
         raise ValueError(f"Kalker table {p} not found")
     rows: dict[float, dict[float, tuple[float, float, float]]] = {}

@@ -19,11 +19,12 @@ from typing import Any
 
 import numpy as np
 
+from wagon_env.resources import data_dir
+
 from . import geometry as geo_mod
 from .conicity import conicity_curve, equivalent_conicity
 from .creep import DEFAULT_NX, DEFAULT_NY, build_creep_table, table_grid
 from .hertz import E_STEEL, NU_STEEL, build_hertz_table, e_star_of
-from .kalker import reference_dir
 from .profiles import Profile, make_profile
 
 CODE_VERSION = "contact-geo3-creep2"
@@ -99,8 +100,11 @@ class ContactSetup:
 
 
 def parse_setup(cfg: dict, base_dir: Path | None = None) -> ContactSetup:
-    """Validate a contact config (see ``configs/contact/*.yaml``) into a ContactSetup."""
-    base_dir = reference_dir() if base_dir is None else base_dir
+    """Validate a contact config (see ``configs/contact/*.yaml``) into a ContactSetup.
+
+    A relative profile ``file:`` is read from ``base_dir`` (default: the packaged reference
+    data ``wagon_env/data``, see its README)."""
+    base_dir = data_dir() if base_dir is None else base_dir
     name = str(cfg.get("name", "unnamed"))
     try:
         wheel = cfg["wheel"]

@@ -56,8 +56,8 @@ def run(args: argparse.Namespace) -> int:
     import matplotlib.pyplot as plt
 
     from wagon_env.io import atomic_savefig
+    from wagon_env.resources import data_dir
 
-    from .kalker import reference_dir
     from .model import load_contact_model
 
     out = Path(args.out)
@@ -93,7 +93,7 @@ def run(args: argparse.Namespace) -> int:
         fig.tight_layout()
         atomic_savefig(fig, out / f"{name}.png")
         plt.close(fig)
-    worst = _en15302_figure(reference_dir(), out / "en15302_check.png")
+    worst = _en15302_figure(data_dir(), out / "en15302_check.png")
     print(f"EN 15302 E1..E9 worst |lambda_e error| = {worst:.4f}")
     print(f"wrote {out}/delta_r.png, contact_angle.png, conicity.png, en15302_check.png")
     return 0
