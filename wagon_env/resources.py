@@ -18,9 +18,9 @@ from pathlib import Path
 
 
 def package_dir(package: str) -> Path:
-    """The folder an installed package lives in; it must be a real folder on disk."""
+    """The folder an installed package lives in (resolved); it must be a real folder on disk."""
     root = files(package)
-    path = Path(str(root))
+    path = Path(str(root)).resolve()
     if not path.is_dir():
         raise RuntimeError(f"package {package!r} is not installed as a folder on disk ({root}); "
                            "install it from a wheel or a source checkout, not a zip")

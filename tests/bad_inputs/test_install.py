@@ -38,7 +38,7 @@ def test_packaged_data_is_inside_the_package_and_loads() -> None:
     from wagon_env.contact.kalker import load_kalker_table
     from wagon_env.contact.profiles import read_profile_file
 
-    assert data_dir() == Path(str(files("wagon_env"))) / "data"
+    assert data_dir() == Path(str(files("wagon_env"))).resolve() / "data"
     ab, table = load_kalker_table()
     assert ab[0] == pytest.approx(0.1) and ab[-1] == pytest.approx(10.0)
     assert table.shape == (ab.size, 3, 3) and np.all(table > 0)
@@ -283,7 +283,7 @@ def test_reference_policy_is_package_data_of_agents() -> None:
 
     import agents.evaluate as ev
 
-    assert ev.REFERENCE_MODEL == Path(str(files("agents"))) / "reference" / "model.zip"
+    assert ev.REFERENCE_MODEL == Path(str(files("agents"))).resolve() / "reference" / "model.zip"
     assert ev.REFERENCE_MODEL.is_file()
     assert (ev.REFERENCE_MODEL.parent / "vecnormalize.pkl").is_file()
 
