@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tomllib
@@ -20,6 +21,8 @@ from wagon_env.resources import data_dir, packaged_configs
 
 REPO = Path(__file__).resolve().parents[2]
 QUALIFIED_ID = "wagon_env:wagon_env/WagonDamping-v0"
+#: what the build reads (the same list as .ci/wheel_check)
+BUILD_INPUTS = ("pyproject.toml", "README.md", "wagon_env", "agents", "configs")
 
 
 def _subprocess_env(**extra: str) -> dict[str, str]:
@@ -84,10 +87,19 @@ def test_pyproject_ships_every_package_folder_and_data_file() -> None:
 
 @pytest.fixture(scope="module")
 def installed_wheel(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """The wheel, built from the repository and unpacked as site-packages would hold it."""
+    """The wheel, built from a copy of the sources (no stale build/ folder of the checkout
+    can leak into it) and unpacked as site-packages would hold it."""
     tmp = tmp_path_factory.mktemp("wheel")
+    src = tmp / "src"
+    src.mkdir()
+    skip = shutil.ignore_patterns("__pycache__", "*.pyc")
+    for name in BUILD_INPUTS:
+        if (REPO / name).is_dir():
+            shutil.copytree(REPO / name, src / name, ignore=skip)
+        else:
+            shutil.copy2(REPO / name, src / name)
     out = subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w",
-                          str(tmp / "dist"), str(REPO)], capture_output=True, text=True,
+                          str(tmp / "dist"), str(src)], capture_output=True, text=True,
                          env=_subprocess_env())
     assert out.returncode == 0, out.stderr[-3000:]
     (wheel,) = (tmp / "dist").glob("wagon_env-*.whl")
