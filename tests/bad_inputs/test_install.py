@@ -301,14 +301,17 @@ def test_reference_policy_is_package_data_of_agents() -> None:
 
 
 def test_missing_reference_policy_is_an_error_naming_the_file(
-        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture) -> None:
     import agents.evaluate as ev
 
     gone = tmp_path / "reference" / "model.zip"
     monkeypatch.setattr(ev, "REFERENCE_MODEL", gone)
-    with pytest.raises(SystemExit, match=rf"reference policy {re.escape(str(gone))} is missing"):
-        ev.main(["--policies", "reference", "--scenarios", "laden_120_kx3ky3_low",
-                 "--no-ramp", "--out", str(tmp_path / "out")])
+    message = f"--policies: model '{gone}' does not exist"
+    with pytest.raises(ValueError, match=re.escape(message)):
+        ev.check_policy_spec("reference")
+    code = ev.main(["--policies", "reference", "--scenarios", "laden_120_kx3ky3_low",
+                    "--no-ramp", "--out", str(tmp_path / "out")])
+    assert code == 2 and capsys.readouterr().err.strip().endswith(message)
     assert not (tmp_path / "out").exists()
 
 
