@@ -25,8 +25,10 @@ import numpy as np
 from gymnasium import spaces
 
 from wagon_env.envs import observations as obs_mod
+from wagon_env.envs import realism
 from wagon_env.envs.episode import EpisodeFactory
-from wagon_env.envs.layouts import ACTIONS, N_LATERAL_DAMPERS, N_YAW_DAMPERS, observation_layout
+from wagon_env.envs.inputs import check_actions, check_options
+from wagon_env.envs.layouts import ACTIONS, observation_layout
 from wagon_env.envs.presets import load_preset
 from wagon_env.envs.render import Renderer, display_available
 from wagon_env.envs.rewards import (
@@ -40,8 +42,11 @@ from wagon_env.envs.rewards import (
     RewardModel,
 )
 from wagon_env.sim import layout as L
+from wagon_env.sim import outputs as O
 from wagon_env.sim.simulator import SimulationError
 from wagon_env.vehicle import pindex as p
+
+_ONE = np.zeros(1, dtype=np.int64)  # the single env's wagon index for envs/realism.py
 
 
 def episode_steps(duration: float, distance: float | None, speed: float, period: float) -> int:
@@ -73,6 +78,7 @@ def configure(env: Any, preset: str | os.PathLike | Mapping[str, Any],
     env.action_names = ACTIONS.names
     low, high = obs_mod.bounds(env.full)
     env._low64, env._high64 = low.astype(np.float64), high.astype(np.float64)
+    env.realism_spec = env.preset["realism"]
     return (spaces.Box(-1.0, 1.0, (ACTIONS.size,), dtype=np.float32),
             spaces.Box(low, high, dtype=np.float32))
 
@@ -108,6 +114,9 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
         self.action_space, self.observation_space = configure(self, preset, kwargs, overrides,
                                                               record)
         self.sim = None
+        #: sim-to-real layer (``envs/realism.py``); None when every option is off
+        self._real = realism.make(self.realism_spec, 1, self.observation_space.shape[0],
+                                  self.control_period, self.full, obs_mod.bounds(self.full))
         #: outputs (``wagon_env.sim.outputs``) measured at the end of the last reset / step
         #: (all NaN after a numerical failure); read it instead of measuring again
         self.last_row: np.ndarray | None = None
@@ -124,6 +133,7 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
     # ------------------------------------------------------------------ gym API
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
               ) -> tuple[np.ndarray, dict[str, Any]]:
+        options = check_options(options) or None
         super().reset(seed=seed)
         params, sim, x_static = self.factory.episode(self.np_random, options)
         self.sim = sim
@@ -146,6 +156,10 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
         row = sim.measure()[None, :]
         self.last_row = row[0]
         obs = self._observe(row, sim.x[None, :], np.zeros((1, L.N_WS)))
+        if self._real is not None:
+            self._fref = obs_mod.force_reference(self._P)
+            params["realism"] = self._real.reset_slot(0, self.np_random, self._inv_scale[0])
+            obs = self._real.observe(_ONE, obs[None, :])[0]
         self._last_obs = obs
         if self._renderer is not None:
             self._renderer.reset()
@@ -162,8 +176,12 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
         a, clipped = self._check_action(action)
         self._k += 1
         failure = ""
+        applied = a
+        if self._real is not None:
+            applied = self._real.command(_ONE, a[None, :], np.array([self._k]),
+                                         self.last_row[None, O.S_DAMP_V], self._fref)[0]
         try:
-            self.sim.step(self.n_substeps, a)
+            self.sim.step(self.n_substeps, applied)
         except SimulationError as exc:
             failure = str(exc)
         if failure:
@@ -184,6 +202,8 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
             code = int(self.model.check(row, self._ds, self._const, self._yq_count,
                                         self._lift_count)[0])
             obs = self._observe(row, x, box_acc)
+            if self._real is not None:
+                obs = self._real.observe(_ONE, obs[None, :])[0]
             diag = {k: float(v[0]) for k, v in self.model.diagnostics(row, self._P).items()}
             if self._renderer is not None:
                 self._renderer.add(self.sim, row[0], a)
@@ -235,25 +255,12 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
 
     # ------------------------------------------------------------------ helpers
     def _check_action(self, action: Any) -> tuple[np.ndarray, bool]:
-        """Validate an action: shape (ACTIONS.size,), finite; outside [-1, 1] it is clipped
-        (or raises with ``action_bounds: raise``). Returns a new float64 array and the clip
-        flag."""
-        n = ACTIONS.size
-        try:
-            a = np.array(action, dtype=np.float64)
-        except (TypeError, ValueError) as exc:
-            raise ValueError(f"action must be {n} numbers in [-1, 1], got {action!r}") from exc
-        if a.shape != (n,):
-            raise ValueError(f"action must have shape ({n},) ({N_LATERAL_DAMPERS} lateral + "
-                             f"{N_YAW_DAMPERS} yaw dampers), got shape {a.shape}")
-        if not np.all(np.isfinite(a)):
-            raise ValueError(f"action must be finite, got {a}")
-        clipped = bool(np.any(a < -1.0) or np.any(a > 1.0))
-        if clipped:
-            if self.preset["action_bounds"] == "raise":
-                raise ValueError(f"action {a} is outside the action space [-1, 1]")
-            np.clip(a, -1.0, 1.0, out=a)
-        return a, clipped
+        """Validate an action: shape (ACTIONS.size,), numbers, finite; outside [-1, 1] it is
+        clipped (or raises with ``action_bounds: raise``). Returns a new float64 array and
+        the clip flag."""
+        a, outside = check_actions(action, (ACTIONS.size,), self.preset["action_bounds"])
+        np.clip(a, -1.0, 1.0, out=a)
+        return a, bool(outside)
 
     def _observe(self, row: np.ndarray, x: np.ndarray, box_acc: np.ndarray) -> np.ndarray:
         return obs_mod.observe(self.full, row, x, box_acc, self._x_static, self._inv_scale,
