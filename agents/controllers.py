@@ -22,7 +22,7 @@ import yaml
 
 import agents.lqr  # noqa: F401  (registers ``lqr`` next to its class)
 from agents.policies import REGISTRY, State, batch_obs, register_controller
-from wagon_env.config import CONFIG_ROOT
+from wagon_env.config import config_path
 from wagon_env.envs.layouts import LATERAL, N_ACTIONS, SENSORS, YAW
 from wagon_env.sim.layout import N_WS
 from wagon_env.suspension.cases import load_suspension_cases
@@ -163,7 +163,7 @@ class ViscousPolicy:
 def best_viscous_setting(path: str | Path | None = None) -> dict[str, float]:
     """The best passive setting of the sweep (``python -m agents.passive_sweep``), read from
     ``configs/agents/viscous_best.yml``."""
-    p = Path(path) if path is not None else CONFIG_ROOT / "agents" / "viscous_best.yml"
+    p = Path(path) if path is not None else config_path("viscous_best", "agents")
     if not p.exists():
         raise FileNotFoundError(f"{p}: run 'python -m agents.passive_sweep' first")
     data = yaml.safe_load(p.read_text())

@@ -56,10 +56,12 @@ from agents.writers import write_results
 from wagon_env.cli import run_module
 from wagon_env.config import deep_merge
 from wagon_env.envs import ENV_ID
+from wagon_env.resources import package_dir
 
 DEFAULT_POLICIES = ("passive", "kbps", "viscous", "viscous-best", "skyhook", "lqr",
                     "reference")
-REFERENCE_MODEL = Path(__file__).resolve().parent / "reference" / "model.zip"
+#: the committed reference policy, package data of ``agents`` (with its vecnormalize.pkl)
+REFERENCE_MODEL = package_dir("agents") / "reference" / "model.zip"
 
 
 def make_policy(spec: str, control_period: float = 0.01, normalize: bool = True) -> Any:

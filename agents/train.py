@@ -31,7 +31,7 @@ from tqdm.auto import tqdm
 
 import wagon_env  # noqa: F401  (registers the env ids)
 from wagon_env.cli import run_module
-from wagon_env.config import CONFIG_ROOT
+from wagon_env.config import config_path
 from wagon_env.io import atomic_savefig, atomic_write_text
 
 ALGOS = ("ppo", "sac", "td3")
@@ -84,7 +84,7 @@ def load_config(algo: str, path: str | Path | None = None) -> dict[str, Any]:
 
     if algo not in ALGOS:
         raise ValueError(f"unknown algo {algo!r}: {', '.join(ALGOS)}")
-    path = Path(path or CONFIG_ROOT / "agents" / f"{algo}.yml")
+    path = Path(path or config_path(algo, "agents"))
     with open(path, encoding="utf-8") as f:
         doc = yaml.safe_load(f)
     if not isinstance(doc, Mapping) or not ({ENV_ID, "default"} & set(doc)):
