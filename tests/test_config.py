@@ -38,3 +38,17 @@ def test_kalker_factor_follows_mu_as_the_thesis_states():
     assert kalker_factor({"mu": 0.2, "kalker_reduction": 0.5, "kalker_reference_mu": 0.4}) == 0.25
     with pytest.raises(ConfigError, match="contact.kalker_reference_mu = 0"):
         load_config("kbps_laden", {"contact.kalker_reference_mu": 0.0})
+
+
+def test_every_wagon_names_an_existing_contact_combination() -> None:
+    """A wagon config's contact.combination resolves to a contact config (hbbills named a
+    missing one until the 60E1 1:30 combination of thesis sec. 4.2 was added)."""
+    from wagon_env.config import CONFIG_ROOT, load_yaml
+    from wagon_env.contact.model import parse_setup
+    from wagon_env.vehicle.params import load_config
+
+    for name in sorted(p.stem for p in (CONFIG_ROOT / "wagons").glob("*.yaml")):
+        if name == "kbps_base":
+            continue
+        combination = load_config(name)["contact"]["combination"]
+        assert parse_setup(load_yaml(combination, folder="contact")).name == combination
