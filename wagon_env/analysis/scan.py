@@ -303,8 +303,8 @@ def plot_scan(grid: Grid, rows: Mapping[int, Mapping[str, Any]], path: str | os.
         ax.legend()
     else:
         fig, ax = plt.subplots(figsize=(7, 5.5))
-        cmap = plt.get_cmap("viridis").copy()
-        cmap.set_bad("0.92")  # stable or not run: light grey, hatched below
+        # stable or not run: light grey, hatched below
+        cmap = plt.get_cmap("viridis").with_extremes(bad="0.92")
         im = ax.imshow(np.ma.masked_invalid(vc.T), origin="lower", cmap=cmap, aspect="auto")
         fig.colorbar(im, ax=ax, label="non-linear critical speed [km/h]")
         for (a, b), v in np.ndenumerate(vc):
