@@ -74,6 +74,24 @@ def zoo_mapping(field: str, value: Any) -> dict[str, Any]:
                      "or a dict literal")
 
 
+def check_hyperparameters(algo: str, hyper: Mapping[str, Any], path: str | Path) -> None:
+    """Reject a hyperparameter the SB3 class of ``algo`` does not take (a misspelt key would
+    otherwise fail only when the model is built), with the closest valid name."""
+    import difflib
+    import inspect
+
+    try:
+        valid = set(inspect.signature(algo_class(algo).__init__).parameters) - {"self"}
+    except ImportError:  # no train extra: the model cannot be built here anyway
+        return
+    for key in hyper:
+        if key not in valid:
+            close = difflib.get_close_matches(key, sorted(valid | set(ZOO_KEYS)), n=1)
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            raise ValueError(f"agent config {path}: {key!r} is not a {algo.upper()} "
+                             f"hyperparameter nor an rl-zoo3 key{hint}")
+
+
 def load_config(algo: str, path: str | Path | None = None) -> dict[str, Any]:
     """The hyperparameter file of ``algo`` (or ``path``), rl-zoo3 format: the block under the
     env id (``wagon_env.envs.ENV_ID``), or ``default``. Returns ``policy``, ``n_envs``,
@@ -99,6 +117,7 @@ def load_config(algo: str, path: str | Path | None = None) -> dict[str, Any]:
         raise ValueError(f"agent config {path}: env_wrapper is read by rl_zoo3.train only; "
                          "agents.train steps the batched env unwrapped")
     hyper = {k: v for k, v in block.items() if k not in ZOO_KEYS}
+    check_hyperparameters(algo, hyper, path)
     norm = block.get("normalize", False)
     if norm is True:
         norm = {}

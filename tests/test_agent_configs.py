@@ -53,6 +53,12 @@ def test_agent_config_reader_rejects_what_rl_zoo3_would_not_read(tmp_path) -> No
         load_config("td3", noise)
     with pytest.raises(ValueError, match="unknown algo"):
         load_config("a2c")
+    typo = tmp_path / "typo.yml"
+    typo.write_text(f"{ENV_ID}:\n  policy: MlpPolicy\n  n_timesteps: 10\n"
+                    "  learnin_rate: 0.001\n")
+    with pytest.raises(ValueError, match=r"'learnin_rate' is not a PPO hyperparameter.*"
+                                         r"did you mean 'learning_rate'\?"):
+        load_config("ppo", typo)
     assert ALGOS == ("ppo", "sac", "td3")
 
 
