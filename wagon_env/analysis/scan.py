@@ -36,9 +36,9 @@ from wagon_env.analysis.limit_cycle import (
     ramp_settings,
     run_ramp,
 )
+from wagon_env.analysis.validation import TWIN_VMAX_KMH, branch_twin
 from wagon_env.io import atomic_write_text
 
-TWIN_VMAX_KMH = 140.0  # km/h, start of an empty wagon's carbody-branch twin (validation)
 #: CSV columns after the grid fields
 COLUMNS = ("critical_speed_kmh", "stable_to_top", "attractors", "ws_amp_min_mm",
            "ws_amp_max_mm", "freq_min_Hz", "freq_max_Hz", "ramps", "wall_time_s", "key")
@@ -142,10 +142,11 @@ def scan_tasks(config: str, grid: Grid, *, overrides: Mapping[str, Any] | None =
         cases: list[RampCase] = []
         if policy is None:
             s = ramp_settings("down", vmin_kmh, vmax_kmh, step_kmh, convergence=crit)
-            cases.append(RampCase(f"{label}_down", config, over, "down", track, s))
+            name = f"{label}_down"
+            cases.append(RampCase(name, config, over, "down", track, s))
             if twin and vmax_kmh > TWIN_VMAX_KMH > vmin_kmh:
                 s2 = ramp_settings("down", vmin_kmh, TWIN_VMAX_KMH, step_kmh, convergence=crit)
-                cases.append(RampCase(f"{label}_cb_down", config, over, "down", track, s2))
+                cases.append(RampCase(branch_twin(name), config, over, "down", track, s2))
         tasks.append(ScanTask(i, dict(point), config, tuple(cases), policy, vmax_kmh,
                               vmin_kmh, over))
     return tasks

@@ -80,6 +80,7 @@ RAMPS: list[RampSpec] = [
 ]
 #: the step-size ramps: dt / 2, the 160 km/h ramp and its 140 km/h twin
 HALF_DT = ("empty_halfdt_down", "empty_halfdt_cb_down")
+TWIN_VMAX_KMH = 140.0  # km/h, start of an empty down-ramp's carbody-branch twin
 
 
 def branch_twin(name: str) -> str:
@@ -92,7 +93,7 @@ def branch_twin(name: str) -> str:
 # ~125 km/h, and the collapse of that branch passes below the unstable cycle that bounds
 # the carbody-hunting basin, so the 160 km/h ramp alone never sees carbody hunting
 # (docs/model/analysis.md). A critical speed is the lowest over a ramp and its twin.
-RAMPS += [RampSpec(branch_twin(s.name), s.config, dict(s.overrides), vmax=140.0)
+RAMPS += [RampSpec(branch_twin(s.name), s.config, dict(s.overrides), vmax=TWIN_VMAX_KMH)
           for s in list(RAMPS) if s.name.startswith("empty") and s.name.endswith("_down")]
 
 
