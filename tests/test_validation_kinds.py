@@ -7,26 +7,12 @@ import math
 
 import numpy as np
 import pytest
+from synthetic_ramps import by_key as _by_key
+from synthetic_ramps import ramp as _ramp
 
 from wagon_env.analysis import targets as T
 from wagon_env.analysis import validation as V
-from wagon_env.analysis.limit_cycle import KMH, RampResult
-
-
-def _ramp(name: str, speeds_kmh, amp_mm, freq, direction: str = "down") -> RampResult:
-    v = np.asarray(speeds_kmh, dtype=float) * KMH
-    amp = np.broadcast_to(np.asarray(amp_mm, dtype=float) * 1e-3, v.shape).copy()
-    f = np.broadcast_to(np.asarray(freq, dtype=float), v.shape).copy()
-    acc = np.where(amp > 0.5e-3, 1.0, 0.0)
-    n = v.size
-    return RampResult(name=name, direction=direction, config="x", overrides={}, speed=v,
-                      ws_amp=amp, ws_amp_trailing=amp, acc_amp=acc, acc_amp_trailing=acc,
-                      y11r=np.full(n, 10e3), freq=f, ws_freq=f, flange_share=np.zeros(n),
-                      t_sim=np.full(n, 6.0), status=["constant"] * n)
-
-
-def _by_key(targets):
-    return {t.key: t for t in targets}
+from wagon_env.analysis.limit_cycle import KMH
 
 
 def test_every_declaration_has_a_kind_a_source_and_a_unique_id() -> None:

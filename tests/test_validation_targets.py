@@ -8,25 +8,14 @@ import math
 
 import numpy as np
 import pytest
+from synthetic_ramps import by_key as _by_key
+from synthetic_ramps import ramp as _ramp
 
 from wagon_env.analysis import cli_validate, validation_hints, validation_report
 from wagon_env.analysis import existence as E
 from wagon_env.analysis import targets_stepsize as TS
 from wagon_env.analysis import validation as V
 from wagon_env.analysis.limit_cycle import KMH, RampResult
-
-
-def _ramp(name: str, speeds_kmh, amp_mm, freq, direction: str = "down",
-          overrides: dict | None = None, acc=None) -> RampResult:
-    v = np.asarray(speeds_kmh, dtype=float) * KMH
-    amp = np.broadcast_to(np.asarray(amp_mm, dtype=float) * 1e-3, v.shape).copy()
-    f = np.broadcast_to(np.asarray(freq, dtype=float), v.shape).copy()
-    acc_a = np.where(amp > 0.5e-3, 1.0, 0.0) if acc is None else np.asarray(acc, dtype=float)
-    n = v.size
-    return RampResult(name=name, direction=direction, config="x", overrides=overrides or {},
-                      speed=v, ws_amp=amp, ws_amp_trailing=amp, acc_amp=acc_a,
-                      acc_amp_trailing=acc_a, y11r=np.full(n, 10e3), freq=f, ws_freq=f,
-                      flange_share=np.zeros(n), t_sim=np.full(n, 6.0), status=["constant"] * n)
 
 
 def _thesis_like_empty() -> dict[str, RampResult]:
@@ -38,10 +27,6 @@ def _thesis_like_empty() -> dict[str, RampResult]:
     up_f = np.where(up_v >= 122, 5.2, math.nan)
     return {"empty_down": _ramp("empty_down", down_v, amp, freq),
             "empty_up": _ramp("empty_up", up_v, up_amp, up_f, "up")}
-
-
-def _by_key(targets):
-    return {t.key: t for t in targets}
 
 
 def _uic519_like(amplitude: float) -> float:
