@@ -198,8 +198,3 @@ def tally(targets: Sequence[Target]) -> Tally:
     return Tally(sum(t.met is True for t in ind), len(ind), sum(t.met is True for t in con),
                  len(con), sum(t.kind == "calibrated" for t in targets))
 
-
-def as_rows(specs: Sequence[TargetSpec]) -> list[dict[str, Any]]:
-    """The declarations as plain rows (id, group, kind, source, thesis, band, unit)."""
-    return [{"id": s.id, "group": s.group, "kind": s.kind, "source": s.source,
-             "thesis": s.thesis_text(), "band": s.band, "unit": s.unit} for s in specs]
