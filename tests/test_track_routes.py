@@ -167,7 +167,8 @@ def test_generator_directions() -> None:
 
 
 @pytest.mark.parametrize("patch, words", [
-    ({"generator": {"radious": [300, 900]}}, ["generator.radious", "did you mean 'radius'"]),
+    ({"generator": {"radious": [300, 900]}}, ["generator", "'radious'",
+                                                    "did you mean 'generator.radius'"]),
     ({"generator": {"radius": [200, 900]}}, ["generator.radius[0]", "200", "[300, 3000]"]),
     ({"generator": {"radius": [900, 500]}}, ["generator.radius", "min 900 > max 500"]),
     ({"generator": {"speed": [10.0, 27.7], "radius": [300, 400]}}, ["generator.speed",
@@ -187,8 +188,8 @@ def test_generator_config_errors(patch, words) -> None:
 
 @pytest.mark.parametrize("route, words", [
     ({"speed": 30.0}, ["route.speed", "30", "m/s"]),
-    ({"cant_deficency_limit": 0.1}, ["route.cant_deficency_limit",
-                                     "did you mean 'cant_deficiency_limit'"]),
+    ({"cant_deficency_limit": 0.1}, ["route", "'cant_deficency_limit'",
+                                     "did you mean 'route.cant_deficiency_limit'"]),
     ({"cant_deficiency_limit": 0.2}, ["route.cant_deficiency_limit", "[0, 0.15] m"]),
     ({"line_speed": "fast"}, ["route.line_speed", "'fast'", "not a number"]),
 ])

@@ -20,7 +20,6 @@ cant limit (dh/dt)_lim gives ``v_max = L (dh/dt)_lim / |Delta h|``.
 
 from __future__ import annotations
 
-import difflib
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -28,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from wagon_env.config import ConfigError, check_choice, check_range
+from wagon_env.config import ConfigError, check_choice, check_keys, check_range
 from wagon_env.track.design import GRAVITY, TRACK_BASE, Section
 
 # --------------------------------------------------------------------------- limits
@@ -60,19 +59,6 @@ _GEN_KEYS = ("seed", "length", "radius", "cant_max", "speed", "tangent_length", 
              "direction", "transition_min", "cant_step", "line_speed", "cant_deficiency_limit",
              "cant_excess_limit", "cant_rate_limit", "cant_gradient_limit")
 DIRECTIONS = ("both", "left", "right")
-
-
-def check_keys(field: str, mapping: Any, allowed: Sequence[str]) -> Mapping[str, Any]:
-    """``mapping`` must be a mapping whose keys are all in ``allowed``; an unknown key is a
-    ConfigError naming it, the closest allowed key and the whole allowed set."""
-    if not isinstance(mapping, Mapping):
-        raise ConfigError(f"{field} must be a mapping, got {mapping!r}")
-    for key in mapping:
-        if key not in allowed:
-            close = difflib.get_close_matches(str(key), list(allowed), n=1)
-            hint = f" (did you mean {close[0]!r}?)" if close else ""
-            raise ConfigError(f"{field}.{key}: unknown key{hint}; allowed {sorted(allowed)}")
-    return mapping
 
 
 def _pair(field: str, value: Any, lo: float, hi: float, unit: str) -> tuple[float, float]:
