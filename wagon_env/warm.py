@@ -65,12 +65,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def parse_overrides(items: list[str]) -> dict[str, Any]:
-    """``--set`` items -> overrides (the simulate command's parser, wherever it lives)."""
-    try:
-        from wagon_env.config import parse_overrides as parse
-    except ImportError:
-        from wagon_env.sim.cli_simulate import parse_overrides as parse
-    return dict(parse(items))
+    """``--set`` items -> overrides (:func:`wagon_env.config.parse_overrides`)."""
+    from wagon_env.config import parse_overrides as parse
+
+    return parse(items)
 
 
 def run(args: argparse.Namespace) -> int:
