@@ -36,14 +36,13 @@ from wagon_env.vehicle.admissible import check_step_size, hertz_stiffness
 from wagon_env.vehicle.parts import ContactArrays, contact_constants
 from wagon_env.vehicle.schema import (
     DAMPER_MODE_NAMES,
+    MAX_SPEED,
     check_override_path,
     check_wagon_file,
     check_wagon_values,
 )
 
 GRAVITY = 9.81  # m/s^2
-#: highest running speed the model admits [m/s] (400 km/h); the lowest is > 0
-MAX_SPEED = 400.0 / 3.6
 #: running speed of a Simulator (and ``wagon-env simulate``) when none is given [m/s]
 DEFAULT_SPEED = 100.0 / 3.6
 

@@ -27,6 +27,8 @@ from wagon_env.suspension.cases import CASE_NAMES_X, CASE_NAMES_Y
 
 DAMPER_MODE_NAMES = ("none", "passive", "active", "semi-active")
 SUSPENSION_MODELS = ("new", "previous")
+#: highest running speed the model admits [m/s] (400 km/h); the lowest is > 0
+MAX_SPEED = 400.0 / 3.6
 
 
 @dataclass(frozen=True)
@@ -117,7 +119,7 @@ WAGON_FIELDS: dict[str, Spec] = {
     "simulation.dt": Num(1.0e-5, 2.0e-3, "s"),
     "simulation.output_interval": Num(1.0e-4, 0.1, "s"),
     "simulation.max_lateral_displacement": Num(0.005, 0.1, "m"),
-    "run.speed": Num(0.0, 400.0 / 3.6, "m/s", optional=True, lo_open=True),  # Simulator default
+    "run.speed": Num(0.0, MAX_SPEED, "m/s", optional=True, lo_open=True),  # Simulator default
 }
 
 
