@@ -49,6 +49,8 @@ from wagon_env.sim.simulator import SimulationError
 from wagon_env.vehicle import pindex as p
 
 _ONE = np.zeros(1, dtype=np.int64)  # the single env's wagon index for envs/realism.py
+#: the per-step figures of ``info`` besides the reward terms and the clock
+INFO_DIAGNOSTICS = (*DIAGNOSTICS, *CURVING_INFO)
 
 
 def episode_steps(duration: float, distance: float | None, speed: float, period: float) -> int:
@@ -57,6 +59,16 @@ def episode_steps(duration: float, distance: float | None, speed: float, period:
     if distance is not None:
         n = min(n, max(1, math.ceil(distance / (speed * period) - 1e-9)))
     return n
+
+
+def step_diagnostics(model: RewardModel, rows: np.ndarray, P: np.ndarray, tracks: List,
+                     slots: np.ndarray) -> dict[str, np.ndarray]:
+    """(n,) arrays of ``INFO_DIAGNOSTICS`` for output rows (n, N_OUT) of wagons with
+    parameters ``P`` running on ``tracks[slots[k]]`` (shared by the single and vector env)."""
+    diag = model.diagnostics(rows, P)
+    a = P[:, p.A]
+    diag.update(curving_info(rows, curvatures(tracks, slots, rows, a), a))
+    return diag
 
 
 def configure(env: Any, preset: str | os.PathLike | Mapping[str, Any],
@@ -143,7 +155,6 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
         self._P = sim.P[None, :].copy()
         self._const = self.model.episode_constants(self._P)
         self._tracks = List([sim.track.array])  # for the curvatures of the curving info
-        self._a = self._P[:, p.A].copy()
         self._x_static = x_static[None, :]
         self._inv_scale = obs_mod.inverse_scale(self._P, self.full)
         speed = float(params["speed"])
@@ -192,8 +203,7 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
             terms = np.zeros((1, len(TERMS)))
             code = NUMERICAL
             obs = self._last_obs
-            diag = dict.fromkeys(DIAGNOSTICS, float("nan"))
-            diag.update(dict.fromkeys(CURVING_INFO, float("nan")))
+            diag = dict.fromkeys(INFO_DIAGNOSTICS, float("nan"))
             self.last_row = np.full_like(self.last_row, np.nan)
         else:
             row = self.sim.measure()[None, :]
@@ -209,11 +219,10 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
             obs = self._observe(row, x, box_acc)
             if self._real is not None:
                 obs = self._real.observe(_ONE, obs[None, :])[0]
-            diag = {k: float(v[0]) for k, v in self.model.diagnostics(row, self._P).items()}
             if self._tracks is None:  # after unpickling (a typed list does not pickle)
                 self._tracks = List([self.sim.track.array])
-            kappa = curvatures(self._tracks, np.zeros(1, dtype=np.int64), row, self._a)
-            diag.update({k: float(v[0]) for k, v in curving_info(row, kappa, self._a).items()})
+            diag = {k: float(v[0]) for k, v in
+                    step_diagnostics(self.model, row, self._P, self._tracks, _ONE).items()}
             if self._renderer is not None:
                 self._renderer.add(self.sim, row[0], a)
         terminated = code != NONE

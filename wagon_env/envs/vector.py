@@ -27,11 +27,10 @@ from numba.typed import List
 
 from wagon_env.envs import observations as obs_mod
 from wagon_env.envs import realism
-from wagon_env.envs.curving_info import CURVING_INFO, curvatures, curving_info
-from wagon_env.envs.damping import configure, episode_steps
+from wagon_env.envs.damping import INFO_DIAGNOSTICS, configure, episode_steps, step_diagnostics
 from wagon_env.envs.inputs import check_actions, check_options
 from wagon_env.envs.layouts import ACTIONS
-from wagon_env.envs.rewards import DIAGNOSTICS, INFO_TERMS, NONE, NUMERICAL, REASONS, TERM_INDEX
+from wagon_env.envs.rewards import INFO_TERMS, NONE, NUMERICAL, REASONS, TERM_INDEX
 from wagon_env.sim import layout as L
 from wagon_env.sim import outputs as O
 from wagon_env.sim.batch import step_batch
@@ -240,9 +239,7 @@ class WagonDampingVectorEnv(VectorEnv):
             o = self._observe(sel, rows, box_acc, x)
             if self._real is not None:
                 o = self._real.observe(ids, o)
-            diag = self.model.diagnostics(rows, self._P[sel])
-            a_half = self._P[sel, p.A]
-            diag.update(curving_info(rows, curvatures(self._track, ids, rows, a_half), a_half))
+            diag = step_diagnostics(self.model, rows, self._P[sel], self._track, ids)
             if failed.any():
                 terms[failed] = 0.0
                 code[failed] = NUMERICAL
@@ -304,7 +301,7 @@ class WagonDampingVectorEnv(VectorEnv):
                          "contact range)" for st in self._status[idx][bad]]
         put("failure", fail, object)
         put("action_clipped", clipped, bool)
-        for key in (*DIAGNOSTICS, *CURVING_INFO):
+        for key in INFO_DIAGNOSTICS:
             put(key, diag[key], np.float64)
         return out
 
