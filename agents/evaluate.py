@@ -139,6 +139,21 @@ def policy_env_overrides(spec: str) -> dict[str, Any]:
     return controller_env_kwargs(spec) if spec in CONTROLLERS else {}
 
 
+def held_out_episodes(spec: str, preset: str, options: Mapping[str, Any],
+                      env_kwargs: Mapping[str, Any], episodes: int, seed: int,
+                      normalize: bool = True) -> tuple[Any, list[dict[str, Any]]]:
+    """The policy ``spec`` (:func:`make_policy`) and its ``episodes`` episodes
+    (``agents.episodes.run_on_seeds``) with env seeds ``seed + i`` on the held-out
+    irregularity seeds ``HELD_OUT_SEED + seed + i`` of the scenario ``preset`` / ``options``,
+    on an env made with ``env_kwargs`` (the runner of one evaluation or robustness row)."""
+    env = gymnasium.make(ENV_ID, preset=preset, **env_kwargs)
+    policy = make_policy(spec, control_period=env.unwrapped.control_period,
+                         normalize=normalize)
+    eps = run_on_seeds(env, policy, options, HELD_OUT_SEED + seed, episodes, seed)
+    env.close()
+    return policy, eps
+
+
 def evaluate(policies: Sequence[str], scenarios: Sequence[str], *, episodes: int = 2,
              seed: int = 0, env_kwargs: Mapping[str, Any] | None = None,
              ramp: Mapping[str, Any] | None = None, progress: bool = False,
@@ -154,11 +169,8 @@ def evaluate(policies: Sequence[str], scenarios: Sequence[str], *, episodes: int
         for spec in policies:
             bar.set_postfix_str(f"{scenario} {policy_name(spec)}")
             kw = deep_merge(dict(env_kwargs or {}), policy_env_overrides(spec))
-            env = gymnasium.make(ENV_ID, preset=preset, **kw)
-            policy = make_policy(spec, control_period=env.unwrapped.control_period,
-                                 normalize=normalize)
-            eps = run_on_seeds(env, policy, options, HELD_OUT_SEED + seed, episodes, seed)
-            env.close()
+            policy, eps = held_out_episodes(spec, preset, options, kw, episodes, seed,
+                                            normalize)
             row = {"policy": policy_name(spec), "scenario": scenario, **summarise(eps),
                    "critical_speed": float("nan"), "stable_to_top": False,
                    "mean_return": float(np.mean([e["rewards"].sum() for e in eps])),

@@ -22,16 +22,13 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-import gymnasium
 import numpy as np
 from tqdm import tqdm
 
-from agents.episodes import run_on_seeds
 from agents.metrics import episode_metrics, summarise
-from agents.scenarios import HELD_OUT_SEED, parse_scenario
+from agents.scenarios import parse_scenario
 from wagon_env.cli import run_module
 from wagon_env.config import deep_merge
-from wagon_env.envs import ENV_ID
 from wagon_env.envs.layouts import ACTIONS
 from wagon_env.envs.realism import FAULT_MODES
 
@@ -75,7 +72,7 @@ def robustness(policy_spec: str, scenarios: Sequence[str], names: Sequence[str],
                episodes: int, seed: int = 0, env_kwargs: Mapping[str, Any] | None = None,
                progress: bool = False) -> list[dict[str, Any]]:
     """One row per (scenario, condition)."""
-    from agents.evaluate import make_policy, policy_env_overrides, policy_name
+    from agents.evaluate import held_out_episodes, policy_env_overrides, policy_name
 
     table = conditions()
     rows = []
@@ -87,10 +84,7 @@ def robustness(policy_spec: str, scenarios: Sequence[str], names: Sequence[str],
             bar.set_postfix_str(f"{scenario} {name}")
             kw = deep_merge(deep_merge(dict(env_kwargs or {}), policy_env_overrides(policy_spec)),
                             {"realism": table[name]})
-            env = gymnasium.make(ENV_ID, preset=preset, **kw)
-            policy = make_policy(policy_spec, control_period=env.unwrapped.control_period)
-            eps = run_on_seeds(env, policy, options, HELD_OUT_SEED + seed, episodes, seed)
-            env.close()
+            _, eps = held_out_episodes(policy_spec, preset, options, kw, episodes, seed)
             rows.append({"policy": policy_name(policy_spec), "scenario": scenario,
                          "condition": name, **summarise(eps),
                          "safety_exceedances": int(sum(exceeds(e) for e in eps)),
