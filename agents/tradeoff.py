@@ -69,30 +69,26 @@ def settings(coarse: bool) -> list[tuple[str, str, float, float]]:
     return out
 
 
-def _policy(spec: str, cl: float, cy: float) -> tuple[Any, dict[str, Any]]:
-    if spec == "viscous":
-        return ViscousPolicy(cl, cy), {}
-    return make_policy(spec), policy_env_overrides(spec)
-
-
 def measure(spec: str, cl: float = 0.0, cy: float = 0.0, *, episodes: int = 1,
             ramp: dict[str, float] | None = None, curve_distance: float = 620.0
             ) -> dict[str, Any]:
     """Critical speed and R400-R600 curving wear of one policy (see the module doc)."""
-    policy, kw = _policy(spec, cl, cy)
-    res = critical_speed(policy, RAMP_PRESET, env_kwargs=kw, **(ramp or {}))
+    kw = {} if spec == "viscous" else policy_env_overrides(spec)
     env = gymnasium.make(ENV_ID, preset=CURVE_PRESET, **deep_merge(
         kw, {"episode": {"distance": curve_distance}}))  # to the end of the R450 curve
+    policy = (ViscousPolicy(cl, cy) if spec == "viscous" else
+              make_policy(spec, control_period=env.unwrapped.control_period))
+    res = critical_speed(policy, RAMP_PRESET, env_kwargs=kw, **(ramp or {}))
     eps = [run_zone_episode(env, policy, i, {"load_case": "kbps_laden",
                                              "track_seed": VALIDATION_SEED + i})
            for i in range(episodes)]
     env.close()
     zm = zone_metrics(eps, CURVE_ZONE)
     per_ep = [zone_metrics([e], CURVE_ZONE)["mean_Tgamma"] for e in eps]
-    stops = sum(int(np.sum(np.asarray(e["zone"]) == CURVE_ZONE) == 0) for e in eps)
-    curve_tg = [np.asarray(e["wear_lead_outer"])[np.asarray(e["zone"]) == CURVE_ZONE]
-                for e in eps]
-    cat = np.concatenate(curve_tg) if curve_tg else np.zeros(0)
+    in_curve = [np.asarray(e["zone"]) == CURVE_ZONE for e in eps]
+    stops = sum(int(not m.any()) for m in in_curve)
+    cat = np.concatenate([np.asarray(e["wear_lead_outer"])[m] for e, m in zip(eps, in_curve)])
+    guiding = np.concatenate([np.asarray(e["guiding_force"])[m] for e, m in zip(eps, in_curve)])
     # NaN: no oscillation survived at any ramp speed, the critical speed is above the start
     stable = bool(np.isnan(res["critical_speed"]))
     return {"critical_speed_kmh": res["critical_speed"] * 3.6, "stable_over_ramp": stable,
@@ -101,9 +97,8 @@ def measure(spec: str, cl: float = 0.0, cy: float = 0.0, *, episodes: int = 1,
             "min_episode_Tgamma_Nm_m": float(np.nanmin(per_ep)),
             "max_episode_Tgamma_Nm_m": float(np.nanmax(per_ep)),
             "std_Tgamma_Nm_m": float(np.std(cat)) if cat.size else float("nan"),
-            "mean_guiding_force_kN": float(np.mean(np.concatenate(
-                [np.asarray(e["guiding_force"])[np.asarray(e["zone"]) == CURVE_ZONE]
-                 for e in eps]))) * 1e-3 if cat.size else float("nan"),
+            "mean_guiding_force_kN": float(np.mean(guiding)) * 1e-3 if cat.size
+            else float("nan"),
             "curve_samples": int(zm["zone_samples"]), "curve_stops": stops,
             "per_episode_Tgamma": per_ep, "ramp": res}
 
