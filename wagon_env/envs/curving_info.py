@@ -24,9 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 from numba import njit
-from numba.typed import List
 
-from wagon_env.sim import curving as C
 from wagon_env.sim.outputs import FIELDS
 from wagon_env.track.track import N_OUT as N_TRACK_OUT
 from wagon_env.track.track import OUT_KAPPA, track_at
@@ -37,47 +35,37 @@ CURVING_INFO = ("wear_w0", "wear_w1", "wear_w2", "wear_w3", "wear_lead_outer", "
 _I_DIST = FIELDS["distance"][0]
 _I_YAW = FIELDS["ws_yaw"][0]  # leading wheelset
 _I_CB_YAW = FIELDS["cb_yaw"][0]
+_I_Y, _I_Q, _I_EDISS = FIELDS["Y"][0], FIELDS["Q"][0], FIELDS["e_diss"][0]
 
 
-@njit(cache=True)
-def _curvatures(tracks: List, slots: np.ndarray, s: np.ndarray, a: np.ndarray) -> np.ndarray:
-    """Design curvature at s, s + a, s - a of wagon k on track ``tracks[slots[k]]``: (n, 3)."""
-    out = np.empty((s.size, 3))
+@njit(cache=True, error_model="numpy")
+def wagon_curving_info(row, track, a, out):
+    """``CURVING_INFO`` of one wagon's output row into ``out`` (len(CURVING_INFO)): its
+    packed track array ``track``, ``a`` [m] half its wheelbase. The conventions of
+    ``sim/curving.py`` (outer side, outward Y, sum Y sign), applied to one sample."""
     buf = np.empty(N_TRACK_OUT)
-    for k in range(s.size):
-        arr = tracks[slots[k]]
-        for j, off in enumerate((0.0, a[k], -a[k])):
-            track_at(arr, s[k] + off, buf)
-            out[k, j] = buf[OUT_KAPPA]
-    return out
-
-
-def curvatures(tracks: List, slots: np.ndarray, rows: np.ndarray, a: np.ndarray
-               ) -> np.ndarray:
-    """(n, 3) curvature [1/m] at the carbody centre and wheelsets 0, 1 of each row; ``tracks``
-    a numba typed list of packed track arrays, ``slots`` the track of each row, ``a`` [m]
-    half the wheelbase of each wagon."""
-    return _curvatures(tracks, np.asarray(slots, dtype=np.int64),
-                       np.ascontiguousarray(rows[:, _I_DIST]),
-                       np.ascontiguousarray(a, dtype=np.float64))
-
-
-def curving_info(rows: np.ndarray, kappa: np.ndarray, a: np.ndarray) -> dict[str, np.ndarray]:
-    """(n,) arrays of ``CURVING_INFO`` for output rows (n, N_OUT) with the curvatures
-    ``kappa`` (n, 3) of :func:`curvatures` and half wheelbases ``a`` (n,) [m]."""
-    k_lead = kappa[:, 1]
-    wear = C.wear_numbers(rows)
-    outer = C.outer_sides(k_lead, rows)
-    lead_outer = outer[:, None]
-    sum_y = C.sum_y(rows, k_lead)
-    yq = C.y_over_q(rows)
-    radial_yaw = a * 0.5 * (kappa[:, 0] + k_lead)  # x_w kappa_bar of wheelset 0 (x_w = +a)
-    out = {f"wear_w{w}": wear[:, w] for w in range(4)}
-    out.update(
-        wear_lead_outer=np.take_along_axis(wear[:, 0:2], lead_outer, axis=1)[:, 0],
-        guiding_force=C.guiding_force(rows, k_lead),
-        sum_y_lead=sum_y[:, 0], sum_y_trail=sum_y[:, 1],
-        y_over_q_lead_outer=np.take_along_axis(yq[:, 0:2], lead_outer, axis=1)[:, 0],
-        yaw_lead=rows[:, _I_YAW], radial_yaw_lead=radial_yaw,
-        yaw_rel_lead=rows[:, _I_YAW] - rows[:, _I_CB_YAW] + radial_yaw)
-    return {k: np.array(v, dtype=np.float64) for k, v in out.items()}  # copies, not views
+    s = row[_I_DIST]
+    track_at(track, s + 0.0, buf)
+    k_cb = buf[OUT_KAPPA]
+    track_at(track, s + a, buf)
+    k_lead = buf[OUT_KAPPA]  # wheelset 0 at s + a
+    y_l, y_r = row[_I_Y], row[_I_Y + 1]
+    if k_lead > 0.0:  # curving.outer_sides: left curve -> right rail outer
+        outer = 1
+    elif k_lead < 0.0:
+        outer = 0
+    else:  # tangent: the wheel with the larger outward Y
+        outer = 1 if -y_r > y_l else 0
+    sign = -1.0 if k_lead > 0.0 else 1.0  # curving.sum_y: positive towards the outside
+    for w in range(4):
+        out[w] = row[_I_EDISS + w]
+    out[4] = row[_I_EDISS + outer]
+    y_out = -y_r if outer == 1 else y_l  # curving.outward_y of the leading outer wheel
+    out[5] = y_out
+    out[6] = (row[_I_Y] + row[_I_Y + 1]) * sign
+    out[7] = (row[_I_Y + 2] + row[_I_Y + 3]) * sign
+    out[8] = y_out / max(row[_I_Q + outer], 1.0)
+    radial_yaw = a * 0.5 * (k_cb + k_lead)  # x_w kappa_bar of wheelset 0 (x_w = +a)
+    out[9] = row[_I_YAW]
+    out[10] = radial_yaw
+    out[11] = row[_I_YAW] - row[_I_CB_YAW] + radial_yaw

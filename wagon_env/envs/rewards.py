@@ -1,4 +1,5 @@
-"""Reward terms and derailment criteria of the damping env, for N wagons at once.
+"""Reward terms and derailment criteria of the damping env: njit functions of one wagon's
+output sample (the fused control step, ``envs/fused.py``, calls them per wagon).
 
 Reward = -(w_h hunting + w_a carbody_acc + w_f track_force + w_u effort + w_w wear
 + w_t termination),
@@ -36,11 +37,14 @@ offset from its rail beyond ``flange_climb_offset`` (flange climbing).
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numba import literal_unroll, njit
+from numba.core.errors import NumbaExperimentalFeatureWarning
 
 from wagon_env.envs.observations import force_reference
 from wagon_env.sim import layout as L
@@ -53,8 +57,31 @@ NONE, Y_OVER_Q, WHEEL_LIFT, FLANGE_CLIMB, NUMERICAL = range(len(REASONS))
 #: running-safety figures of every sample (``RewardModel.diagnostics``), in ``info``
 DIAGNOSTICS = ("y_over_q_max", "sum_y_max", "q_min_ratio", "ws_y_max", "cb_acc_y_max")
 
-TermFunction = Callable[[np.ndarray, np.ndarray, Mapping[str, np.ndarray], Mapping[str, Any]],
-                        np.ndarray]
+#: one wagon's term: ``compute(row, x, const, settings) -> float``, an njit function of its
+#: output row, its state, its ``C_*`` constants and the model's ``S_*`` settings vector
+TermFunction = Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray], float]
+
+# --- per-wagon episode constants (``RewardModel.episode_constants``), one row per wagon -----
+C_INV_YLIM = 0                       # 1 / Prud'homme limit alpha (10 kN + 2 Q0 / 3) [1/N]
+C_INV_FREF = 1                       # 1 / actuator force limit of damper j [1/N], 6 entries
+C_Q_LIFT = C_INV_FREF + L.N_DAMPER   # wheel-lift threshold, wheel_lift_fraction Q0 [N]
+C_SEMI = C_Q_LIFT + 1                # 1.0 when the dampers are semi-active, else 0.0
+N_CONST = C_SEMI + 1
+# --- the model's settings vector (``RewardModel.vector``) ----------------------------------
+S_INV_HUNT2 = 0       # 1 / hunting_reference^2 [1/m^2]
+S_INV_ACC2 = 1        # 1 / carbody_acc_reference^2 [s^4/m^2]
+S_INV_WEAR = 2        # 1 / wear_reference [1/N]
+S_POWER = 3           # 1.0: effort in the power form, 0.0: the force form
+S_VREF = 4            # velocity_reference [m/s]
+S_CLIP = 5            # term_clip [-]
+S_YQ_LIMIT = 6        # termination.y_over_q_limit [-]
+S_YQ_DISTANCE = 7     # termination.y_over_q_distance [m]
+S_LIFT_DISTANCE = 8   # termination.wheel_lift_distance [m]
+S_CLIMB = 9           # termination.flange_climb_offset [m]
+N_SETTINGS = 10
+_N_WS, _N_WHEEL, _N_DAMPER, _D0 = L.N_WS, L.N_WHEEL, L.N_DAMPER, L.D0
+(_RAIL_DY, _ACC_Y, _Y, _Q, _EDISS, _DAMP_F, _DAMP_V) = (
+    O.O_RAIL_DY, O.O_ACC_Y, O.O_Y, O.O_Q, O.O_EDISS, O.O_DAMP_F, O.O_DAMP_V)
 
 
 @dataclass(frozen=True)
@@ -71,9 +98,9 @@ class Setting:
 
 @dataclass(frozen=True)
 class RewardTerm:
-    """One reward term: ``compute(rows, x, const, reward) -> (N,)`` dimensionless (``None``:
-    set by the env, the termination term), its normalising reference in words, its default
-    weight and the ``reward`` settings it reads."""
+    """One reward term: ``compute`` (a :data:`TermFunction`, dimensionless, one wagon;
+    ``None``: set by the env, the termination term), its normalising reference in words,
+    its default weight and the ``reward`` settings it reads."""
 
     name: str
     weight: float
@@ -83,48 +110,50 @@ class RewardTerm:
     settings: tuple[Setting, ...] = ()
 
 
-def _row_mean(a: np.ndarray) -> np.ndarray:
-    """Mean over the columns, summed left to right (no BLAS: bit for bit the same for one
-    wagon and for a batch)."""
-    total = a[:, 0]
-    for k in range(1, a.shape[1]):
-        total = total + a[:, k]
-    return total / a.shape[1]
+# Means and sums run left to right over the wheelsets / wheels / dampers.
+@njit(cache=True, error_model="numpy")
+def _hunting(row, x, c, s):
+    total = 0.0
+    for w in range(_N_WS):
+        y = 0.5 * (row[_RAIL_DY + 2 * w] + row[_RAIL_DY + 2 * w + 1])  # outputs.wheelset_lateral
+        total = y * y if w == 0 else total + y * y
+    return total / _N_WS * s[S_INV_HUNT2]
 
 
-def _hunting(rows: np.ndarray, x: np.ndarray, const: Mapping[str, np.ndarray],
-             reward: Mapping[str, Any]) -> np.ndarray:
-    return _row_mean(O.wheelset_lateral(rows) ** 2) * (1.0 / reward["hunting_reference"] ** 2)
+@njit(cache=True, error_model="numpy")
+def _carbody_acc(row, x, c, s):
+    total = 0.0
+    for w in range(_N_WS):
+        a = row[_ACC_Y + w]
+        total = a * a if w == 0 else total + a * a
+    return total / _N_WS * s[S_INV_ACC2]
 
 
-def _carbody_acc(rows: np.ndarray, x: np.ndarray, const: Mapping[str, np.ndarray],
-                 reward: Mapping[str, Any]) -> np.ndarray:
-    return _row_mean(rows[:, O.S_ACC_Y] ** 2) * (1.0 / reward["carbody_acc_reference"] ** 2)
+@njit(cache=True, error_model="numpy")
+def _track_force(row, x, c, s):
+    total = 0.0
+    for w in range(_N_WS):
+        f = (row[_Y + 2 * w] + row[_Y + 2 * w + 1]) * c[C_INV_YLIM]  # outputs.sum_y / limit
+        total = f * f if w == 0 else total + f * f
+    return total / _N_WS
 
 
-def _track_force(rows: np.ndarray, x: np.ndarray, const: Mapping[str, np.ndarray],
-                 reward: Mapping[str, Any]) -> np.ndarray:
-    return _row_mean((O.sum_y(rows) * const["inv_ylim"][:, None]) ** 2)
+@njit(cache=True, error_model="numpy")
+def _wear(row, x, c, s):
+    total = row[_EDISS]
+    for k in range(1, _N_WHEEL):
+        total = total + row[_EDISS + k]
+    return total * s[S_INV_WEAR]
 
 
-def _wear(rows: np.ndarray, x: np.ndarray, const: Mapping[str, np.ndarray],
-          reward: Mapping[str, Any]) -> np.ndarray:
-    e = rows[:, O.S_EDISS]
-    total = e[:, 0]
-    for k in range(1, e.shape[1]):  # left to right: the same bits for one wagon and N
-        total = total + e[:, k]
-    return total * (1.0 / reward["wear_reference"])
-
-
-def _effort(rows: np.ndarray, x: np.ndarray, const: Mapping[str, np.ndarray],
-            reward: Mapping[str, Any]) -> np.ndarray:
-    f_act = np.where(const["semi"][:, None], rows[:, O.S_DAMP_F],
-                     x[:, L.D0:L.D0 + L.N_DAMPER]) * const["inv_fref"]
-    if reward["effort"] == "power":
-        e = np.abs(f_act * rows[:, O.S_DAMP_V]) / reward["velocity_reference"]
-    else:
-        e = f_act * f_act
-    return _row_mean(e)
+@njit(cache=True, error_model="numpy")
+def _effort(row, x, c, s):
+    total = 0.0
+    for j in range(_N_DAMPER):
+        f = (row[_DAMP_F + j] if c[C_SEMI] != 0.0 else x[_D0 + j]) * c[C_INV_FREF + j]
+        e = abs(f * row[_DAMP_V + j]) / s[S_VREF] if s[S_POWER] != 0.0 else f * f
+        total = e if j == 0 else total + e
+    return total / _N_DAMPER
 
 
 #: the reward terms, in the order of the reward sum and of ``info["reward_<term>"]``
@@ -185,81 +214,141 @@ def terms_table() -> str:
     return "\n".join(lines)
 
 
+# the term functions share one signature, so numba types their tuple as first-class functions
+warnings.filterwarnings("ignore", "First-class function type feature is experimental",
+                        NumbaExperimentalFeatureWarning)
+#: the njit term functions of the computed terms, and their columns in ``TERMS``
+TERM_FUNCTIONS = tuple(t.compute for t in REWARD_TERMS if t.compute is not None)
+COMPUTED = tuple(k for k, t in enumerate(REWARD_TERMS) if t.compute is not None)
+_N_TERMS = len(TERMS)
+
+
+@njit(cache=True, error_model="numpy")
+def wagon_terms(row, x, c, s, out):
+    """Every term of one wagon into ``out`` (len(TERMS)): the computed ones clipped at
+    ``term_clip``, the env's (termination) 0."""
+    for k in range(out.size):
+        out[k] = 0.0
+    j = 0
+    for compute in literal_unroll(TERM_FUNCTIONS):
+        v = compute(row, x, c, s)
+        out[COMPUTED[j]] = s[S_CLIP] if v > s[S_CLIP] else v  # NaN stays NaN (np.minimum)
+        j += 1
+
+
+@njit(cache=True, error_model="numpy")
+def wagon_reward(weights, terms):
+    """-(w_0 t_0 + ... + w_n t_n), summed left to right."""
+    total = weights[0] * terms[0]
+    for k in range(1, _N_TERMS):
+        total = total + weights[k] * terms[k]
+    return -total
+
+
+@njit(cache=True, error_model="numpy")
+def wagon_check(row, ds, c, s, yq_count, lift_count):
+    """Termination code (``REASONS`` index) of one wagon's sample; ``yq_count`` and
+    ``lift_count`` (N_WHEEL,) count the consecutive samples above the criteria (in place).
+
+    A criterion that must hold over a distance D fires once the samples over the limit
+    span D of travel: (count - 1) ds >= D, ds the distance run per control step.
+    """
+    span = ds * 1.000001
+    climb = lifted = nadal = False
+    for w in range(_N_WHEEL):
+        q = row[_Q + w]
+        y = row[_Y + w] * (1.0 if w % 2 == 0 else -1.0)  # outputs.OUTWARD
+        yq_count[w] = yq_count[w] + 1 if y / max(q, 1.0) > s[S_YQ_LIMIT] else 0
+        lift_count[w] = lift_count[w] + 1 if q < c[C_Q_LIFT] else 0
+        if abs(row[_RAIL_DY + w]) > s[S_CLIMB]:
+            climb = True
+        if lift_count[w] > 0 and (lift_count[w] - 1) * span >= s[S_LIFT_DISTANCE]:
+            lifted = True
+        if yq_count[w] > 0 and (yq_count[w] - 1) * span >= s[S_YQ_DISTANCE]:
+            nadal = True
+    if nadal:
+        return Y_OVER_Q
+    if lifted:
+        return WHEEL_LIFT
+    if climb:
+        return FLANGE_CLIMB
+    return NONE
+
+
+@njit(cache=True, error_model="numpy")
+def wagon_diagnostics(row, q0, out):
+    """``DIAGNOSTICS`` of one wagon's sample into ``out`` (len(DIAGNOSTICS)), ``q0`` [N] its
+    static wheel load."""
+    yq_max = sy_max = wsy_max = acc_max = -np.inf
+    q_min = np.inf
+    for w in range(_N_WHEEL):
+        q = row[_Q + w]
+        yq_max = max(yq_max, row[_Y + w] * (1.0 if w % 2 == 0 else -1.0) / max(q, 1.0))
+        q_min = min(q_min, q)
+    for w in range(_N_WS):
+        sy_max = max(sy_max, abs(row[_Y + 2 * w] + row[_Y + 2 * w + 1]))
+        wsy_max = max(wsy_max, abs(0.5 * (row[_RAIL_DY + 2 * w] + row[_RAIL_DY + 2 * w + 1])))
+        acc_max = max(acc_max, abs(row[_ACC_Y + w]))
+    out[0], out[1], out[2], out[3], out[4] = yq_max, sy_max, q_min / q0, wsy_max, acc_max
+
+
 class RewardModel:
     """Reward terms and termination criteria configured by a preset's ``reward`` and
-    ``termination`` blocks."""
+    ``termination`` blocks; the per-wagon work is in the njit functions above, these
+    methods apply them to (n, ...) arrays."""
 
     def __init__(self, reward: Mapping[str, Any], termination: Mapping[str, Any]) -> None:
         self.settings = dict(reward)
         self.weights = np.array([float(reward["weights"][k]) for k in TERMS])
         self.alpha = float(reward["prudhomme_alpha"])
         self.clip = float(reward["term_clip"])
-        self._computed = [(k, t.compute) for k, t in enumerate(REWARD_TERMS)
-                          if t.compute is not None]
-        self._clipped = np.array([k for k, _ in self._computed])
-        self.yq_limit = float(termination["y_over_q_limit"])
-        self.yq_distance = float(termination["y_over_q_distance"])
         self.lift_fraction = float(termination["wheel_lift_fraction"])
-        self.lift_distance = float(termination["wheel_lift_distance"])
-        self.climb = float(termination["flange_climb_offset"])
+        v = np.zeros(N_SETTINGS)
+        v[S_INV_HUNT2] = 1.0 / reward["hunting_reference"] ** 2
+        v[S_INV_ACC2] = 1.0 / reward["carbody_acc_reference"] ** 2
+        v[S_INV_WEAR] = 1.0 / reward["wear_reference"]
+        v[S_POWER] = 1.0 if reward["effort"] == "power" else 0.0
+        v[S_VREF] = reward["velocity_reference"]
+        v[S_CLIP] = self.clip
+        v[S_YQ_LIMIT] = termination["y_over_q_limit"]
+        v[S_YQ_DISTANCE] = termination["y_over_q_distance"]
+        v[S_LIFT_DISTANCE] = termination["wheel_lift_distance"]
+        v[S_CLIMB] = termination["flange_climb_offset"]
+        #: the settings vector the njit functions read (``S_*``)
+        self.vector = v
 
-    def episode_constants(self, P: np.ndarray) -> dict[str, np.ndarray]:
-        """Per-wagon references that depend on the episode's parameters (N rows)."""
+    def episode_constants(self, P: np.ndarray) -> np.ndarray:
+        """(n, N_CONST) per-wagon references that depend on the episode's parameters."""
         q0 = P[:, p.Q0]
-        return {"inv_ylim": 1.0 / (self.alpha * (1.0e4 + 2.0 * q0 / 3.0)),
-                "inv_fref": 1.0 / force_reference(P), "q_lift": self.lift_fraction * q0,
-                "semi": P[:, p.D_MODE] == p.DAMPER_SEMI}
+        c = np.empty((P.shape[0], N_CONST))
+        c[:, C_INV_YLIM] = 1.0 / (self.alpha * (1.0e4 + 2.0 * q0 / 3.0))
+        c[:, C_INV_FREF:C_INV_FREF + L.N_DAMPER] = 1.0 / force_reference(P)
+        c[:, C_Q_LIFT] = self.lift_fraction * q0
+        c[:, C_SEMI] = P[:, p.D_MODE] == p.DAMPER_SEMI
+        return c
 
-    def terms(self, rows: np.ndarray, x: np.ndarray, const: Mapping[str, np.ndarray]
-              ) -> np.ndarray:
-        """(N, len(TERMS)) reward terms (the env sets the termination column), clipped at
-        ``term_clip``."""
-        t = np.zeros((rows.shape[0], len(TERMS)))
-        for k, compute in self._computed:
-            t[:, k] = compute(rows, x, const, self.settings)
-        t[:, self._clipped] = np.minimum(t[:, self._clipped], self.clip)
+    def terms(self, rows: np.ndarray, x: np.ndarray, const: np.ndarray) -> np.ndarray:
+        """(n, len(TERMS)) reward terms (the env sets the termination column)."""
+        t = np.zeros((rows.shape[0], _N_TERMS))
+        for i in range(rows.shape[0]):
+            wagon_terms(rows[i], x[i], const[i], self.vector, t[i])
         return t
 
     def reward(self, terms: np.ndarray) -> np.ndarray:
-        """(N,) reward = -(w_0 t_0 + ... + w_n t_n), summed left to right (no BLAS, so a
-        batch of N gives bit for bit the rewards of N single wagons)."""
-        w = self.weights
-        total = w[0] * terms[:, 0]
-        for k in range(1, len(TERMS)):
-            total = total + w[k] * terms[:, k]
-        return -total
+        """(n,) reward = -(w_0 t_0 + ... + w_n t_n)."""
+        return np.array([wagon_reward(self.weights, t) for t in terms])
 
-    def check(self, rows: np.ndarray, ds: np.ndarray, const: Mapping[str, np.ndarray],
+    def check(self, rows: np.ndarray, ds: np.ndarray, const: np.ndarray,
               yq_count: np.ndarray, lift_count: np.ndarray) -> np.ndarray:
-        """(N,) termination code (``REASONS`` index) of each wagon; ``yq_count`` and
-        ``lift_count`` (N, N_WHEEL) count the consecutive samples above the criteria (in
-        place).
-
-        A criterion that must hold over a distance D fires once the samples over the limit
-        span D of travel: (count - 1) ds >= D, ds the distance run per control step.
-        """
-        q = rows[:, O.S_Q]
-        over = O.y_over_q(rows) > self.yq_limit
-        yq_count[:] = np.where(over, yq_count + 1, 0)
-        lift = q < const["q_lift"][:, None]
-        lift_count[:] = np.where(lift, lift_count + 1, 0)
-        span = ds[:, None] * 1.000001
-        code = np.zeros(rows.shape[0], dtype=np.int64)
-        climb = np.abs(rows[:, O.S_RAIL_DY]).max(axis=1) > self.climb
-        code[climb] = FLANGE_CLIMB
-        lifted = ((lift_count > 0) & ((lift_count - 1) * span >= self.lift_distance)).any(axis=1)
-        code[lifted] = WHEEL_LIFT
-        nadal = ((yq_count > 0) & ((yq_count - 1) * span >= self.yq_distance)).any(axis=1)
-        code[nadal] = Y_OVER_Q
-        return code
+        """(n,) termination codes (:func:`wagon_check` per row; the counts in place)."""
+        return np.array([wagon_check(rows[i], float(ds[i]), const[i], self.vector,
+                                     yq_count[i], lift_count[i])
+                         for i in range(rows.shape[0])], dtype=np.int64)
 
     @staticmethod
     def diagnostics(rows: np.ndarray, P: np.ndarray) -> dict[str, np.ndarray]:
-        """(N,) running-safety figures of the sample (``DIAGNOSTICS``), for ``info``."""
-        return {
-            "y_over_q_max": O.y_over_q(rows).max(axis=1),
-            "sum_y_max": np.abs(O.sum_y(rows)).max(axis=1),
-            "q_min_ratio": rows[:, O.S_Q].min(axis=1) / P[:, p.Q0],
-            "ws_y_max": np.abs(O.wheelset_lateral(rows)).max(axis=1),
-            "cb_acc_y_max": np.abs(rows[:, O.S_ACC_Y]).max(axis=1),
-        }
+        """(n,) running-safety figures of the samples (``DIAGNOSTICS``)."""
+        out = np.empty((rows.shape[0], len(DIAGNOSTICS)))
+        for i in range(rows.shape[0]):
+            wagon_diagnostics(rows[i], P[i, p.Q0], out[i])
+        return {k: out[:, j] for j, k in enumerate(DIAGNOSTICS)}

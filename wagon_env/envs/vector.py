@@ -2,9 +2,10 @@
 
 A native Gymnasium ``VectorEnv`` (``gymnasium.make_vec(ENV_ID, num_envs=N)`` picks it through
 the ``vector_entry_point``). Episode drawing, observations, rewards and termination are the
-single env's code applied to (N, ...) arrays; the physics of all N wagons advances in one call
-of ``wagon_env.sim.batch.step_batch`` (prange over the wagons). Sub-env ``i`` seeded with
-``seed + i`` gives bit for bit the trajectory of ``WagonDampingEnv`` reset with that seed.
+single env's: both are the batched core (``envs/core.py``), here with ``num_envs`` members,
+and all N wagons advance, measure and evaluate in one compiled call (``envs/fused.py``, prange
+over the wagons). Sub-env ``i`` seeded with ``seed + i`` gives bit for bit the trajectory of
+``WagonDampingEnv`` reset with that seed, whatever the number of numba threads.
 
 Autoreset: Gymnasium 1.x ``NEXT_STEP`` by default (the step after an episode ends resets
 that sub-env, ignores its action and returns its reset observation with reward 0);
@@ -23,21 +24,16 @@ import numpy as np
 from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
-from numba.typed import List
 
-from wagon_env.envs import observations as obs_mod
-from wagon_env.envs import realism
-from wagon_env.envs.damping import INFO_DIAGNOSTICS, configure, episode_steps, step_diagnostics
-from wagon_env.envs.inputs import check_actions, check_options
-from wagon_env.envs.layouts import ACTIONS
-from wagon_env.envs.rewards import INFO_TERMS, NONE, NUMERICAL, REASONS, TERM_INDEX
-from wagon_env.sim import layout as L
-from wagon_env.sim import outputs as O
-from wagon_env.sim.batch import step_batch
-from wagon_env.vehicle import pindex as p
-from wagon_env.vehicle.parts import memory_size
+from wagon_env.envs import fused
+from wagon_env.envs.core import INFO_DIAGNOSTICS, INFO_HEAD, DampingCore
+from wagon_env.envs.inputs import check_options
+from wagon_env.envs.rewards import REASONS
 
 _REASONS = np.array(REASONS, dtype=object)
+_FROM_CORE = ("preset", "factory", "model", "reward_weights", "control_period", "n_substeps",
+              "dt", "full", "observation_names", "observation_structure", "action_names",
+              "realism_spec")
 
 
 def _item(value: Any) -> Any:
@@ -62,42 +58,19 @@ class WagonDampingVectorEnv(VectorEnv):
         self.autoreset_mode = AutoresetMode(autoreset_mode)
         self.metadata = {**self.metadata, "autoreset_mode": self.autoreset_mode}
         self.num_envs = num_envs
-        self.single_action_space, self.single_observation_space = configure(
-            self, preset, kwargs, overrides)
-        self.dt = self.factory.dt
+        self.core = DampingCore(num_envs, preset, kwargs, overrides)
+        for name in _FROM_CORE:
+            setattr(self, name, getattr(self.core, name))
+        self.single_action_space = self.core.action_space
+        self.single_observation_space = self.core.observation_space
         self.action_space = batch_space(self.single_action_space, num_envs)
         self.observation_space = batch_space(self.single_observation_space, num_envs)
-        n = num_envs
-        self._x = np.zeros((n, L.N_STATE))
-        self._clock = np.zeros((n, 3))
-        self._P = np.zeros((n, p.N_PARAMS))
-        self._mem = np.zeros((n, memory_size()))
-        self._cmd = np.zeros((n, ACTIONS.size))
-        self._rows = np.zeros((n, O.N_OUT))
-        self._status = np.zeros(n, dtype=np.int64)
-        self._geo = List()
-        self._creep = List()
-        self._track = List()
-        self._x_static = np.zeros((n, L.N_STATE))
-        d_obs = self.single_observation_space.shape[0]
-        self._inv_scale = np.ones((n, L.N_STATE if self.full else d_obs))
-        self._last_obs = np.zeros((n, d_obs), dtype=np.float32)
-        self._action = np.zeros((n, ACTIONS.size))
-        self._v_prev = np.zeros((n, L.N_WS))
-        self._yq_count = np.zeros((n, L.N_WHEEL), dtype=np.int64)
-        self._lift_count = np.zeros((n, L.N_WHEEL), dtype=np.int64)
-        self._k = np.zeros(n, dtype=np.int64)
-        self._max_steps = np.ones(n, dtype=np.int64)
-        self._ds = np.ones(n)
-        self._done = np.zeros(n, dtype=bool)
-        self._started = np.zeros(n, dtype=bool)
-        self._rngs: list[np.random.Generator | None] = [None] * n
-        self.episodes: list[dict[str, Any]] = [{} for _ in range(n)]
-        self._const: dict[str, np.ndarray] = {}
-        #: sim-to-real layer (``envs/realism.py``); None when every option is off
-        self._real = realism.make(self.realism_spec, n, d_obs, self.control_period, self.full,
-                                  obs_mod.bounds(self.full))
-        self._fref = np.zeros((n, ACTIONS.size))
+        self._rngs: list[np.random.Generator | None] = [None] * num_envs
+
+    @property
+    def episodes(self) -> list[dict[str, Any]]:
+        """Each sub-env's episode parameters."""
+        return self.core.episodes
 
     # ------------------------------------------------------------------ reset
     def reset(self, *, seed: int | Sequence[int | None] | None = None,
@@ -131,135 +104,52 @@ class WagonDampingVectorEnv(VectorEnv):
             per_env = [check_options(o) or None for o in options]
             if len(per_env) != n:
                 raise ValueError(f"options list length {len(per_env)} must equal num_envs = {n}")
-        infos: dict[str, Any] = {}
-        for i in np.flatnonzero(mask):
-            info = self._reset_slot(int(i), seeds[i], per_env[i])
-            infos = self._add_info(infos, info, int(i))
-        self._const = self.model.episode_constants(self._P)
-        return self._last_obs.copy(), infos
+        ids = [int(i) for i in np.flatnonzero(mask)]
+        infos = self._reset_members(ids, [seeds[i] for i in ids], [per_env[i] for i in ids])
+        return self.core.obs.copy(), infos
 
-    def _reset_slot(self, i: int, seed: int | None, options: Mapping[str, Any] | None
-                    ) -> dict[str, Any]:
-        if seed is not None or self._rngs[i] is None:
-            self._rngs[i], _ = seeding.np_random(seed)
-        params, sim, x_static = self.factory.episode(self._rngs[i], options)
-        self._x[i] = sim.x
-        self._clock[i] = sim.clock
-        self._P[i] = sim.P
-        self._mem[i] = sim.mem
-        if len(self._track) == 0:  # first reset: typed lists of the right item types
-            for _ in range(self.num_envs):
-                self._geo.append(sim.contact.geo)
-                self._creep.append(sim.contact.creep)
-                self._track.append(sim.track.array)
-        self._geo[i] = sim.contact.geo
-        self._creep[i] = sim.contact.creep
-        self._track[i] = sim.track.array
-        sl = slice(i, i + 1)
-        P = self._P[sl]
-        self._x_static[i] = x_static
-        self._inv_scale[i] = obs_mod.inverse_scale(P, self.full)[0]
-        speed = float(params["speed"])
-        self._ds[i] = speed * self.control_period
-        self._max_steps[i] = episode_steps(self.preset["episode"]["duration"],
-                                           self.preset["episode"]["distance"], speed,
-                                           self.control_period)
-        self._k[i] = 0
-        self._done[i] = False
-        self._started[i] = True
-        self._action[i] = 0.0
-        self._cmd[i] = 0.0
-        self._v_prev[i] = sim.x[obs_mod.WS_VY]
-        self._yq_count[i] = 0
-        self._lift_count[i] = 0
-        row = sim.measure()[None, :]
-        self._last_obs[i] = self._observe(sl, row, np.zeros((1, L.N_WS)))[0]
-        if self._real is not None:
-            self._rows[i] = row[0]  # the stroke rates the first command's fallback reads
-            self._fref[i] = obs_mod.force_reference(P)[0]
-            params["realism"] = self._real.reset_slot(i, self._rngs[i], self._inv_scale[i])
-            self._last_obs[i] = self._real.observe(np.array([i]), self._last_obs[i][None])[0]
-        self.episodes[i] = params
-        return {"episode_params": dict(params), "time": sim.time, "distance": sim.distance,
-                "speed": speed, "max_steps": int(self._max_steps[i])}
+    def _reset_members(self, ids: list[int], seeds: list[int | None],
+                       options: list[Mapping[str, Any] | None],
+                       infos: dict[str, Any] | None = None) -> dict[str, Any]:
+        for i, seed in zip(ids, seeds):
+            if seed is not None or self._rngs[i] is None:
+                self._rngs[i], _ = seeding.np_random(seed)
+        infos = {} if infos is None else infos
+        for i, info in zip(ids, self.core.reset_members(ids, [self._rngs[i] for i in ids],
+                                                        options)):
+            infos = self._add_info(infos, info, i)
+        return infos
 
     # ------------------------------------------------------------------ step
     def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
                                           dict[str, Any]]:
-        n = self.num_envs
-        if not self._started.all():
+        core, n = self.core, self.num_envs
+        if not core.started.all():
             raise RuntimeError("call reset() before step()")
-        a = self._check_actions(actions)
-        clipped = (a < -1.0).any(axis=1) | (a > 1.0).any(axis=1)
-        if clipped.any():
-            if self.preset["action_bounds"] == "raise":
-                raise ValueError(f"actions of sub-envs {np.flatnonzero(clipped).tolist()} are "
-                                 "outside the action space [-1, 1]")
-            np.clip(a, -1.0, 1.0, out=a)
-        infos: dict[str, Any] = {}
+        a, clipped = core.check_actions(actions, (n, core.action_space.shape[0]))
         resetting = np.zeros(n, dtype=bool)
         if self.autoreset_mode == AutoresetMode.NEXT_STEP:
-            resetting = self._done.copy()
-        elif self.autoreset_mode == AutoresetMode.DISABLED and self._done.any():
-            raise RuntimeError(f"sub-envs {np.flatnonzero(self._done).tolist()} have ended; "
+            resetting = core.done.copy()
+        elif self.autoreset_mode == AutoresetMode.DISABLED and core.done.any():
+            raise RuntimeError(f"sub-envs {np.flatnonzero(core.done).tolist()} have ended; "
                                "reset them with options={'reset_mask': mask} (autoreset "
                                "disabled)")
         active = ~resetting
         rewards = np.zeros(n)
         terminated = np.zeros(n, dtype=bool)
         truncated = np.zeros(n, dtype=bool)
-        obs = self._last_obs.copy()
+        infos: dict[str, Any] = {}
         if active.any():
-            if self._real is None:
-                self._cmd[active] = a[active]
-            else:
-                act = np.flatnonzero(active)
-                self._cmd[act] = self._real.command(act, a[act], self._k[act] + 1,
-                                                    self._rows[act][:, O.S_DAMP_V],
-                                                    self._fref[act])
-            step_batch(self._x, self._clock, self.n_substeps, self.dt, self._P, self._mem,
-                       self._geo, self._creep, self._track, self._cmd, active, self._rows,
-                       self._status)
-            ids = np.flatnonzero(active)
-            # all active (the usual case): views instead of fancy-indexed copies
-            sel: Any = slice(None) if ids.size == n else ids
-            failed = self._status[sel] != 0
-            rows = self._rows[sel]
-            x = self._x[sel]
-            const = self._const if ids.size == n else {k: v[ids] for k, v in
-                                                        self._const.items()}
-            v = x[:, obs_mod.WS_VY]
-            box_acc = (v - self._v_prev[sel]) / self.control_period
-            self._v_prev[sel] = v
-            self._action[sel] = a[sel]
-            terms = self.model.terms(rows, x, const)
-            yq, lift = self._yq_count[sel], self._lift_count[sel]
-            code = self.model.check(rows, self._ds[sel], const, yq, lift)
-            self._yq_count[sel], self._lift_count[sel] = yq, lift
-            o = self._observe(sel, rows, box_acc, x)
-            if self._real is not None:
-                o = self._real.observe(ids, o)
-            diag = step_diagnostics(self.model, rows, self._P[sel], self._track, ids)
-            if failed.any():
-                terms[failed] = 0.0
-                code[failed] = NUMERICAL
-                o[failed] = self._last_obs[ids[failed]]
-                for val in diag.values():
-                    val[failed] = np.nan
-            self._k[sel] += 1
-            k = self._k[sel]
-            term = code != NONE
-            trunc = ~term & (k >= self._max_steps[sel])
-            terms[term, TERM_INDEX["termination"]] = (self._max_steps[sel] - k + 1)[term]
-            rewards[sel] = self.model.reward(terms)
-            terminated[sel] = term
-            truncated[sel] = trunc
-            obs[sel] = o
-            self._last_obs[sel] = o
-            self._done[sel] = term | trunc
-            infos.update(self._step_info(ids, terms, code, clipped[sel], diag))
+            all_active = bool(active.all())
+            core.step(a, None if all_active else active)
+            ids = np.arange(n) if all_active else np.flatnonzero(active)
+            rewards[ids] = core.reward[ids]
+            terminated[ids] = core.terminated[ids]
+            truncated[ids] = core.truncated[ids]
+            infos = self._step_info(ids, clipped[ids])
+        obs = core.obs.copy()
         if self.autoreset_mode == AutoresetMode.SAME_STEP:
-            for i in np.flatnonzero(self._done):
+            for i in np.flatnonzero(core.done):
                 final_info = {k: _item(v[i]) for k, v in infos.items()
                               if not k.startswith("_") and infos["_" + k][i]}
                 for k in final_info:
@@ -267,54 +157,41 @@ class WagonDampingVectorEnv(VectorEnv):
                 infos = self._add_info(infos, {"final_obs": obs[i].copy(),
                                                "final_info": final_info}, int(i))
                 resetting[i] = True
-        for i in np.flatnonzero(resetting):
-            info = self._reset_slot(int(i), None, None)
-            obs[i] = self._last_obs[i]
-            infos = self._add_info(infos, info, int(i))
         if resetting.any():
-            self._const = self.model.episode_constants(self._P)
+            ids = [int(i) for i in np.flatnonzero(resetting)]
+            infos = self._reset_members(ids, [None] * len(ids), [None] * len(ids), infos)
+            obs[ids] = core.obs[ids]
         return obs, rewards, terminated, truncated, infos
 
-    def _step_info(self, idx: np.ndarray, terms: np.ndarray, code: np.ndarray,
-                   clipped: np.ndarray, diag: Mapping[str, np.ndarray]) -> dict[str, Any]:
-        n = self.num_envs
+    def _step_info(self, ids: np.ndarray, clipped: np.ndarray) -> dict[str, Any]:
+        """The step ``infos`` of the members ``ids`` (Gymnasium's per-key arrays + masks)."""
+        core, n = self.core, self.num_envs
         mask = np.zeros(n, dtype=bool)
-        mask[idx] = True
+        mask[ids] = True
+        cols = np.zeros((fused.N_INFO, n))
+        cols[:, ids] = core.info[ids].T
         out: dict[str, Any] = {}
 
-        def put(key: str, values: np.ndarray, dtype: Any) -> None:
-            arr = np.zeros(n, dtype=dtype) if dtype is not object else np.full(n, None, object)
-            arr[idx] = values
-            out[key] = arr
+        def put(key: str, values: np.ndarray) -> None:
+            out[key] = values
             out["_" + key] = mask.copy()
 
-        for j, key in enumerate(INFO_TERMS):
-            put(key, terms[:, j], np.float64)
-        put("time", self._clock[idx, 0], np.float64)
-        put("distance", self._clock[idx, 1], np.float64)
-        put("speed", self._P[idx, p.SPEED], np.float64)
-        put("termination_reason", _REASONS[code], object)
-        fail = np.full(code.shape, "", dtype=object)
-        bad = code == NUMERICAL
-        if bad.any():
-            fail[bad] = [f"integrator status {int(st)} (non-finite state or a wheel beyond the "
-                         "contact range)" for st in self._status[idx][bad]]
-        put("failure", fail, object)
-        put("action_clipped", clipped, bool)
-        for key in INFO_DIAGNOSTICS:
-            put(key, diag[key], np.float64)
+        for j, key in enumerate(INFO_HEAD):
+            put(key, cols[j])
+        reasons = np.full(n, None, object)
+        reasons[ids] = _REASONS[core.code[ids]]
+        put("termination_reason", reasons)
+        fail = np.full(n, None, object)
+        fail[ids] = ""
+        for i, text in core.failures.items():
+            fail[i] = text
+        put("failure", fail)
+        flags = np.zeros(n, dtype=bool)
+        flags[ids] = clipped
+        put("action_clipped", flags)
+        for j, key in enumerate(INFO_DIAGNOSTICS, start=fused.I_DIAG):
+            put(key, cols[j])
         return out
 
-    # ------------------------------------------------------------------ helpers
-    def _check_actions(self, actions: Any) -> np.ndarray:
-        return check_actions(actions, (self.num_envs, ACTIONS.size),
-                             self.preset["action_bounds"], "actions")[0]
-
-    def _observe(self, idx: Any, rows: np.ndarray, box_acc: np.ndarray,
-                 x: np.ndarray | None = None) -> np.ndarray:
-        return obs_mod.observe(self.full, rows, self._x[idx] if x is None else x, box_acc,
-                               self._x_static[idx], self._inv_scale[idx], self._P[idx],
-                               self._action[idx], self._low64, self._high64)
-
     def close_extras(self, **kwargs: Any) -> None:
-        self._geo = self._creep = self._track = None  # type: ignore[assignment]
+        self.core.geo = self.core.creep = self.core.track = None  # type: ignore[assignment]

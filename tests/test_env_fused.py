@@ -1,0 +1,63 @@
+"""The fused control step (issue 14 items 3-4): the env as before, bit for bit, one compiled
+call per step; batch members equal to single envs for any thread count."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import env_reference as R
+
+REF = np.load(R.PATH)
+
+
+@pytest.mark.parametrize("name", list(R.CASES))
+def test_single_env_reproduces_the_reference_trajectory(name: str) -> None:
+    """Observations, rewards, terminations and every info figure of the env before the fused
+    step (tests/data/env_reference.npz, from main e036b4b), bit for bit."""
+    got = R.single_run(name)
+    for key, value in got.items():
+        np.testing.assert_array_equal(value, REF[f"single/{name}/{key}"], err_msg=key)
+
+
+@pytest.mark.parametrize("name", R.VECTOR_CASES)
+def test_vector_env_reproduces_the_reference_trajectory(name: str) -> None:
+    got = R.vector_run(name)
+    for key, value in got.items():
+        np.testing.assert_array_equal(value, REF[f"vector/{name}/{key}"], err_msg=key)
+
+
+def test_reference_covers_terminations_resets_and_realism() -> None:
+    """The reference runs exercise what the fused step must reproduce."""
+    assert REF["single/laden_tight/terminated"].sum() >= 1
+    assert REF["vector/laden_tight/terminated"].sum() >= 1
+    for name in R.CASES:
+        assert REF[f"single/{name}/truncated"].sum() + REF[f"single/{name}/terminated"].sum() >= 1
+    keys = list(REF["single/train_real/info_keys"])
+    assert REF["single/train_real/info_num"][:, keys.index("action_clipped")].any()
+
+
+_THREADS_SCRIPT = """
+import sys, numpy as np
+sys.path.insert(0, {tests!r})
+import env_reference as R
+out = R.vector_run('train_real')
+np.savez({path!r}, **out)
+"""
+
+
+def test_vector_env_is_the_same_for_one_and_two_threads(tmp_path) -> None:
+    """prange over the members: the result does not depend on NUMBA_NUM_THREADS."""
+    results = []
+    for threads in (1, 2):
+        path = tmp_path / f"t{threads}.npz"
+        env = {**os.environ, "NUMBA_NUM_THREADS": str(threads)}
+        code = _THREADS_SCRIPT.format(tests=os.path.dirname(__file__), path=str(path))
+        subprocess.run([sys.executable, "-c", code], env=env, check=True, timeout=600)
+        results.append(np.load(path))
+    for key in results[0].files:
+        np.testing.assert_array_equal(results[0][key], results[1][key], err_msg=key)

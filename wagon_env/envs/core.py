@@ -1,0 +1,280 @@
+"""``DampingCore``: the state and the reset / step / info logic of N damping-env wagons.
+
+The single env (``damping.py``) is this core with one member, the vector env (``vector.py``)
+with ``num_envs``; both only adapt it to their Gymnasium API. Each member keeps its own
+state, friction memory, clock, parameters, contact tables and track (stacked (N, ...)
+arrays, the tables and tracks in numba typed lists), its episode counters and its
+observation scaling. A step is one call of ``envs/fused.py``; the optional sim-to-real layer
+(``envs/realism.py``) wraps the commands before it and the observations after it.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+from numba.typed import List
+
+from wagon_env.envs import fused, realism
+from wagon_env.envs import observations as obs_mod
+from wagon_env.envs.episode import EpisodeFactory
+from wagon_env.envs.inputs import check_actions
+from wagon_env.envs.layouts import ACTIONS, observation_layout
+from wagon_env.envs.presets import load_preset
+from wagon_env.envs.rewards import N_CONST, NONE, NUMERICAL, REASONS, TERMS, RewardModel
+from wagon_env.sim import layout as L
+from wagon_env.sim import outputs as O
+from wagon_env.vehicle import pindex as p
+from wagon_env.vehicle.parts import memory_size
+
+#: info keys of a step, in order: the float figures before the texts, then the texts and the
+#: clip flag, then the diagnostics (the order the env always gave)
+INFO_HEAD = fused.INFO_NAMES[:fused.I_DIAG]
+INFO_TEXT = ("termination_reason", "failure", "action_clipped")
+INFO_DIAGNOSTICS = fused.INFO_NAMES[fused.I_DIAG:]
+_WS_VY = [L.vel(L.ws(w, L.WS_Y)) for w in range(L.N_WS)]
+
+
+def episode_steps(duration: float, distance: float | None, speed: float, period: float) -> int:
+    """Control steps of an episode: its duration, or its distance at ``speed`` if shorter."""
+    n = max(1, int(round(duration / period)))
+    if distance is not None:
+        n = min(n, max(1, math.ceil(distance / (speed * period) - 1e-9)))
+    return n
+
+
+class DampingCore:
+    """``n`` independent wagons of one preset (see the module doc).
+
+    After :meth:`reset_members` / :meth:`step` the per-member results are in ``obs``
+    (float32), ``reward``, ``terminated``, ``truncated``, ``info`` (rows of
+    ``fused.INFO_NAMES``), ``code`` (``REASONS`` index), ``rows`` (the output sample, NaN
+    after a numerical failure) and ``failures`` (member -> message of the failed ones).
+    """
+
+    def __init__(self, n: int, preset: str | os.PathLike | Mapping[str, Any],
+                 kwargs: Mapping[str, Any], overrides: Mapping[str, Any] | None,
+                 record: bool = False) -> None:
+        self.n = n
+        self.preset = load_preset(preset, kwargs, overrides)
+        self.record = record
+        self.factory = EpisodeFactory(self.preset, record=record)
+        self.model = RewardModel(self.preset["reward"], self.preset["termination"])
+        self.reward_weights = {t: float(w) for t, w in zip(TERMS, self.model.weights)}
+        self.control_period = float(self.preset["control_period"])
+        self.n_substeps = self.factory.substeps
+        self.dt = self.factory.dt
+        self.full = self.preset["observation"] == "full"
+        layout = observation_layout(self.full)
+        self.observation_names = layout.names
+        self.observation_structure = layout.structure()
+        self.action_names = ACTIONS.names
+        low, high = obs_mod.bounds(self.full)
+        self.low, self.high = low.astype(np.float64), high.astype(np.float64)
+        self.action_space = spaces.Box(-1.0, 1.0, (ACTIONS.size,), dtype=np.float32)
+        self.observation_space = spaces.Box(low, high, dtype=np.float32)
+        d_obs = layout.size
+        self.realism_spec = self.preset["realism"]
+        #: sim-to-real layer (``envs/realism.py``); None when every option is off
+        self.real = realism.make(self.realism_spec, n, d_obs, self.control_period, self.full,
+                                 (low, high))
+        self.x = np.zeros((n, L.N_STATE))
+        self.clock = np.zeros((n, 3))
+        self.P = np.zeros((n, p.N_PARAMS))
+        self.mem = np.zeros((n, memory_size()))
+        self.cmd = np.zeros((n, ACTIONS.size))
+        self.action = np.zeros((n, ACTIONS.size))
+        self.rows = np.zeros((n, O.N_OUT))
+        self.status = np.zeros(n, dtype=np.int64)
+        self.geo, self.creep, self.track = List(), List(), List()
+        self.x_static = np.zeros((n, L.N_STATE))
+        self.inv_scale = np.ones((n, L.N_STATE if self.full else d_obs))
+        self.v_prev = np.zeros((n, L.N_WS))
+        self.const = np.zeros((n, N_CONST))
+        self.ds = np.ones(n)
+        self.yq_count = np.zeros((n, L.N_WHEEL), dtype=np.int64)
+        self.lift_count = np.zeros((n, L.N_WHEEL), dtype=np.int64)
+        self.k = np.zeros(n, dtype=np.int64)
+        self.max_steps = np.ones(n, dtype=np.int64)
+        self.fref = np.zeros((n, ACTIONS.size))
+        self.obs = np.zeros((n, d_obs), dtype=np.float32)
+        self.info = np.zeros((n, fused.N_INFO))
+        self.reward = np.zeros(n)
+        self.code = np.zeros(n, dtype=np.int64)
+        self.terminated = np.zeros(n, dtype=bool)
+        self.truncated = np.zeros(n, dtype=bool)
+        self.done = np.zeros(n, dtype=bool)
+        self.started = np.zeros(n, dtype=bool)
+        self.failures: dict[int, str] = {}
+        self.sims: list[Any] = [None] * n
+        self.episodes: list[dict[str, Any]] = [{} for _ in range(n)]
+        self._mode = np.zeros(n, dtype=np.int64)
+        self._all_step = np.full(n, fused.STEP, dtype=np.int64)
+        self._no_rec = np.zeros((n, 0, O.N_OUT))
+        self._rec_count = np.zeros((n, 1), dtype=np.int64)
+        self._kernel = fused.control_step_serial if n == 1 else fused.control_step
+
+    # ------------------------------------------------------------------ actions
+    def check_actions(self, actions: Any, shape: tuple[int, ...]) -> tuple[np.ndarray, Any]:
+        """The edge check of the agent's actions: a float64 copy clipped to [-1, 1] and the
+        per-row clip flags (``inputs.check_actions``: shape, numbers, finite, bounds)."""
+        if (type(actions) is np.ndarray and actions.shape == shape
+                and actions.dtype.kind == "f"):
+            a = actions.astype(np.float64)
+            lo, hi = a.min(), a.max()
+            if lo >= -1.0 and hi <= 1.0:  # the usual case (NaN fails both comparisons)
+                return a, np.zeros(shape[:-1], dtype=bool) if len(shape) > 1 else False
+        a, outside = check_actions(actions, shape, self.preset["action_bounds"],
+                                   "action" if len(shape) == 1 else "actions")
+        np.clip(a, -1.0, 1.0, out=a)
+        return a, outside if len(shape) > 1 else bool(outside)
+
+    # ------------------------------------------------------------------ reset
+    def reset_members(self, ids: Sequence[int], rngs: Sequence[np.random.Generator],
+                      options: Sequence[Mapping[str, Any] | None]) -> list[dict[str, Any]]:
+        """Draw and start a new episode for members ``ids`` (generators ``rngs``, reset
+        options); returns their reset ``info`` dicts."""
+        mode = self._mode
+        mode[:] = fused.SKIP
+        params_of = []
+        for i, rng, opts in zip(ids, rngs, options):
+            params, sim, x_static = self.factory.episode(rng, opts)
+            params_of.append(params)
+            self._load(i, sim, x_static, float(params["speed"]))
+            mode[i] = fused.MEASURE
+        self._run(mode, self._no_rec, 1)
+        infos = []
+        for i, rng, params in zip(ids, rngs, params_of):
+            if self.real is not None:
+                self.fref[i] = obs_mod.force_reference(self.P[i:i + 1])[0]
+                params["realism"] = self.real.reset_slot(i, rng, self.inv_scale[i])
+                self.obs[i] = self.real.observe(np.array([i]), self.obs[i:i + 1])[0]
+            self.episodes[i] = params
+            infos.append({"episode_params": dict(params), "time": float(self.clock[i, 0]),
+                          "distance": float(self.clock[i, 1]), "speed": float(params["speed"]),
+                          "max_steps": int(self.max_steps[i])})
+        return infos
+
+    def _load(self, i: int, sim: Any, x_static: np.ndarray, speed: float) -> None:
+        """Member ``i`` takes the reset Simulator's state, parameters and tables."""
+        self.sims[i] = sim
+        self.x[i] = sim.x
+        self.clock[i] = sim.clock
+        self.P[i] = sim.P
+        self.mem[i] = sim.mem
+        if len(self.track) == 0:  # first reset: typed lists of the right item types
+            for _ in range(self.n):
+                self.geo.append(sim.contact.geo)
+                self.creep.append(sim.contact.creep)
+                self.track.append(sim.track.array)
+        self.geo[i] = sim.contact.geo
+        self.creep[i] = sim.contact.creep
+        self.track[i] = sim.track.array
+        P = self.P[i:i + 1]
+        self.x_static[i] = x_static
+        self.inv_scale[i] = obs_mod.inverse_scale(P, self.full)[0]
+        self.const[i] = self.model.episode_constants(P)[0]
+        self.ds[i] = speed * self.control_period
+        self.max_steps[i] = episode_steps(self.preset["episode"]["duration"],
+                                          self.preset["episode"]["distance"], speed,
+                                          self.control_period)
+        self.k[i] = 0
+        self.done[i] = False
+        self.started[i] = True
+        self.action[i] = 0.0
+        self.cmd[i] = 0.0
+        self.v_prev[i] = sim.x[_WS_VY]
+        self.yq_count[i] = 0
+        self.lift_count[i] = 0
+
+    # ------------------------------------------------------------------ step
+    def step(self, a: np.ndarray, active: np.ndarray | None = None) -> None:
+        """One control step of the members ``active`` (all if None) with the checked
+        actions ``a`` (n, 6) in [-1, 1]."""
+        self.failures = {}
+        if active is None:
+            mode, ids = self._all_step, None
+            self.action[:] = a
+        else:
+            mode = self._mode
+            np.copyto(mode, np.where(active, fused.STEP, fused.SKIP))
+            ids = np.flatnonzero(active)
+            self.action[ids] = a[ids]
+        if self.real is None:
+            if ids is None:
+                self.cmd[:] = a
+            else:
+                self.cmd[ids] = a[ids]
+        else:
+            act = np.arange(self.n) if ids is None else ids
+            self.cmd[act] = self.real.command(act, a[act], self.k[act] + 1,
+                                              self.rows[act][:, O.S_DAMP_V], self.fref[act])
+        rec, rec_every = self._no_rec, 1
+        if self.record:
+            rec_every = self.sims[0].record_every
+            n_rec = (self.n_substeps + rec_every - 1) // rec_every + 1
+            rec = np.zeros((self.n, n_rec, O.N_OUT))
+            self._rec_count[:] = 0
+        self._run(mode, rec, rec_every)
+        act = np.arange(self.n) if ids is None else ids
+        failed = self.status[act] != 0
+        if self.real is not None:
+            ok = act[~failed]
+            if ok.size:
+                self.obs[ok] = self.real.observe(ok, self.obs[ok])
+        term = self.code[act] != NONE
+        self.terminated[act] = term
+        self.truncated[act] = ~term & (self.k[act] >= self.max_steps[act])
+        self.done[act] = self.terminated[act] | self.truncated[act]
+        if self.record:
+            for i in act:
+                self.sims[i]._chunks.append(rec[i, :self._rec_count[i, 0]])
+        for i in act[failed]:
+            self.failures[int(i)] = str(self.synced_sim(int(i))._failure(self.status[i]))
+
+    def _run(self, mode: np.ndarray, rec: np.ndarray, rec_every: int) -> None:
+        self._kernel(mode, self.n_substeps, self.dt, self.control_period, self.x, self.clock,
+                     self.P, self.mem, self.geo, self.creep, self.track, self.cmd, rec,
+                     rec_every, self._rec_count, self.status, self.rows, self.full,
+                     self.x_static, self.inv_scale, self.low, self.high, self.action,
+                     self.v_prev, self.const, self.model.vector, self.model.weights, self.ds,
+                     self.yq_count, self.lift_count, self.k, self.max_steps, self.obs,
+                     self.info, self.reward, self.code)
+
+    # ------------------------------------------------------------------ access
+    def member_info(self, i: int, clipped: bool) -> dict[str, Any]:
+        """The step ``info`` dict of member ``i`` (the single env's)."""
+        values = self.info[i].tolist()
+        info = dict(zip(INFO_HEAD, values[:fused.I_DIAG]))
+        info["termination_reason"] = REASONS[self.code[i]]
+        info["failure"] = self.failures.get(i, "")
+        info["action_clipped"] = clipped
+        info.update(zip(INFO_DIAGNOSTICS, values[fused.I_DIAG:]))
+        return info
+
+    def synced_sim(self, i: int) -> Any:
+        """Member ``i``'s Simulator holding the member's current state, friction memory,
+        clock, parameters and last command (its ``measure``, ``result`` and ``state`` read
+        them)."""
+        sim = self.sims[i]
+        sim.x[:] = self.x[i]
+        sim.mem[:] = self.mem[i]
+        sim.clock[:] = self.clock[i]
+        sim.P[:] = self.P[i]
+        sim._last_cmd = self.cmd[i].copy()
+        return sim
+
+    def set_speed(self, i: int, speed: float) -> None:
+        """Member ``i`` runs on at ``speed`` [m/s] (validated by the Simulator)."""
+        sim = self.sims[i]
+        sim.speed = float(speed)
+        self.P[i, p.SPEED] = sim.speed
+        self.ds[i] = sim.speed * self.control_period
+
+    def failed(self, i: int) -> bool:
+        """Whether member ``i``'s last step failed numerically."""
+        return self.code[i] == NUMERICAL
