@@ -37,7 +37,7 @@ def test_realism_is_off_by_default_and_then_not_built() -> None:
     assert not realism.enabled(spec)
     assert realism.make(spec, 1, SENSORS.size, T, False, (np.zeros(1), np.zeros(1))) is None
     env = gymnasium.make("wagon_env/WagonDamping-v0", preset="train_random")
-    assert env.unwrapped._real is None
+    assert env.unwrapped.core.real is None
 
 
 def test_sensor_noise_and_bias_change_only_the_observation_in_channel_units() -> None:
@@ -47,7 +47,7 @@ def test_sensor_noise_and_bias_change_only_the_observation_in_channel_units() ->
     act = SENSORS.slice("action")
     np.testing.assert_array_equal(clean[:, act], noisy[:, act])
     assert info["episode_params"]["realism"]["sensor_bias"] == 2.0
-    inv = env.unwrapped._inv_scale[0]
+    inv = env.unwrapped.core.inv_scale[0]
     k = SENSORS.slice("damper_stroke").start  # lateral stroke, 8 mm scale, never clipped
     d = noisy[:, k] - clean[:, k]
     # bias 2 x 0.2 mm: constant; noise 0.1 mm per sample (scaled by 1 / 8 mm)

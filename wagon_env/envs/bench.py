@@ -5,8 +5,11 @@ Each measurement runs in a fresh worker process (so its resident memory is its o
 - single: one ``WagonDampingEnv`` (preset laden_120, 10 ms control period), pinned to one
   core, steps/s by ``gymnasium.utils.performance.benchmark_step`` (random actions, resets
   included), best of ``repeat``;
-- batched: ``WagonDampingVectorEnv`` with 64 envs on the machine's cores (2 here), env-steps/s
-  by ``benchmark_vector_step``, best of ``repeat``;
+- batched: ``WagonDampingVectorEnv`` with 64 envs, once with ``NUMBA_NUM_THREADS=1`` and once
+  on the machine's cores (2 here), env-steps/s by ``benchmark_vector_step``, best of
+  ``repeat``;
+- per CPU second: the same loops against the worker's process CPU time (all its threads),
+  robust to other processes on the machine; the load average is printed beside each figure;
 - memory: VmRSS / VmHWM of each worker from ``/proc/self/status``.
 """
 
@@ -20,7 +23,7 @@ import sys
 import time
 from typing import Any
 
-TARGETS = {"single_steps_per_s": 2000.0, "batched_steps_per_s": 10000.0,
+TARGETS = {"single_steps_per_s": 5000.0, "batched_steps_per_s": 20000.0,
            "single_rss_mb": 500.0, "batched_rss_mb": 2000.0}
 N_BATCH = 64
 
@@ -65,6 +68,7 @@ def _single(repeat: int, duration: float) -> dict[str, Any]:
 
 def _batched(repeat: int, duration: float) -> dict[str, Any]:
     import numba
+    import numpy as np
     from gymnasium.utils.performance import benchmark_vector_step
 
     from wagon_env.envs.vector import WagonDampingVectorEnv
@@ -72,31 +76,48 @@ def _batched(repeat: int, duration: float) -> dict[str, Any]:
     venv = WagonDampingVectorEnv(N_BATCH, "laden_120")
     best = max(benchmark_vector_step(venv, target_duration=duration, seed=r)
                for r in range(repeat))
-    return {"steps_per_s": best, "num_envs": N_BATCH, "threads": numba.get_num_threads(),
-            "rss_mb": proc_status_mb("VmRSS"), "hwm_mb": proc_status_mb("VmHWM")}
+    venv.reset(seed=0)
+    venv.action_space.seed(0)
+    n, c0 = 0, time.process_time()
+    while time.process_time() - c0 < duration:
+        venv.step(venv.action_space.sample().astype(np.float32))
+        n += N_BATCH
+    cpu_rate = n / (time.process_time() - c0)
+    return {"steps_per_s": best, "steps_per_cpu_s": cpu_rate, "num_envs": N_BATCH,
+            "threads": numba.get_num_threads(), "rss_mb": proc_status_mb("VmRSS"),
+            "hwm_mb": proc_status_mb("VmHWM")}
 
 
-def _worker(kind: str, repeat: int, duration: float) -> dict[str, Any]:
-    """Run one measurement in a fresh interpreter; returns its JSON result."""
+def _worker(kind: str, repeat: int, duration: float, threads: int | None = None
+            ) -> dict[str, Any]:
+    """Run one measurement in a fresh interpreter (``threads``: its NUMBA_NUM_THREADS, the
+    single env always 1); returns its JSON result and the load average before it."""
     env = dict(os.environ)
     if kind == "single":
-        env["NUMBA_NUM_THREADS"] = "1"
+        threads = 1
+    if threads is not None:
+        env["NUMBA_NUM_THREADS"] = str(threads)
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     out = subprocess.run([sys.executable, "-m", "wagon_env.envs.bench", "--worker", kind,
                           "--repeat", str(repeat), "--duration", str(duration)],
                          capture_output=True, text=True, env=env, check=False)
     if out.returncode != 0:
         raise RuntimeError(f"bench worker {kind!r} failed:\n{out.stderr[-2000:]}")
-    return json.loads(out.stdout.strip().splitlines()[-1])
+    return {**json.loads(out.stdout.strip().splitlines()[-1]), "load": load}
 
 
 def measure(repeat: int = 3, duration: float = 2.0) -> dict[str, Any]:
     """Throughput and memory figures (see the module docstring)."""
-    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     single = _worker("single", repeat, duration)
+    one = _worker("batched", repeat, duration, threads=1)
     batched = _worker("batched", repeat, duration)
     return {"single_steps_per_s": single["steps_per_s"],
-            "single_steps_per_cpu_s": single["steps_per_cpu_s"], "load_before": load,
+            "single_steps_per_cpu_s": single["steps_per_cpu_s"], "single_load": single["load"],
+            "batched_1t_steps_per_s": one["steps_per_s"],
+            "batched_1t_steps_per_cpu_s": one["steps_per_cpu_s"], "batched_1t_load": one["load"],
             "batched_steps_per_s": batched["steps_per_s"],
+            "batched_steps_per_cpu_s": batched["steps_per_cpu_s"],
+            "batched_load": batched["load"],
             "single_rss_mb": single["hwm_mb"], "batched_rss_mb": batched["hwm_mb"],
             "threads": batched["threads"], "num_envs": batched["num_envs"],
             "control_period": single["control_period"]}
@@ -104,24 +125,35 @@ def measure(repeat: int = 3, duration: float = 2.0) -> dict[str, Any]:
 
 def main(repeat: int = 3) -> int:
     r = measure(repeat=repeat)
-    print(f"damping env, preset laden_120 (22.5 t, 120 km/h, QN2), control period "
-          f"{r['control_period'] * 1e3:.0f} ms, 20 RK4 substeps of 0.5 ms, random actions")
-    rows = [("single env steps/s (1 core)", "single_steps_per_s", ">="),
-            (f"batched env-steps/s ({r['num_envs']} envs, {r['threads']} threads)",
-             "batched_steps_per_s", ">="),
-            ("peak RSS, one env process [MB]", "single_rss_mb", "<"),
-            (f"peak RSS, {r['num_envs']} batched envs [MB]", "batched_rss_mb", "<")]
     from wagon_env.bench import load_average
 
-    print(f"load average before the run: {r['load_before']:.2f} on {os.cpu_count()} cores; "
-          f"after: {load_average()} (other processes share the cores: wall-clock rates drop "
-          "with load)")
-    print(f"{'single env steps per CPU second':<46} {r['single_steps_per_cpu_s']:>10.0f}")
-    for text, key, op in rows:
-        target = TARGETS[key]
-        ok = r[key] >= target if op == ">=" else r[key] < target
-        print(f"{text:<46} {r[key]:>10.0f}   target {op} {target:.0f}  "
-              f"{'ok' if ok else 'MISSED'}")
+    n = r["num_envs"]
+    print(f"damping env, preset laden_120 (22.5 t, 120 km/h, QN2), control period "
+          f"{r['control_period'] * 1e3:.0f} ms, 20 RK4 substeps of 0.5 ms, random actions; "
+          f"{os.cpu_count()} cores, load average (1 min) before each worker in brackets, "
+          "other processes share the cores: wall-clock rates drop with load, the per CPU "
+          "second rates much less")
+    rows = [("single env steps/s (1 core)", "single_steps_per_s", ">=", "single_load"),
+            ("single env steps per CPU second", "single_steps_per_cpu_s", "", "single_load"),
+            (f"batched env-steps/s ({n} envs, 1 thread)", "batched_1t_steps_per_s", "",
+             "batched_1t_load"),
+            (f"batched env-steps per CPU second ({n} envs, 1 thread)",
+             "batched_1t_steps_per_cpu_s", "", "batched_1t_load"),
+            (f"batched env-steps/s ({n} envs, {r['threads']} threads)", "batched_steps_per_s",
+             ">=", "batched_load"),
+            (f"batched env-steps per CPU second ({n} envs, {r['threads']} threads)",
+             "batched_steps_per_cpu_s", "", "batched_load"),
+            ("peak RSS, one env process [MB]", "single_rss_mb", "<", ""),
+            (f"peak RSS, {n} batched envs [MB]", "batched_rss_mb", "<", "")]
+    for text, key, op, load in rows:
+        line = f"{text:<52} {r[key]:>10.0f}"
+        line += f"  [load {r[load]:.2f}]" if load else " " * 13
+        if op:
+            target = TARGETS[key]
+            ok = r[key] >= target if op == ">=" else r[key] < target
+            line += f"   target {op} {target:.0f}  {'ok' if ok else 'MISSED'}"
+        print(line)
+    print(f"load average after: {load_average()}")
     return 0
 
 

@@ -278,3 +278,20 @@ class DampingCore:
     def failed(self, i: int) -> bool:
         """Whether member ``i``'s last step failed numerically."""
         return self.code[i] == NUMERICAL
+
+    # numba typed lists and dispatchers do not pickle: rebuilt from the members' Simulators
+    def __getstate__(self) -> dict[str, Any]:
+        state = self.__dict__.copy()
+        for key in ("geo", "creep", "track", "_kernel"):
+            del state[key]
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        self.geo, self.creep, self.track = List(), List(), List()
+        if all(sim is not None for sim in self.sims):
+            for sim in self.sims:
+                self.geo.append(sim.contact.geo)
+                self.creep.append(sim.contact.creep)
+                self.track.append(sim.track.array)
+        self._kernel = fused.control_step_serial if self.n == 1 else fused.control_step
