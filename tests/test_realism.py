@@ -35,7 +35,7 @@ def _spec(**over):
 def test_realism_is_off_by_default_and_then_not_built() -> None:
     spec = load_preset("laden_120")["realism"]
     assert not realism.enabled(spec)
-    assert realism.make(spec, 1, SENSORS.size, T, False, (np.zeros(1), np.zeros(1))) is None
+    assert realism.make(spec, 1, SENSORS.size, T, "sensors", (np.zeros(1), np.zeros(1))) is None
     env = gymnasium.make("wagon_env/WagonDamping-v0", preset="train_random")
     assert env.unwrapped._real is None
 
@@ -70,20 +70,20 @@ def test_actuator_rate_limit_bandwidth_and_faults_shape_the_command() -> None:
     fmax = np.full((1, ACTIONS.size), 1.0e4)
     zero = np.zeros((1, ACTIONS.size))
     spec = _spec(actuator_rate_limit=50.0)  # 0.5 F_max per 10 ms period
-    r = realism.Realism(spec, 1, SENSORS.size, T, False, np.zeros(30), np.ones(30))
+    r = realism.Realism(spec, 1, SENSORS.size, T, "sensors", np.zeros(30), np.ones(30))
     r.reset_slot(0, np.random.default_rng(0), np.ones(SENSORS.size))
     step = np.ones((1, ACTIONS.size))
     ids = np.zeros(1, dtype=np.int64)
     us = [r.command(ids, step, np.array([k]), zero, fmax)[0, 0] for k in (1, 2, 3)]
     np.testing.assert_allclose(us, [0.5, 1.0, 1.0])
     spec = _spec(actuator_bandwidth=10.0)
-    r = realism.Realism(spec, 1, SENSORS.size, T, False, np.zeros(30), np.ones(30))
+    r = realism.Realism(spec, 1, SENSORS.size, T, "sensors", np.zeros(30), np.ones(30))
     r.reset_slot(0, np.random.default_rng(0), np.ones(SENSORS.size))
     u1 = r.command(ids, step, np.array([1]), zero, fmax)[0, 0]
     assert u1 == pytest.approx(1.0 - np.exp(-2 * np.pi * 10.0 * T))  # first-order step
     for mode, want in (("zero", 0.0), ("stuck", 0.3), ("passive", 30.0e3 * 0.1 / 1.0e4)):
         spec = _spec(fault={"probability": 1.0, "count": 6, "modes": [mode], "time": 0.05})
-        r = realism.Realism(spec, 1, SENSORS.size, T, False, np.zeros(30), np.ones(30))
+        r = realism.Realism(spec, 1, SENSORS.size, T, "sensors", np.zeros(30), np.ones(30))
         drawn = r.reset_slot(0, np.random.default_rng(1), np.ones(SENSORS.size))
         assert drawn["fault"] == {"time": 0.05, "actuators": list(range(6)), "mode": mode}
         rate = np.full((1, ACTIONS.size), 0.1)  # m/s stroke rate
@@ -132,7 +132,7 @@ def test_training_preset_randomises_every_option() -> None:
         assert spec[key][0] < spec[key][1], key
     assert spec["fault"]["probability"] > 0 and spec["fault"]["modes"] == list(
         realism.FAULT_MODES)
-    r = realism.Realism(spec, 1, SENSORS.size, T, False, np.zeros(30), np.ones(30))
+    r = realism.Realism(spec, 1, SENSORS.size, T, "sensors", np.zeros(30), np.ones(30))
     drawn = [r.reset_slot(0, np.random.default_rng(s), np.ones(SENSORS.size)) for s in range(40)]
     lat = [d["latency"] for d in drawn]
     assert 0.0 <= min(lat) < max(lat) <= 0.02 and len(set(lat)) == 40

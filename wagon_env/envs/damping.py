@@ -85,12 +85,13 @@ def configure(env: Any, preset: str | os.PathLike | Mapping[str, Any],
     env.reward_weights = {t: float(w) for t, w in zip(TERMS, env.model.weights)}
     env.control_period = float(env.preset["control_period"])
     env.n_substeps = env.factory.substeps
-    env.full = env.preset["observation"] == "full"
-    layout = observation_layout(env.full)
+    env.observation = env.preset["observation"]  # set name: sensors, sensors_load, full
+    env.full = env.observation == "full"
+    layout = observation_layout(env.observation)
     env.observation_names = layout.names
     env.observation_structure = layout.structure()
     env.action_names = ACTIONS.names
-    low, high = obs_mod.bounds(env.full)
+    low, high = obs_mod.bounds(env.observation)
     env._low64, env._high64 = low.astype(np.float64), high.astype(np.float64)
     env.realism_spec = env.preset["realism"]
     return (spaces.Box(-1.0, 1.0, (ACTIONS.size,), dtype=np.float32),
@@ -130,7 +131,8 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
         self.sim = None
         #: sim-to-real layer (``envs/realism.py``); None when every option is off
         self._real = realism.make(self.realism_spec, 1, self.observation_space.shape[0],
-                                  self.control_period, self.full, obs_mod.bounds(self.full))
+                                  self.control_period, self.observation,
+                                  obs_mod.bounds(self.observation))
         #: outputs (``wagon_env.sim.outputs``) measured at the end of the last reset / step
         #: (all NaN after a numerical failure); read it instead of measuring again
         self.last_row: np.ndarray | None = None
@@ -156,7 +158,7 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
         self._const = self.model.episode_constants(self._P)
         self._tracks = List([sim.track.array])  # for the curvatures of the curving info
         self._x_static = x_static[None, :]
-        self._inv_scale = obs_mod.inverse_scale(self._P, self.full)
+        self._inv_scale = obs_mod.inverse_scale(self._P, self.observation)
         speed = float(params["speed"])
         self._ds = np.array([speed * self.control_period])
         self._max_steps = episode_steps(self.preset["episode"]["duration"],
@@ -281,7 +283,7 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
         return a, bool(outside)
 
     def _observe(self, row: np.ndarray, x: np.ndarray, box_acc: np.ndarray) -> np.ndarray:
-        return obs_mod.observe(self.full, row, x, box_acc, self._x_static, self._inv_scale,
+        return obs_mod.observe(self.observation, row, x, box_acc, self._x_static, self._inv_scale,
                                self._P, self._action, self._low64, self._high64)[0]
 
     def __getstate__(self) -> dict[str, Any]:

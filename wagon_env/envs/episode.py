@@ -116,16 +116,20 @@ class EpisodeFactory:
     def _check_speeds(self, name: str, params: Mapping[str, Any]) -> None:
         """The preset's speeds on a route: ``randomise.speed: route`` needs the route's speed;
         fixed speeds or a speed band on a track with a ``route`` (or ``generator``) block
-        must lie in the route's speed window (cant deficiency / excess limits)."""
+        must lie in the route's speed window (cant deficiency / excess limits), unless
+        ``randomise.speed_on_routes: route`` runs the routes at their own speed."""
         raw = self._tracks[name]
         speed = self.spec["randomise"]["speed"]
-        if speed != ROUTE_SPEED and "route" not in raw and "generator" not in raw:
+        if speed != ROUTE_SPEED and not self._is_route(name):
             return
+        if self.spec["randomise"]["speed_on_routes"] == ROUTE_SPEED:
+            speed = ROUTE_SPEED  # a route (or random route): its own speed
         route = self.route({**params, "track_seed": None})
         if speed != ROUTE_SPEED and "generator" in raw:
             raise ConfigError(f"randomise.speed = [{speed[0]:g}, {speed[1]:g}] m/s on the "
                               f"random route {name!r}: its curves are drawn for its own "
-                              "speed; use randomise.speed: route")
+                              "speed; use randomise.speed: route (or "
+                              "randomise.speed_on_routes: route to mix it with tangent tracks)")
         if speed == ROUTE_SPEED:
             if route.speed is None:
                 raise ConfigError(f"randomise.speed = 'route': track {name!r} gives no "
@@ -137,6 +141,10 @@ class EpisodeFactory:
                               f"{name!r}: outside its speed window [{lo:g}, {hi:g}] m/s (cant "
                               "deficiency / excess and line speed limits); use 'route' for "
                               "the route's own speed")
+
+    def _is_route(self, name: str) -> bool:
+        """Whether track ``name`` has a speed rule (a ``route`` or ``generator`` block)."""
+        return "route" in self._tracks[name] or "generator" in self._tracks[name]
 
     def _check_tracks(self) -> None:
         for name in self._tracks:
@@ -189,6 +197,8 @@ class EpisodeFactory:
         params["disturbance_amplitude"] = amp
         params["disturbance_position"] = uniform(dist["position"])
         params["disturbance_length"] = dist["length"]
+        if rnd["speed_on_routes"] == ROUTE_SPEED and self._is_route(params["track"]):
+            params["speed"] = None  # drawn above all the same: one random stream per preset
         if options:
             self._apply_options(params, options)
         if params["speed"] is None:  # the route's speed, once track and seed are known

@@ -25,6 +25,8 @@ N_YAW_DAMPERS = L.N_WS  # one per wheelset
 N_ACTIONS = L.N_DAMPER
 assert N_LATERAL_DAMPERS + N_YAW_DAMPERS == N_ACTIONS
 SPEED_SCALE = 100.0 / 3.6  # m/s
+#: laden Kbps static wheelset load: 22.5 t axle load x g [N] (configs/wagons/kbps_laden.yaml)
+LOAD_SCALE = 22.5e3 * 9.81
 
 
 @dataclass(frozen=True)
@@ -130,6 +132,15 @@ SENSORS = NamedLayout([
     Block("action", N_ACTIONS, "-", 1.0, "last action (already in [-1, 1])"),
 ])
 
+#: the ``sensors_load`` observation: ``sensors`` plus the measured static load of each
+#: wheelset (load-weighing from the primary leaf-spring static deflection, docs/model/env.md),
+#: so one policy can adapt to the load case; the first SENSORS.size entries are ``sensors``
+SENSORS_LOAD = NamedLayout([
+    *SENSORS.blocks,
+    Block("static_load", L.N_WS, "N", LOAD_SCALE,
+          "static wheelset load (both wheels) of ws w / laden value 22.5 t g"),
+])
+
 #: the ``full`` observation: the whole state minus the static equilibrium, per-coordinate
 #: scaled (``observations.full_state_scale``), then speed and last action
 FULL = NamedLayout([
@@ -144,6 +155,15 @@ LATERAL = slice(0, N_LATERAL_DAMPERS)
 YAW = slice(N_LATERAL_DAMPERS, N_ACTIONS)
 
 
-def observation_layout(full: bool) -> NamedLayout:
-    """The layout of the ``full`` or the ``sensors`` observation."""
-    return FULL if full else SENSORS
+#: observation set name (preset key ``observation``) -> its layout
+OBSERVATION_LAYOUTS: dict[str, NamedLayout] = {"sensors": SENSORS, "sensors_load": SENSORS_LOAD,
+                                               "full": FULL}
+
+
+def observation_layout(kind: str) -> NamedLayout:
+    """The layout of observation set ``kind`` (``sensors``, ``sensors_load`` or ``full``)."""
+    try:
+        return OBSERVATION_LAYOUTS[kind]
+    except KeyError:
+        raise ValueError(f"observation = {kind!r} is not allowed; choose one of "
+                         f"{list(OBSERVATION_LAYOUTS)}") from None

@@ -24,6 +24,14 @@ The axlebox acceleration is the change of the wheelset lateral velocity over the
 period divided by the period: the reading of an accelerometer behind an integrate-and-dump
 anti-alias filter. All other signals are sampled at the end of the control period.
 
+``sensors_load``: ``sensors`` (entries 0-29, unchanged) plus the measured static load of
+each wheelset (entries 30-31, ``layouts.SENSORS_LOAD`` block ``static_load``), divided by the
+laden value 22.5 t g = 220.7 kN (empty Kbps 0.29, test 0.80, laden 1.00). The signal is the
+static wheelset load of the episode's wagon, ``2 Q0`` of the parameter vector (Q0 = (m_c/4 +
+m_ls + m_w/2) g, ``vehicle.params.static_loads``): what a load-weighing system reads from the
+primary leaf springs' static deflection (docs/model/env.md); constant over the episode, noisy
+and biased only through the sim-to-real layer (``envs/realism.py``).
+
 ``full``: the whole simulator state (positions, velocities, damper internal states) minus the
 static equilibrium, divided by per-coordinate scales and clipped to [-10, 10], followed by the
 scaled speed and the last action.
@@ -33,7 +41,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from wagon_env.envs.layouts import FULL, LATERAL, N_ACTIONS, SENSORS, SPEED_SCALE, YAW
+from wagon_env.envs.layouts import (
+    FULL,
+    LATERAL,
+    N_ACTIONS,
+    SENSORS_LOAD,
+    SPEED_SCALE,
+    YAW,
+    NamedLayout,
+    observation_layout,
+)
 from wagon_env.sim import layout as L
 from wagon_env.sim import outputs as O
 from wagon_env.suspension.dampers import DA_CMAX, DA_FMAX
@@ -56,37 +73,46 @@ def force_reference(P: np.ndarray) -> np.ndarray:
     return out
 
 
-def sensor_bounds() -> tuple[np.ndarray, np.ndarray]:
-    """Low and high bounds of the sensor observation (float32)."""
-    high = np.full(SENSORS.size, SENSOR_CLIP, dtype=np.float32)
+def sensor_bounds(layout: NamedLayout) -> tuple[np.ndarray, np.ndarray]:
+    """Low and high bounds of a sensor observation (``SENSORS`` or ``SENSORS_LOAD``, float32)."""
+    high = np.full(layout.size, SENSOR_CLIP, dtype=np.float32)
     low = -high
-    low[SENSORS.index("speed")] = 0.0
-    low[SENSORS.slice("action")] = -1.0
-    high[SENSORS.slice("action")] = 1.0
+    low[layout.index("speed")] = 0.0
+    low[layout.slice("action")] = -1.0
+    high[layout.slice("action")] = 1.0
+    if layout is SENSORS_LOAD:
+        low[layout.slice("static_load")] = 0.0  # a load pushes down
     return low, high
 
 
-def sensor_inverse_scale(P: np.ndarray) -> np.ndarray:
-    """(N, SENSORS.size) factors that turn the raw signals into the scaled observation."""
-    inv = np.empty((P.shape[0], SENSORS.size))
-    for block in SENSORS.blocks:
+def sensor_inverse_scale(P: np.ndarray, layout: NamedLayout) -> np.ndarray:
+    """(N, layout.size) factors that turn the raw signals into the scaled observation."""
+    inv = np.empty((P.shape[0], layout.size))
+    for block in layout.blocks:
         if block.scale is not None:  # the scale the layout declares
-            inv[:, SENSORS.slice(block.name)] = 1.0 / SENSORS.scales([block.name])
-    inv[:, SENSORS.slice("damper_force")] = 1.0 / force_reference(P)  # per episode
+            inv[:, layout.slice(block.name)] = 1.0 / layout.scales([block.name])
+    inv[:, layout.slice("damper_force")] = 1.0 / force_reference(P)  # per episode
     return inv
+
+
+def static_wheelset_load(P: np.ndarray) -> np.ndarray:
+    """(N, N_WS) static vertical load of each wheelset on the rails, both wheels [N]."""
+    return np.repeat(2.0 * P[:, p.Q0, None], L.N_WS, axis=1)
 
 
 def sensor_observation(rows: np.ndarray, x: np.ndarray, box_acc: np.ndarray, P: np.ndarray,
                        action: np.ndarray, inv_scale: np.ndarray, low: np.ndarray,
-                       high: np.ndarray) -> np.ndarray:
-    """(N, SENSORS.size) float32 sensor observation (a new array)."""
-    raw = np.empty((rows.shape[0], SENSORS.size))
+                       high: np.ndarray, layout: NamedLayout) -> np.ndarray:
+    """(N, layout.size) float32 sensor observation (a new array)."""
+    raw = np.empty((rows.shape[0], layout.size))
     for block, out_slice in _FROM_OUTPUTS:
-        raw[:, SENSORS.slice(block)] = rows[:, out_slice]
-    raw[:, SENSORS.index("cb_yaw_rate")] = x[:, L.vel(L.CB_YAW)]
-    raw[:, SENSORS.slice("box_acc_y")] = box_acc
-    raw[:, SENSORS.index("speed")] = P[:, p.SPEED]
-    raw[:, SENSORS.slice("action")] = action
+        raw[:, layout.slice(block)] = rows[:, out_slice]
+    raw[:, layout.index("cb_yaw_rate")] = x[:, L.vel(L.CB_YAW)]
+    raw[:, layout.slice("box_acc_y")] = box_acc
+    raw[:, layout.index("speed")] = P[:, p.SPEED]
+    raw[:, layout.slice("action")] = action
+    if layout is SENSORS_LOAD:
+        raw[:, layout.slice("static_load")] = static_wheelset_load(P)
     raw *= inv_scale
     np.clip(raw, low, high, out=raw)
     return raw.astype(np.float32)
@@ -139,20 +165,23 @@ def full_observation(x: np.ndarray, x_static: np.ndarray, inv_scale: np.ndarray,
     return raw.astype(np.float32)
 
 
-def bounds(full: bool) -> tuple[np.ndarray, np.ndarray]:
-    """Low, high bounds (float32) of the ``full`` or ``sensors`` set."""
-    return full_bounds() if full else sensor_bounds()
+def bounds(kind: str) -> tuple[np.ndarray, np.ndarray]:
+    """Low, high bounds (float32) of observation set ``kind`` (``layouts.OBSERVATION_LAYOUTS``)."""
+    return full_bounds() if kind == "full" else sensor_bounds(observation_layout(kind))
 
 
-def inverse_scale(P: np.ndarray, full: bool) -> np.ndarray:
-    """(N, n) factors that scale the raw signals of the chosen observation set."""
-    return 1.0 / full_state_scale(P) if full else sensor_inverse_scale(P)
+def inverse_scale(P: np.ndarray, kind: str) -> np.ndarray:
+    """(N, n) factors that scale the raw signals of observation set ``kind``."""
+    if kind == "full":
+        return 1.0 / full_state_scale(P)
+    return sensor_inverse_scale(P, observation_layout(kind))
 
 
-def observe(full: bool, rows: np.ndarray, x: np.ndarray, box_acc: np.ndarray,
+def observe(kind: str, rows: np.ndarray, x: np.ndarray, box_acc: np.ndarray,
             x_static: np.ndarray | None, inv_scale: np.ndarray, P: np.ndarray,
             action: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
-    """(N, n) float32 observation of the chosen set (a new array)."""
-    if full:
+    """(N, n) float32 observation of set ``kind`` (a new array)."""
+    if kind == "full":
         return full_observation(x, x_static, inv_scale, P, action, low, high)
-    return sensor_observation(rows, x, box_acc, P, action, inv_scale, low, high)
+    return sensor_observation(rows, x, box_acc, P, action, inv_scale, low, high,
+                              observation_layout(kind))

@@ -29,11 +29,12 @@ from wagon_env.config import (
     set_path,
 )
 from wagon_env.envs import realism
+from wagon_env.envs.layouts import OBSERVATION_LAYOUTS
 from wagon_env.envs.rewards import TERMS, WEIGHT_RANGE, reward_defaults, reward_settings
 from wagon_env.vehicle.params import MAX_SPEED, check_speed
 
 DAMPER_MODES = ("active", "semi-active", "active+passive")
-OBSERVATIONS = ("sensors", "full")
+OBSERVATIONS = tuple(OBSERVATION_LAYOUTS)  # sensors, sensors_load, full
 ACTION_BOUNDS = ("clip", "raise")
 DISTURBANCES = ("kick", "initial_state", "none")
 # kicks and irregularities must start ahead of the leading wheelset (at +a <= 7 m, the
@@ -41,6 +42,10 @@ DISTURBANCES = ("kick", "initial_state", "none")
 MIN_TRACK_FEATURE_START = 10.0  # m
 #: ``randomise.speed`` value: run each episode at its route's speed (``track.route.speed``)
 ROUTE_SPEED = "route"
+#: ``randomise.speed_on_routes``: ``band`` (``randomise.speed`` on every track, checked
+#: against each route's speed window) or ``route`` (tracks with a ``route`` or ``generator``
+#: block run at their route's speed, the band applies to the tangent tracks: mixed presets)
+SPEED_ON_ROUTES = ("band", "route")
 
 DEFAULTS: dict[str, Any] = {
     "name": "custom",
@@ -53,6 +58,7 @@ DEFAULTS: dict[str, Any] = {
     "randomise": {
         "load_case": ["kbps_laden"],
         "speed": 120.0 / 3.6,
+        "speed_on_routes": "band",
         "suspension_longitudinal": None,
         "suspension_lateral": None,
         "contact_combination": None,
@@ -204,6 +210,8 @@ def validate_preset(cfg: Mapping[str, Any]) -> dict[str, Any]:
     # generator's drawn speed on random routes; checked against the tracks by the factory)
     r["speed"] = (ROUTE_SPEED if rnd["speed"] == ROUTE_SPEED else
                   _interval("randomise.speed", rnd["speed"], 0.0, MAX_SPEED, "m/s", check_speed))
+    r["speed_on_routes"] = check_choice("randomise.speed_on_routes", rnd["speed_on_routes"],
+                                        SPEED_ON_ROUTES)
     for key in ("suspension_longitudinal", "suspension_lateral", "contact_combination"):
         r[key] = _names(f"randomise.{key}", rnd[key])
     r["mu"] = None if rnd["mu"] is None else _interval("randomise.mu", rnd["mu"], 0.05, 0.8, "-")

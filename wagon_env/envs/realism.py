@@ -7,7 +7,8 @@ Preset block ``realism`` (validated by :func:`validate`, ranges drawn per episod
 
 - ``sensor_noise``: multiple of ``NOISE_STD`` (white noise per sample and channel, in the
   units of the ``SENSORS`` blocks); ``sensor_bias``: multiple of ``BIAS_STD`` (one constant
-  offset per channel and episode, drawn N(0, std)). Sensors observation only.
+  offset per channel and episode, drawn N(0, std)). Sensor observations (``sensors``,
+  ``sensors_load``) only.
 - ``latency`` [s]: the observation the agent gets is the one measured ``latency`` earlier:
   ``m`` whole control periods and a fractional remainder ``f``, linearly interpolated
   between the samples ``m`` and ``m + 1`` back. The ``action`` block (the agent's own last
@@ -33,7 +34,7 @@ from typing import Any
 import numpy as np
 
 from wagon_env.config import ConfigError, check_keys, check_range
-from wagon_env.envs.layouts import ACTIONS, LATERAL, SENSORS, YAW
+from wagon_env.envs.layouts import ACTIONS, LATERAL, SENSORS_LOAD, YAW, observation_layout
 
 FAULT_MODES = ("zero", "stuck", "passive")
 
@@ -47,6 +48,8 @@ NOISE_STD: dict[str, float] = {
     "damper_rate": 5.0e-3,  # m/s: stroke differentiated at 100 Hz: sqrt(2) 0.1 mm / 10 ms / ~3
     "damper_force": 100.0,  # N: load cell, 1 % of the 10 kN lateral actuator limit
     "speed": 0.1,           # m/s: tachometer / GNSS speed
+    "static_load": 1.0e3,   # N: leaf-spring deflection sensor, 0.5 mm reading noise at the
+                            # two springs' 2 x 1.1 MN/m of a wheelset (0.5 % of 22.5 t g)
 }
 #: std of the per-episode offset per sensor block, in the block's unit (x ``sensor_bias``)
 BIAS_STD: dict[str, float] = {
@@ -57,8 +60,11 @@ BIAS_STD: dict[str, float] = {
     "damper_rate": 0.0,     # m/s: a derivative has no offset
     "damper_force": 50.0,   # N: load-cell zero drift, 0.5 % of 10 kN
     "speed": 0.0,           # m/s: the speed signal is calibrated against distance
+    "static_load": 5.0e3,   # N: load-weighing from the static deflection: leaf-spring
+                            # friction hysteresis left after running-in (+-14 % break-out,
+                            # mostly shaken out) and the zero offset, ~2 % of 22.5 t g
 }
-assert set(NOISE_STD) == set(BIAS_STD) == {b.name for b in SENSORS.blocks} - {"action"}
+assert set(NOISE_STD) == set(BIAS_STD) == {b.name for b in SENSORS_LOAD.blocks} - {"action"}
 
 DEFAULTS: dict[str, Any] = {
     "sensor_noise": 0.0,
@@ -135,9 +141,9 @@ def validate(cfg: Mapping[str, Any] | None, observation: str) -> dict[str, Any]:
         "passive_c_yaw": check_range("realism.fault.passive_c_yaw", fa["passive_c_yaw"], 0.0,
                                      1.0e7, "N s/m"),
     }
-    if observation != "sensors" and (out["sensor_noise"][1] > 0 or out["sensor_bias"][1] > 0):
-        raise ConfigError("realism.sensor_noise / sensor_bias apply to the 'sensors' "
-                          f"observation, not {observation!r}")
+    if observation == "full" and (out["sensor_noise"][1] > 0 or out["sensor_bias"][1] > 0):
+        raise ConfigError("realism.sensor_noise / sensor_bias apply to the sensor "
+                          f"observations ('sensors', 'sensors_load'), not {observation!r}")
     return out
 
 
@@ -148,10 +154,12 @@ def enabled(spec: Mapping[str, Any]) -> bool:
             or spec["actuator_rate_limit"] is not None or spec["fault"]["probability"] > 0.0)
 
 
-def _per_entry(std: Mapping[str, float]) -> np.ndarray:
-    out = np.zeros(SENSORS.size)
-    for name, value in std.items():
-        out[SENSORS.slice(name)] = value
+def _per_entry(std: Mapping[str, float], observation: str) -> np.ndarray:
+    layout = observation_layout(observation)
+    out = np.zeros(layout.size)
+    for name in layout.structure():
+        if name in std:
+            out[layout.slice(name)] = std[name]
     return out
 
 
@@ -167,13 +175,13 @@ class Realism:
     actuators get in :meth:`command`."""
 
     def __init__(self, spec: Mapping[str, Any], n: int, n_obs: int, control_period: float,
-                 full: bool, low: np.ndarray, high: np.ndarray) -> None:
+                 observation: str, low: np.ndarray, high: np.ndarray) -> None:
         self.spec = spec
         self.T = float(control_period)
-        self.full = full
+        self.full = observation == "full"
         self.low, self.high = low.astype(np.float64), high.astype(np.float64)
         self.keep = np.zeros(n_obs, dtype=bool)  # entries never delayed nor noisy
-        self.keep[n_obs - ACTIONS.size:] = True  # both layouts end with the action block
+        self.keep[observation_layout(observation).slice("action")] = True  # the own command
         lat_max = spec["latency"][1]
         self.depth = int(math.floor(lat_max / self.T + 1e-9)) + 2
         self.hist = np.zeros((n, self.depth, n_obs))
@@ -193,8 +201,9 @@ class Realism:
         self.c = np.zeros(ACTIONS.size)
         self.c[LATERAL] = spec["fault"]["passive_c_lateral"]
         self.c[YAW] = spec["fault"]["passive_c_yaw"]
-        self.noise_entry = _per_entry(NOISE_STD)
-        self.bias_entry = _per_entry(BIAS_STD)
+        if not self.full:
+            self.noise_entry = _per_entry(NOISE_STD, observation)
+            self.bias_entry = _per_entry(BIAS_STD, observation)
 
     def reset_slot(self, i: int, rng: np.random.Generator, inv_scale: np.ndarray
                    ) -> dict[str, Any]:
@@ -282,9 +291,10 @@ class Realism:
         return out
 
 
-def make(spec: Mapping[str, Any], n: int, n_obs: int, control_period: float, full: bool,
-         bounds: Sequence[np.ndarray]) -> Realism | None:
-    """A :class:`Realism` for ``n`` wagons, or None when every option is off."""
+def make(spec: Mapping[str, Any], n: int, n_obs: int, control_period: float,
+         observation: str, bounds: Sequence[np.ndarray]) -> Realism | None:
+    """A :class:`Realism` for ``n`` wagons observing set ``observation`` (``sensors``,
+    ``sensors_load``, ``full``), or None when every option is off."""
     if not enabled(spec):
         return None
-    return Realism(spec, n, n_obs, control_period, full, bounds[0], bounds[1])
+    return Realism(spec, n, n_obs, control_period, observation, bounds[0], bounds[1])

@@ -95,8 +95,8 @@ class WagonDampingVectorEnv(VectorEnv):
         self.episodes: list[dict[str, Any]] = [{} for _ in range(n)]
         self._const: dict[str, np.ndarray] = {}
         #: sim-to-real layer (``envs/realism.py``); None when every option is off
-        self._real = realism.make(self.realism_spec, n, d_obs, self.control_period, self.full,
-                                  obs_mod.bounds(self.full))
+        self._real = realism.make(self.realism_spec, n, d_obs, self.control_period,
+                                  self.observation, obs_mod.bounds(self.observation))
         self._fref = np.zeros((n, ACTIONS.size))
 
     # ------------------------------------------------------------------ reset
@@ -158,7 +158,7 @@ class WagonDampingVectorEnv(VectorEnv):
         sl = slice(i, i + 1)
         P = self._P[sl]
         self._x_static[i] = x_static
-        self._inv_scale[i] = obs_mod.inverse_scale(P, self.full)[0]
+        self._inv_scale[i] = obs_mod.inverse_scale(P, self.observation)[0]
         speed = float(params["speed"])
         self._ds[i] = speed * self.control_period
         self._max_steps[i] = episode_steps(self.preset["episode"]["duration"],
@@ -312,7 +312,7 @@ class WagonDampingVectorEnv(VectorEnv):
 
     def _observe(self, idx: Any, rows: np.ndarray, box_acc: np.ndarray,
                  x: np.ndarray | None = None) -> np.ndarray:
-        return obs_mod.observe(self.full, rows, self._x[idx] if x is None else x, box_acc,
+        return obs_mod.observe(self.observation, rows, self._x[idx] if x is None else x, box_acc,
                                self._x_static[idx], self._inv_scale[idx], self._P[idx],
                                self._action[idx], self._low64, self._high64)
 
