@@ -2,14 +2,21 @@
 
     python -m agents.select_checkpoint runs/reference --copy-to agents/reference
     wagon-env select-checkpoint runs/reference --copy-to agents/reference
+    python -m agents.select_checkpoint runs/general_s0 \
+        --scenario laden_120_kx3ky3_low empty_100_kx3ky3_low --require-safe
 
 Every ``checkpoints/rl_model_<n>_steps.zip`` of the run (with its VecNormalize file) runs
-``--episodes`` episodes of ``--scenario`` on the validation irregularity seeds
-``agents.scenarios.VALIDATION_SEED`` + i (inside the training range 0-499999, disjoint from
-the held-out evaluation seeds >= 900000). Score (``agents.metrics.target_score``) = mean of
-(rms carbody lateral acceleration, max leading-wheelset amplitude), each relative to the
-passive wagon on the same seeds; the lowest wins. ``--copy-to`` copies the
-winner as ``model.zip`` + ``vecnormalize.pkl``. Prints one line per checkpoint.
+``--episodes`` episodes of each ``--scenario`` (default: the laden 120 km/h target only) on
+the validation irregularity seeds ``agents.scenarios.VALIDATION_SEED`` + i (100000-100003:
+inside the training range 0-499999, disjoint from the held-out evaluation seeds >= 900000).
+Score per scenario (``agents.metrics.target_score``) = mean of (rms carbody lateral
+acceleration, max leading-wheelset amplitude), each relative to the passive wagon on the same
+seeds; the run's score is the mean over the scenarios; the lowest wins. ``--require-safe``
+(the generalist: empty and laden) prefers the checkpoints that stay inside the EN 14363
+limits in every scenario (max Y/Q < 0.8, min Q/Q0 > 0.1: no wheel lift), if any does. The
+env observes what the run was trained on (the ``observation`` of its ``config.yml`` preset,
+e.g. ``sensors_load``). ``--copy-to`` copies the winner as ``model.zip`` +
+``vecnormalize.pkl``. Prints one line per checkpoint and scenario.
 """
 
 from __future__ import annotations
@@ -17,13 +24,21 @@ from __future__ import annotations
 import argparse
 import re
 import shutil
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
+
+import yaml
 
 from agents.metrics import score_on_validation_seeds
 from agents.train import load_policy, vecnormalize_path_for
 from wagon_env.cli import run_module
 from wagon_env.io import atomic_write
+
+DEFAULT_SCENARIO = "laden_120_kx3ky3_low"
+#: EN 14363 limits of the safety preference: max Y/Q below, min Q/Q0 above
+Y_OVER_Q_LIMIT = 0.8
+WHEEL_LOAD_RATIO_MIN = 0.1
 
 
 def _steps(path: Path) -> int:
@@ -31,30 +46,84 @@ def _steps(path: Path) -> int:
     return int(re.findall(r"\d+", path.stem)[0])
 
 
-def score_checkpoints(run_dir: str | Path, scenario: str = "laden_120_kx3ky3_low",
-                      episodes: int = 4) -> list[dict[str, Any]]:
-    """Rows (steps, path, rms_carbody_lat_acc, max_wheelset_lat_amp, score), by steps."""
+def run_observation(run_dir: str | Path) -> dict[str, Any]:
+    """Env keywords that give the observation set the run was trained on (from its
+    ``config.yml``: preset + env_kwargs); empty when the run has no config (``sensors``)."""
+    from wagon_env.envs.presets import load_preset
 
+    path = Path(run_dir, "config.yml")
+    if not path.exists():
+        return {}
+    cfg = yaml.safe_load(path.read_text())
+    observation = load_preset(cfg["preset"], cfg.get("env_kwargs") or {})["observation"]
+    return {"observation": observation}
+
+
+def is_safe(m: dict[str, float]) -> bool:
+    """Inside the EN 14363 limits: max Y/Q < 0.8 and no wheel lift (min Q/Q0 > 0.1)."""
+    return (m["max_Y_over_Q"] < Y_OVER_Q_LIMIT
+            and m["min_wheel_load_ratio"] > WHEEL_LOAD_RATIO_MIN)
+
+
+def score_checkpoints(run_dir: str | Path, scenario: str | Sequence[str] = DEFAULT_SCENARIO,
+                      episodes: int = 4) -> list[dict[str, Any]]:
+    """Rows (steps, path, score, safe, and per scenario ``<scenario>/<metric>``:
+    rms_carbody_lat_acc, max_wheelset_lat_amp, max_Y_over_Q, min_wheel_load_ratio, score),
+    by steps. ``score`` is the mean of the scenarios' scores, ``safe`` whether every
+    scenario passes :func:`is_safe`."""
+    scenarios = [scenario] if isinstance(scenario, str) else list(scenario)
+    if not scenarios:
+        raise ValueError("score_checkpoints: give at least one scenario")
     ckpts = sorted(Path(run_dir, "checkpoints").glob("rl_model_*_steps.zip"), key=_steps)
     if not ckpts:
         raise FileNotFoundError(f"no checkpoints under {Path(run_dir) / 'checkpoints'}")
-    rows = []
-    candidates = ((path, load_policy(path)) for path in ckpts)
-    for path, m, score in score_on_validation_seeds(candidates, scenario, episodes):
-        rows.append({"steps": _steps(path), "path": path,
-                     "rms_carbody_lat_acc": m["rms_carbody_lat_acc"],
-                     "max_wheelset_lat_amp": m["max_wheelset_lat_amp"], "score": score})
-        print(f"{rows[-1]['steps']:>9d} steps: rms acc {m['rms_carbody_lat_acc']:.3f} m/s^2, "
-              f"max amp {m['max_wheelset_lat_amp'] * 1e3:.2f} mm, score {score:.3f}",
-              flush=True)
-    return rows
+    env_kwargs = run_observation(run_dir)
+    rows = {path: {"steps": _steps(path), "path": path, "safe": True, "score": 0.0}
+            for path in ckpts}
+    for name in scenarios:
+        candidates = ((path, load_policy(path)) for path in ckpts)
+        for path, m, score in score_on_validation_seeds(candidates, name, episodes,
+                                                        env_kwargs):
+            row = rows[path]
+            for key in ("rms_carbody_lat_acc", "max_wheelset_lat_amp", "max_Y_over_Q",
+                        "min_wheel_load_ratio"):
+                row[f"{name}/{key}"] = m[key]
+            row[f"{name}/score"] = score
+            row["score"] += score / len(scenarios)
+            row["safe"] = row["safe"] and is_safe(m)
+            print(f"{row['steps']:>9d} steps {name}: rms acc {m['rms_carbody_lat_acc']:.3f} "
+                  f"m/s^2, max amp {m['max_wheelset_lat_amp'] * 1e3:.2f} mm, max Y/Q "
+                  f"{m['max_Y_over_Q']:.2f}, min Q/Q0 {m['min_wheel_load_ratio']:.2f}, "
+                  f"score {score:.3f}", flush=True)
+    out = list(rows.values())
+    if len(scenarios) > 1:
+        for row in out:
+            print(f"{row['steps']:>9d} steps: mean score {row['score']:.3f}"
+                  f"{'' if row['safe'] else ' (outside the EN 14363 limits)'}", flush=True)
+    return out
+
+
+def best_checkpoint(rows: Sequence[dict[str, Any]], require_safe: bool = False
+                    ) -> dict[str, Any]:
+    """The lowest score; with ``require_safe`` among the safe rows when there are any."""
+    pool = [r for r in rows if r["safe"]] if require_safe else list(rows)
+    if require_safe and not pool:
+        print("no checkpoint stays inside the EN 14363 limits in every scenario: "
+              "choosing among all", flush=True)
+        pool = list(rows)
+    return min(pool, key=lambda r: r["score"])
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Arguments of ``wagon-env select-checkpoint``."""
     parser.add_argument("run_dir")
-    parser.add_argument("--scenario", default="laden_120_kx3ky3_low")
+    parser.add_argument("--scenario", nargs="+", default=[DEFAULT_SCENARIO],
+                        help="validation scenario(s), e.g. laden_120_kx3ky3_low "
+                        "empty_100_kx3ky3_low (score: mean over them)")
     parser.add_argument("--episodes", type=int, default=4)
+    parser.add_argument("--require-safe", action="store_true",
+                        help="prefer checkpoints inside max Y/Q < 0.8 and min Q/Q0 > 0.1 in "
+                        "every scenario")
     parser.add_argument("--copy-to", default=None)
 
 
@@ -63,7 +132,7 @@ def run(args: argparse.Namespace) -> int:
     if args.episodes < 1:
         raise SystemExit(f"--episodes = {args.episodes}: must be >= 1")
     rows = score_checkpoints(args.run_dir, args.scenario, args.episodes)
-    best = min(rows, key=lambda r: r["score"])
+    best = best_checkpoint(rows, args.require_safe)
     print(f"best: {best['path']} (score {best['score']:.3f})")
     if args.copy_to:
         dest = Path(args.copy_to)

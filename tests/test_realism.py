@@ -136,4 +136,5 @@ def test_training_preset_randomises_every_option() -> None:
     drawn = [r.reset_slot(0, np.random.default_rng(s), np.ones(SENSORS.size)) for s in range(40)]
     lat = [d["latency"] for d in drawn]
     assert 0.0 <= min(lat) < max(lat) <= 0.02 and len(set(lat)) == 40
-    assert 0 < sum(d["fault"] is not None for d in drawn) < 40
+    assert 0 < sum(d["fault"]["mode"] != "none" for d in drawn) < 40
+    assert all(d["fault"]["actuators"] == [] for d in drawn if d["fault"]["mode"] == "none")

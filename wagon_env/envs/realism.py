@@ -230,7 +230,9 @@ class Realism:
         self.fault_step[i] = np.iinfo(np.int64).max
         self.fault_mask[i] = False
         self.fault_mode[i] = ""
-        fault: dict[str, Any] | None = None
+        # the same keys and types with or without a fault: the vector env stacks the infos
+        # of its wagons key by key (gymnasium cannot stack None beside a dict)
+        fault: dict[str, Any] = {"time": math.nan, "actuators": [], "mode": "none"}
         if fa["probability"] > 0.0 and r.random() < fa["probability"]:
             t = _draw(r, fa["time"])
             which = r.choice(np.array(fa["actuators"]), size=fa["count"], replace=False)

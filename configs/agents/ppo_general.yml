@@ -1,0 +1,29 @@
+# PPO of the generalist reference policy (issue 17 item 2, issue 18 item 5), rl-zoo3 format
+# (see ppo.yml): the hyperparameters and the small network of ppo_reference.yml (the
+# controller is close to linear damping feedback, here with the load as a scheduling input),
+# on the train_general preset. Sized for 3 seeds on a 2-core machine, two at a time.
+wagon_env/WagonDamping-v0:
+  policy: MlpPolicy            # MLP actor-critic on the 32 sensors_load values (30 sensors + 2 static wheelset loads)
+  n_envs: 16                   # wagons per rollout
+  n_timesteps: 4000000         # env steps (10 ms each): 11 h of simulated running, ~1300 episodes of 30 s
+  env_kwargs:                  # all load cases, speeds, wear, conicities, mu, QN1/QN2, random routes, sim-to-real
+    preset: train_general
+  callback: agents.rollout_log.RolloutLogCallback  # reward terms + physics per rollout (rl_zoo3 only; agents.train adds it with --tensorboard)
+  normalize:                   # VecNormalize, saved as vecnormalize.pkl (with every checkpoint)
+    norm_obs: true             # running mean/std of the observations
+    norm_reward: true          # scale the returns
+    clip_obs: 10.0             # clip normalised observations at +-10
+  n_steps: 256                 # steps per env per rollout: 16 x 256 = 4096 samples (2.56 s each)
+  batch_size: 512              # minibatch size
+  n_epochs: 5                  # passes over each rollout
+  gamma: 0.99                  # discount: horizon ~100 steps = 1 s, two hunting periods
+  gae_lambda: 0.95             # GAE bias/variance trade-off
+  learning_rate: 3.0e-4        # Adam step size
+  clip_range: 0.2              # PPO ratio clip
+  ent_coef: 0.0                # no entropy bonus
+  vf_coef: 0.5                 # value-loss weight
+  max_grad_norm: 0.5           # gradient clip
+  use_sde: false               # plain Gaussian exploration
+  policy_kwargs:               # two hidden layers of 64; initial action std 0.37 of F_max
+    net_arch: [64, 64]
+    log_std_init: -1.0
