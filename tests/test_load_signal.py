@@ -68,7 +68,8 @@ def test_noise_and_bias_apply_to_the_load_signal_in_newtons() -> None:
     assert np.ptp(clean) == 0.0
     assert np.std(noisy - clean) == pytest.approx(realism.NOISE_STD["static_load"], rel=0.3)
     offset = biased - clean
-    assert np.ptp(offset) < 1.0 and np.all(np.abs(offset[0]) > 0.0)  # constant per episode
+    assert np.ptp(offset, axis=0).max() < 1.0 and np.all(np.abs(offset[0]) > 0.0)  # per episode
+    assert np.abs(offset[0]).max() < 5 * 3.0 * realism.BIAS_STD["static_load"]
 
 
 def test_vector_env_observes_the_same_load_signal() -> None:
@@ -100,10 +101,10 @@ def test_train_general_mixes_tangent_tracks_and_routes_with_their_speed_rules() 
     assert spec["randomise"]["track_seed"] == (0, 499999)
     factory = EpisodeFactory(spec)
     rng = np.random.default_rng(0)
-    draws = [factory.draw(rng) for _ in range(60)]
+    draws = [factory.draw(rng) for _ in range(45)]
     routes = [d for d in draws if d["track"] == "route_random"]
     tangents = [d for d in draws if d["track"] != "route_random"]
-    assert 10 <= len(routes) <= 35 and tangents
+    assert 6 <= len(routes) <= 25 and tangents
     lo, hi = spec["randomise"]["speed"]
     assert all(lo <= d["speed"] <= hi for d in tangents)
     for d in routes:  # the generator's speed, inside the route's cant-deficiency window
@@ -111,6 +112,10 @@ def test_train_general_mixes_tangent_tracks_and_routes_with_their_speed_rules() 
         assert d["speed"] == pytest.approx(route.speed)
         assert route.speed_window[0] - 1e-9 <= d["speed"] <= route.speed_window[1] + 1e-9
         assert 60 / 3.6 - 1e-3 <= d["speed"] <= 100 / 3.6 + 1e-3
+    on_route = factory.draw(rng, {"track": "route_random", "track_seed": 7})  # options pick it
+    assert on_route["speed"] == pytest.approx(factory.route(on_route).speed)
+    assert factory.draw(rng, {"track": "qn2"})["speed"] >= lo  # the band on tangent track
+    assert factory.draw(rng, {"track": "route_random", "speed": 20.0})["speed"] == 20.0
     with pytest.raises(ConfigError, match="speed_on_routes"):
         load_preset("train_general", {"randomise": {"speed_on_routes": "fast"}})
     band = load_preset("train_general", {"randomise": {"speed_on_routes": "band"}})

@@ -197,10 +197,11 @@ class EpisodeFactory:
         params["disturbance_amplitude"] = amp
         params["disturbance_position"] = uniform(dist["position"])
         params["disturbance_length"] = dist["length"]
-        if rnd["speed_on_routes"] == ROUTE_SPEED and self._is_route(params["track"]):
-            params["speed"] = None  # drawn above all the same: one random stream per preset
         if options:
             self._apply_options(params, options)
+        if (rnd["speed_on_routes"] == ROUTE_SPEED and self._is_route(params["track"])
+                and "speed" not in (options or {})):
+            params["speed"] = None  # the band was drawn all the same: one random stream
         if params["speed"] is None:  # the route's speed, once track and seed are known
             params["speed"] = self.route(params).speed
         return params
