@@ -11,9 +11,11 @@ env id, flat hyperparameters; :func:`load_config`), so the same file drives
 
 ``--tensorboard DIR`` logs SB3's curves plus, per rollout, every reward term and the
 physical metrics (``agents.rollout_log``). Writes under ``--out``: ``model.zip``,
-``vecnormalize.pkl``, ``monitor.csv`` (training episodes), ``eval/evaluations.npz`` and
-``best_model.zip`` (EvalCallback), ``checkpoints/`` (model + VecNormalize every
-``--checkpoint-freq`` steps), ``config.yml`` (the resolved settings).
+``vecnormalize.pkl``, ``monitor.csv`` (training episodes; ``resume_<n>.monitor.csv`` after
+``--resume`` of checkpoint ``<n>``: the step count, the VecNormalize statistics and the
+checkpoint numbering continue, ``--timesteps`` counts the steps to add),
+``eval/evaluations.npz`` and ``best_model.zip`` (EvalCallback), ``checkpoints/`` (model +
+VecNormalize every ``--checkpoint-freq`` steps), ``config.yml`` (the resolved settings).
 """
 
 from __future__ import annotations
@@ -255,7 +257,10 @@ def train(algo: str = "ppo", *, preset: str | None = None, out: str | Path = "ru
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     norm = dict(cfg["normalize"] or {})
-    venv = make_vec_env(preset, n_envs, seed, env_kwargs, monitor=out / "monitor.csv")
+    # a resumed run keeps the episodes logged before it: resume_<n>.monitor.csv beside them
+    monitor = "monitor.csv" if resume is None else "resume_{}.monitor.csv".format(
+        "_".join(re.findall(r"\d+", Path(resume).stem)) or "model")
+    venv = make_vec_env(preset, n_envs, seed, env_kwargs, monitor=out / monitor)
     cls = algo_class(algo)
     if resume is not None:
         venv = VecNormalize.load(str(vecnormalize_path_for(resume)), venv)

@@ -204,6 +204,7 @@ def test_ppo_smoke_train_save_load(tmp_path) -> None:
                  n_envs=2, env_kwargs=SHORT, resume=out / "checkpoints/rl_model_512_steps.zip",
                  eval_freq=0, checkpoint_freq=0, progress=False)
     assert path.exists() and (tmp_path / "resumed" / "vecnormalize.pkl").exists()
+    assert (tmp_path / "resumed" / "resume_512.monitor.csv").exists()  # not monitor.csv
 
 
 @pytest.mark.parametrize("algo", ["sac", "td3"])
