@@ -14,7 +14,13 @@ from wagon_env.config import ConfigError
 from wagon_env.envs import realism
 from wagon_env.envs.damping import WagonDampingEnv
 from wagon_env.envs.episode import EpisodeFactory
-from wagon_env.envs.layouts import LOAD_SCALE, SENSORS, SENSORS_LOAD
+from wagon_env.envs.layouts import (
+    FULL,
+    LOAD_SCALE,
+    SENSORS,
+    SENSORS_LOAD,
+    observation_of_size,
+)
 from wagon_env.envs.presets import load_preset
 from wagon_env.envs.vector import WagonDampingVectorEnv
 from wagon_env.sim import layout as L
@@ -36,6 +42,10 @@ def test_sensors_load_layout_extends_sensors_unchanged() -> None:
     assert load.observation_space.shape == (32,)
     assert load.observation_names == SENSORS_LOAD.names
     assert load.observation_structure["static_load"] == L.N_WS
+    assert [observation_of_size(n) for n in (30, 32, FULL.size)] == ["sensors", "sensors_load",
+                                                                     "full"]
+    with pytest.raises(ValueError, match="no observation set has 31"):
+        observation_of_size(31)
 
 
 @pytest.mark.parametrize("preset", ["empty_100", "laden_120"])

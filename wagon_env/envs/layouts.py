@@ -167,3 +167,13 @@ def observation_layout(kind: str) -> NamedLayout:
     except KeyError:
         raise ValueError(f"observation = {kind!r} is not allowed; choose one of "
                          f"{list(OBSERVATION_LAYOUTS)}") from None
+
+
+def observation_of_size(n_obs: int) -> str:
+    """The observation set whose layout has ``n_obs`` entries (the sizes differ: 30, 32,
+    87), e.g. to give a trained model's input size back its env ``observation`` key."""
+    for kind, layout in OBSERVATION_LAYOUTS.items():
+        if layout.size == n_obs:
+            return kind
+    raise ValueError(f"no observation set has {n_obs} entries; sizes: "
+                     f"{ {k: v.size for k, v in OBSERVATION_LAYOUTS.items()} }")
