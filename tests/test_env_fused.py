@@ -7,10 +7,9 @@ import os
 import subprocess
 import sys
 
+import env_reference as R
 import numpy as np
 import pytest
-
-import env_reference as R
 
 REF = np.load(R.PATH)
 

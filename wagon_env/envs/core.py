@@ -68,20 +68,22 @@ class DampingCore:
         self.control_period = float(self.preset["control_period"])
         self.n_substeps = self.factory.substeps
         self.dt = self.factory.dt
-        self.full = self.preset["observation"] == "full"
-        layout = observation_layout(self.full)
+        self.observation = self.preset["observation"]  # set name: sensors, sensors_load, full
+        self.full = self.observation == "full"
+        self._obs_kind = fused.OBSERVATION_KINDS.index(self.observation)
+        layout = observation_layout(self.observation)
         self.observation_names = layout.names
         self.observation_structure = layout.structure()
         self.action_names = ACTIONS.names
-        low, high = obs_mod.bounds(self.full)
+        low, high = obs_mod.bounds(self.observation)
         self.low, self.high = low.astype(np.float64), high.astype(np.float64)
         self.action_space = spaces.Box(-1.0, 1.0, (ACTIONS.size,), dtype=np.float32)
         self.observation_space = spaces.Box(low, high, dtype=np.float32)
         d_obs = layout.size
         self.realism_spec = self.preset["realism"]
         #: sim-to-real layer (``envs/realism.py``); None when every option is off
-        self.real = realism.make(self.realism_spec, n, d_obs, self.control_period, self.full,
-                                 (low, high))
+        self.real = realism.make(self.realism_spec, n, d_obs, self.control_period,
+                                 self.observation, (low, high))
         self.x = np.zeros((n, L.N_STATE))
         self.clock = np.zeros((n, 3))
         self.P = np.zeros((n, p.N_PARAMS))
@@ -176,7 +178,7 @@ class DampingCore:
         self.track[i] = sim.track.array
         P = self.P[i:i + 1]
         self.x_static[i] = x_static
-        self.inv_scale[i] = obs_mod.inverse_scale(P, self.full)[0]
+        self.inv_scale[i] = obs_mod.inverse_scale(P, self.observation)[0]
         self.const[i] = self.model.episode_constants(P)[0]
         self.ds[i] = speed * self.control_period
         self.max_steps[i] = episode_steps(self.preset["episode"]["duration"],
@@ -239,7 +241,7 @@ class DampingCore:
     def _run(self, mode: np.ndarray, rec: np.ndarray, rec_every: int) -> None:
         self._kernel(mode, self.n_substeps, self.dt, self.control_period, self.x, self.clock,
                      self.P, self.mem, self.geo, self.creep, self.track, self.cmd, rec,
-                     rec_every, self._rec_count, self.status, self.rows, self.full,
+                     rec_every, self._rec_count, self.status, self.rows, self._obs_kind,
                      self.x_static, self.inv_scale, self.low, self.high, self.action,
                      self.v_prev, self.const, self.model.vector, self.model.weights, self.ds,
                      self.yq_count, self.lift_count, self.k, self.max_steps, self.obs,

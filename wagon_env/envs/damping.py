@@ -31,8 +31,8 @@ from wagon_env.envs.rewards import INFO_TERMS
 __all__ = ["INFO_DIAGNOSTICS", "INFO_TERMS", "WagonDampingEnv", "episode_steps"]
 #: what the env forwards to its core (the preset and what derives from it)
 _FROM_CORE = ("preset", "factory", "model", "reward_weights", "control_period", "n_substeps",
-              "full", "observation_names", "observation_structure", "action_names",
-              "realism_spec")
+              "observation", "full", "observation_names", "observation_structure",
+              "action_names", "realism_spec")
 
 
 class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):

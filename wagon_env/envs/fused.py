@@ -19,7 +19,14 @@ import numpy as np
 from numba import njit, prange
 
 from wagon_env.envs.curving_info import CURVING_INFO, wagon_curving_info
-from wagon_env.envs.layouts import FULL, N_ACTIONS, SENSORS, SPEED_SCALE
+from wagon_env.envs.layouts import (
+    FULL,
+    N_ACTIONS,
+    OBSERVATION_LAYOUTS,
+    SENSORS,
+    SENSORS_LOAD,
+    SPEED_SCALE,
+)
 from wagon_env.envs.rewards import (
     DIAGNOSTICS,
     INFO_TERMS,
@@ -38,6 +45,10 @@ from wagon_env.sim.kernel import integrate
 from wagon_env.vehicle import pindex as p
 
 SKIP, STEP, MEASURE = 0, 1, 2  # per-wagon modes of :func:`control_step`
+#: observation sets by their code in :func:`observe` (``layouts.OBSERVATION_LAYOUTS``)
+OBSERVATION_KINDS = ("sensors", "sensors_load", "full")
+OBS_SENSORS, OBS_SENSORS_LOAD, OBS_FULL = range(len(OBSERVATION_KINDS))
+assert set(OBSERVATION_KINDS) == set(OBSERVATION_LAYOUTS)
 
 #: the float figures of a step's ``info``, in the order of a row of the ``info`` array
 INFO_NAMES = (*INFO_TERMS, "time", "distance", "speed", *DIAGNOSTICS, *CURVING_INFO)
@@ -59,7 +70,8 @@ _SEN_RATE = SENSORS.slice("damper_rate").start
 _SEN_FORCE = SENSORS.slice("damper_force").start
 _SEN_SPEED = SENSORS.index("speed")
 _SEN_ACTION = SENSORS.slice("action").start
-N_SENSORS = SENSORS.size
+_SEN_LOAD = SENSORS_LOAD.slice("static_load").start
+assert SENSORS_LOAD.blocks[:len(SENSORS.blocks)] == SENSORS.blocks  # sensors, then the load
 _FULL_STATE = FULL.slice("state").start
 _FULL_SPEED = FULL.index("speed")
 _FULL_ACTION = FULL.slice("action").start
@@ -80,11 +92,13 @@ def _put(obs, j, value, low, high):
 
 
 @njit(cache=True, error_model="numpy")
-def observe(full, row, x, box_acc, x_static, inv_scale, speed, action, low, high, obs):
-    """One wagon's observation (``observations.py``) into ``obs`` (float32): sensors from the
-    output row, the state and the axlebox accelerations ``box_acc``, or the full state
-    relative to ``x_static``; each raw signal times ``inv_scale``, clipped to [low, high]."""
-    if full:
+def observe(kind, row, x, box_acc, x_static, inv_scale, P, action, low, high, obs):
+    """One wagon's observation of set ``kind`` (``OBS_*``, ``observations.py``) into ``obs``
+    (float32): sensors from the output row, the state, the axlebox accelerations ``box_acc``
+    and the parameters ``P`` (speed, static load), or the full state relative to
+    ``x_static``; each raw signal times ``inv_scale``, clipped to [low, high]."""
+    speed = P[p.SPEED]
+    if kind == OBS_FULL:
         for k in range(_N_STATE):
             _put(obs, _FULL_STATE + k, (x[k] - x_static[k]) * inv_scale[k], low, high)
         _put(obs, _FULL_SPEED, speed / SPEED_SCALE, low, high)
@@ -107,11 +121,15 @@ def observe(full, row, x, box_acc, x_static, inv_scale, speed, action, low, high
         j = _SEN_ACTION + k
         _put(obs, j, action[k] * inv_scale[j], low, high)
     _put(obs, _SEN_SPEED, speed * inv_scale[_SEN_SPEED], low, high)
+    if kind == OBS_SENSORS_LOAD:  # observations.static_wheelset_load: 2 Q0 per wheelset
+        for w in range(_N_WS):
+            j = _SEN_LOAD + w
+            _put(obs, j, 2.0 * P[p.Q0] * inv_scale[j], low, high)
 
 
 @njit(cache=True, error_model="numpy")
 def _wagon(i, mode, n_sub, dt, period, x, clock, P, mem, geo, creep, track, cmd, rec,
-           rec_every, rec_count, status, rows, full, x_static, inv_scale, low, high, action,
+           rec_every, rec_count, status, rows, kind, x_static, inv_scale, low, high, action,
            v_prev, const, settings, weights, ds, yq_count, lift_count, k, max_steps, obs,
            info, reward, code):
     """Wagon ``i`` of :func:`control_step`."""
@@ -139,8 +157,8 @@ def _wagon(i, mode, n_sub, dt, period, x, clock, P, mem, geo, creep, track, cmd,
             code[i] = wagon_check(rowi, ds[i], const[i], settings, yq_count[i], lift_count[i])
             wagon_diagnostics(rowi, P[i, p.Q0], info[i, I_DIAG:I_CURVING])
             wagon_curving_info(rowi, track[i], P[i, p.A], info[i, I_CURVING:])
-            observe(full, rowi, xi, box_acc, x_static[i], inv_scale[i], P[i, p.SPEED],
-                    action[i], low, high, obs[i])
+            observe(kind, rowi, xi, box_acc, x_static[i], inv_scale[i], P[i], action[i],
+                    low, high, obs[i])
         if code[i] != NONE:  # stopping early never pays: the steps left are the cost
             info[i, I_TERMINATION] = max_steps[i] - k[i] + 1
         reward[i] = wagon_reward(weights, info[i, :N_TERMS])
@@ -148,8 +166,8 @@ def _wagon(i, mode, n_sub, dt, period, x, clock, P, mem, geo, creep, track, cmd,
         status[i] = 0
         measure_one(xi, clock[i, 0], clock[i, 1], P[i], mem[i], geo[i], creep[i], track[i],
                     cmd[i], rowi)
-        observe(full, rowi, xi, box_acc, x_static[i], inv_scale[i], P[i, p.SPEED], action[i],
-                low, high, obs[i])
+        observe(kind, rowi, xi, box_acc, x_static[i], inv_scale[i], P[i], action[i], low,
+                high, obs[i])
     info[i, I_TIME] = clock[i, 0]
     info[i, I_DISTANCE] = clock[i, 1]
     info[i, I_SPEED] = P[i, p.SPEED]
@@ -157,14 +175,14 @@ def _wagon(i, mode, n_sub, dt, period, x, clock, P, mem, geo, creep, track, cmd,
 
 @njit(cache=True, parallel=True, error_model="numpy")
 def control_step(mode, n_sub, dt, period, x, clock, P, mem, geo, creep, track, cmd, rec,
-                 rec_every, rec_count, status, rows, full, x_static, inv_scale, low, high,
+                 rec_every, rec_count, status, rows, kind, x_static, inv_scale, low, high,
                  action, v_prev, const, settings, weights, ds, yq_count, lift_count, k,
                  max_steps, obs, info, reward, code):
     """Advance, measure and evaluate every wagon with ``mode[i] != SKIP`` (in parallel).
 
     Physics (N, ...) arrays as ``sim/batch.py``; ``cmd`` the commands the actuators get,
     ``action`` the agent's (clipped) actions of the observation. rec (N, n_rec, N_OUT) and
-    rec_count (N, 1): recorded outputs (n_rec = 0: none). Observation: ``full`` flag,
+    rec_count (N, 1): recorded outputs (n_rec = 0: none). Observation: ``kind`` (``OBS_*``),
     x_static, inv_scale, bounds low/high, v_prev (N, N_WS) the wheelset lateral velocities
     of the last sample. Reward and checks: const (N, N_CONST), settings, weights (rewards.py),
     ds (N,) distance per control step, yq_count/lift_count (N, N_WHEEL), k (N,) steps taken,
@@ -174,20 +192,20 @@ def control_step(mode, n_sub, dt, period, x, clock, P, mem, geo, creep, track, c
         i = np.int64(ii)  # prange indices are unsigned; typed-list getitem wants int64
         if mode[i] != SKIP:
             _wagon(i, mode[i], n_sub, dt, period, x, clock, P, mem, geo, creep, track, cmd,
-                   rec, rec_every, rec_count, status, rows, full, x_static, inv_scale, low,
+                   rec, rec_every, rec_count, status, rows, kind, x_static, inv_scale, low,
                    high, action, v_prev, const, settings, weights, ds, yq_count, lift_count,
                    k, max_steps, obs, info, reward, code)
 
 
 @njit(cache=True, error_model="numpy")
 def control_step_serial(mode, n_sub, dt, period, x, clock, P, mem, geo, creep, track, cmd,
-                        rec, rec_every, rec_count, status, rows, full, x_static, inv_scale,
+                        rec, rec_every, rec_count, status, rows, kind, x_static, inv_scale,
                         low, high, action, v_prev, const, settings, weights, ds, yq_count,
                         lift_count, k, max_steps, obs, info, reward, code):
     """:func:`control_step` on the calling thread (the single env: no thread pool)."""
     for i in range(x.shape[0]):
         if mode[i] != SKIP:
             _wagon(i, mode[i], n_sub, dt, period, x, clock, P, mem, geo, creep, track, cmd,
-                   rec, rec_every, rec_count, status, rows, full, x_static, inv_scale, low,
+                   rec, rec_every, rec_count, status, rows, kind, x_static, inv_scale, low,
                    high, action, v_prev, const, settings, weights, ds, yq_count, lift_count,
                    k, max_steps, obs, info, reward, code)

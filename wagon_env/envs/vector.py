@@ -32,8 +32,8 @@ from wagon_env.envs.rewards import REASONS
 
 _REASONS = np.array(REASONS, dtype=object)
 _FROM_CORE = ("preset", "factory", "model", "reward_weights", "control_period", "n_substeps",
-              "dt", "full", "observation_names", "observation_structure", "action_names",
-              "realism_spec")
+              "observation", "dt", "full", "observation_names", "observation_structure",
+              "action_names", "realism_spec")
 
 
 def _item(value: Any) -> Any:
