@@ -60,3 +60,34 @@ def test_vector_env_is_the_same_for_one_and_two_threads(tmp_path) -> None:
         results.append(np.load(path))
     for key in results[0].files:
         np.testing.assert_array_equal(results[0][key], results[1][key], err_msg=key)
+
+
+def test_batch_members_equal_single_envs_with_realism_and_the_load_signal() -> None:
+    """Member i of the batch (sim-to-real layer on, ``sensors_load`` observation) is bit for
+    bit the single env reset with seed + i, through an autoreset."""
+    from wagon_env.envs.damping import WagonDampingEnv
+    from wagon_env.envs.vector import WagonDampingVectorEnv
+
+    kw = {"preset": "train_real", "observation": "sensors_load", "episode": {"duration": 0.2}}
+    venv = WagonDampingVectorEnv(2, **kw)
+    envs = [WagonDampingEnv(**kw) for _ in range(2)]
+    obs, _ = venv.reset(seed=21)
+    for i, e in enumerate(envs):
+        np.testing.assert_array_equal(obs[i], e.reset(seed=21 + i)[0])
+    rng = np.random.default_rng(5)
+    done = [False, False]
+    for _ in range(30):
+        a = rng.uniform(-1.0, 1.0, (2, 6)).astype(np.float32)
+        obs, rew, term, trunc, infos = venv.step(a)
+        for i, e in enumerate(envs):
+            if done[i]:
+                np.testing.assert_array_equal(obs[i], e.reset()[0])
+                done[i] = False
+                continue
+            o, r, te, tr, info = e.step(a[i])
+            np.testing.assert_array_equal(obs[i], o)
+            assert (rew[i], term[i], tr) == (r, te, trunc[i])
+            for key in ("reward_effort", "guiding_force", "q_min_ratio", "time"):
+                assert infos[key][i] == info[key]
+            done[i] = te or tr
+    assert obs.shape == (2, 32)

@@ -91,7 +91,7 @@ class WagonDampingEnv(gym.Env[np.ndarray, np.ndarray]):
     def last_row(self) -> np.ndarray | None:
         """Outputs (``wagon_env.sim.outputs``) measured at the end of the last reset / step
         (all NaN after a numerical failure); read it instead of measuring again."""
-        return self.core.rows[0] if self._started else None
+        return self.core.rows[0].copy() if self._started else None
 
     # ------------------------------------------------------------------ gym API
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
