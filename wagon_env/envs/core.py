@@ -36,7 +36,6 @@ from wagon_env.vehicle.parts import memory_size
 INFO_HEAD = fused.INFO_NAMES[:fused.I_DIAG]
 INFO_TEXT = ("termination_reason", "failure", "action_clipped")
 INFO_DIAGNOSTICS = fused.INFO_NAMES[fused.I_DIAG:]
-_WS_VY = [L.vel(L.ws(w, L.WS_Y)) for w in range(L.N_WS)]
 
 
 def episode_steps(duration: float, distance: float | None, speed: float, period: float) -> int:
@@ -70,7 +69,7 @@ class DampingCore:
         self.dt = self.factory.dt
         self.observation = self.preset["observation"]  # set name: sensors, sensors_load, full
         self.full = self.observation == "full"
-        self._obs_kind = fused.OBSERVATION_KINDS.index(self.observation)
+        self._obs_kind = obs_mod.OBSERVATION_KINDS.index(self.observation)
         layout = observation_layout(self.observation)
         self.observation_names = layout.names
         self.observation_structure = layout.structure()
@@ -189,7 +188,7 @@ class DampingCore:
         self.started[i] = True
         self.action[i] = 0.0
         self.cmd[i] = 0.0
-        self.v_prev[i] = sim.x[_WS_VY]
+        self.v_prev[i] = sim.x[obs_mod.WS_VY]
         self.yq_count[i] = 0
         self.lift_count[i] = 0
 

@@ -19,14 +19,7 @@ import numpy as np
 from numba import njit, prange
 
 from wagon_env.envs.curving_info import CURVING_INFO, wagon_curving_info
-from wagon_env.envs.layouts import (
-    FULL,
-    N_ACTIONS,
-    OBSERVATION_LAYOUTS,
-    SENSORS,
-    SENSORS_LOAD,
-    SPEED_SCALE,
-)
+from wagon_env.envs.observations import WS_VY, observe
 from wagon_env.envs.rewards import (
     DIAGNOSTICS,
     INFO_TERMS,
@@ -39,16 +32,11 @@ from wagon_env.envs.rewards import (
     wagon_terms,
 )
 from wagon_env.sim import layout as L
-from wagon_env.sim import outputs as O
 from wagon_env.sim.batch import measure_one
 from wagon_env.sim.kernel import integrate
 from wagon_env.vehicle import pindex as p
 
 SKIP, STEP, MEASURE = 0, 1, 2  # per-wagon modes of :func:`control_step`
-#: observation sets by their code in :func:`observe` (``layouts.OBSERVATION_LAYOUTS``)
-OBSERVATION_KINDS = ("sensors", "sensors_load", "full")
-OBS_SENSORS, OBS_SENSORS_LOAD, OBS_FULL = range(len(OBSERVATION_KINDS))
-assert set(OBSERVATION_KINDS) == set(OBSERVATION_LAYOUTS)
 
 #: the float figures of a step's ``info``, in the order of a row of the ``info`` array
 INFO_NAMES = (*INFO_TERMS, "time", "distance", "speed", *DIAGNOSTICS, *CURVING_INFO)
@@ -58,74 +46,9 @@ I_DIAG = INFO_NAMES.index(DIAGNOSTICS[0])
 I_CURVING = INFO_NAMES.index(CURVING_INFO[0])
 N_TERMS = len(INFO_TERMS)
 I_TERMINATION = TERM_INDEX["termination"]
-
-# --- observation layouts as constants (numba reads module-level ints at compile time) -----
-_CB_YAW_RATE = L.vel(L.CB_YAW)
-_WS_VY = (L.vel(L.ws(0, L.WS_Y)), L.vel(L.ws(1, L.WS_Y)))
-_SEN_ACC = SENSORS.slice("cb_acc_y").start
-_SEN_YAW_RATE = SENSORS.index("cb_yaw_rate")
-_SEN_BOX = SENSORS.slice("box_acc_y").start
-_SEN_STROKE = SENSORS.slice("damper_stroke").start
-_SEN_RATE = SENSORS.slice("damper_rate").start
-_SEN_FORCE = SENSORS.slice("damper_force").start
-_SEN_SPEED = SENSORS.index("speed")
-_SEN_ACTION = SENSORS.slice("action").start
-_SEN_LOAD = SENSORS_LOAD.slice("static_load").start
-assert SENSORS_LOAD.blocks[:len(SENSORS.blocks)] == SENSORS.blocks  # sensors, then the load
-_FULL_STATE = FULL.slice("state").start
-_FULL_SPEED = FULL.index("speed")
-_FULL_ACTION = FULL.slice("action").start
-N_FULL = FULL.size
 _N_WS = L.N_WS
-_N_STATE = L.N_STATE
-assert SENSORS.slice("cb_acc_y").stop - _SEN_ACC == O.SLICES["cb_acc_y"].stop - O.O_ACC_Y
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _put(obs, j, value, low, high):
-    """obs[j] = value clipped to [low[j], high[j]] as float32 (np.clip: NaN stays NaN)."""
-    if value < low[j]:
-        value = low[j]
-    if value > high[j]:
-        value = high[j]
-    obs[j] = np.float32(value)
-
-
-@njit(cache=True, error_model="numpy")
-def observe(kind, row, x, box_acc, x_static, inv_scale, P, action, low, high, obs):
-    """One wagon's observation of set ``kind`` (``OBS_*``, ``observations.py``) into ``obs``
-    (float32): sensors from the output row, the state, the axlebox accelerations ``box_acc``
-    and the parameters ``P`` (speed, static load), or the full state relative to
-    ``x_static``; each raw signal times ``inv_scale``, clipped to [low, high]."""
-    speed = P[p.SPEED]
-    if kind == OBS_FULL:
-        for k in range(_N_STATE):
-            _put(obs, _FULL_STATE + k, (x[k] - x_static[k]) * inv_scale[k], low, high)
-        _put(obs, _FULL_SPEED, speed / SPEED_SCALE, low, high)
-        for k in range(N_ACTIONS):
-            _put(obs, _FULL_ACTION + k, action[k], low, high)
-        return
-    for w in range(_N_WS):
-        j = _SEN_ACC + w
-        _put(obs, j, row[O.O_ACC_Y + w] * inv_scale[j], low, high)
-        j = _SEN_BOX + w
-        _put(obs, j, box_acc[w] * inv_scale[j], low, high)
-    _put(obs, _SEN_YAW_RATE, x[_CB_YAW_RATE] * inv_scale[_SEN_YAW_RATE], low, high)
-    for k in range(N_ACTIONS):
-        j = _SEN_STROKE + k
-        _put(obs, j, row[O.O_DAMP_S + k] * inv_scale[j], low, high)
-        j = _SEN_RATE + k
-        _put(obs, j, row[O.O_DAMP_V + k] * inv_scale[j], low, high)
-        j = _SEN_FORCE + k
-        _put(obs, j, row[O.O_DAMP_F + k] * inv_scale[j], low, high)
-        j = _SEN_ACTION + k
-        _put(obs, j, action[k] * inv_scale[j], low, high)
-    _put(obs, _SEN_SPEED, speed * inv_scale[_SEN_SPEED], low, high)
-    if kind == OBS_SENSORS_LOAD:  # observations.static_wheelset_load: 2 Q0 per wheelset
-        for w in range(_N_WS):
-            j = _SEN_LOAD + w
-            _put(obs, j, 2.0 * P[p.Q0] * inv_scale[j], low, high)
-
+_WS_VY = (int(WS_VY[0]), int(WS_VY[1]))
+assert len(WS_VY) == _N_WS
 
 @njit(cache=True, error_model="numpy")
 def _wagon(i, mode, n_sub, dt, period, x, clock, P, mem, geo, creep, track, cmd, rec,

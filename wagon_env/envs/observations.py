@@ -1,4 +1,5 @@
-"""Observation sets of the damping env, computed for N wagons at once (arrays (N, ...)).
+"""Observation sets of the damping env: their scales and bounds for N wagons ((N, ...)
+arrays) and :func:`observe`, one wagon's observation, compiled (called by ``envs/fused.py``).
 
 ``sensors`` (default): what a test wagon could carry, each signal divided by a reference
 magnitude (typical peak values of the passive laden/empty Kbps on QN2 track, 100-160 km/h)
@@ -40,11 +41,14 @@ scaled speed and the last action.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from wagon_env.envs.layouts import (
     FULL,
     LATERAL,
     N_ACTIONS,
+    OBSERVATION_LAYOUTS,
+    SENSORS,
     SENSORS_LOAD,
     SPEED_SCALE,
     YAW,
@@ -60,9 +64,6 @@ SENSOR_CLIP = 5.0
 FULL_CLIP = 10.0
 #: state indices of the wheelset lateral velocities (the axlebox accelerometers' signal)
 WS_VY = np.array([L.vel(L.ws(w, L.WS_Y)) for w in range(L.N_WS)])
-#: sensor blocks read straight from the output sample: (sensor block, output slice)
-_FROM_OUTPUTS = (("cb_acc_y", O.S_ACC_Y), ("damper_stroke", O.S_DAMP_S),
-                 ("damper_rate", O.S_DAMP_V), ("damper_force", O.S_DAMP_F))
 
 
 def force_reference(P: np.ndarray) -> np.ndarray:
@@ -93,29 +94,6 @@ def sensor_inverse_scale(P: np.ndarray, layout: NamedLayout) -> np.ndarray:
             inv[:, layout.slice(block.name)] = 1.0 / layout.scales([block.name])
     inv[:, layout.slice("damper_force")] = 1.0 / force_reference(P)  # per episode
     return inv
-
-
-def static_wheelset_load(P: np.ndarray) -> np.ndarray:
-    """(N, N_WS) static vertical load of each wheelset on the rails, both wheels [N]."""
-    return np.repeat(2.0 * P[:, p.Q0, None], L.N_WS, axis=1)
-
-
-def sensor_observation(rows: np.ndarray, x: np.ndarray, box_acc: np.ndarray, P: np.ndarray,
-                       action: np.ndarray, inv_scale: np.ndarray, low: np.ndarray,
-                       high: np.ndarray, layout: NamedLayout) -> np.ndarray:
-    """(N, layout.size) float32 sensor observation (a new array)."""
-    raw = np.empty((rows.shape[0], layout.size))
-    for block, out_slice in _FROM_OUTPUTS:
-        raw[:, layout.slice(block)] = rows[:, out_slice]
-    raw[:, layout.index("cb_yaw_rate")] = x[:, L.vel(L.CB_YAW)]
-    raw[:, layout.slice("box_acc_y")] = box_acc
-    raw[:, layout.index("speed")] = P[:, p.SPEED]
-    raw[:, layout.slice("action")] = action
-    if layout is SENSORS_LOAD:
-        raw[:, layout.slice("static_load")] = static_wheelset_load(P)
-    raw *= inv_scale
-    np.clip(raw, low, high, out=raw)
-    return raw.astype(np.float32)
 
 
 def full_state_scale(P: np.ndarray) -> np.ndarray:
@@ -153,18 +131,6 @@ def full_bounds() -> tuple[np.ndarray, np.ndarray]:
     return low, high
 
 
-def full_observation(x: np.ndarray, x_static: np.ndarray, inv_scale: np.ndarray,
-                     P: np.ndarray, action: np.ndarray, low: np.ndarray, high: np.ndarray
-                     ) -> np.ndarray:
-    """(N, FULL.size) float32 full-state observation (a new array)."""
-    raw = np.empty((x.shape[0], FULL.size))
-    np.multiply(x - x_static, inv_scale, out=raw[:, FULL.slice("state")])
-    raw[:, FULL.index("speed")] = P[:, p.SPEED] / SPEED_SCALE
-    raw[:, FULL.slice("action")] = action
-    np.clip(raw, low, high, out=raw)
-    return raw.astype(np.float32)
-
-
 def bounds(kind: str) -> tuple[np.ndarray, np.ndarray]:
     """Low, high bounds (float32) of observation set ``kind`` (``layouts.OBSERVATION_LAYOUTS``)."""
     return full_bounds() if kind == "full" else sensor_bounds(observation_layout(kind))
@@ -177,11 +143,72 @@ def inverse_scale(P: np.ndarray, kind: str) -> np.ndarray:
     return sensor_inverse_scale(P, observation_layout(kind))
 
 
-def observe(kind: str, rows: np.ndarray, x: np.ndarray, box_acc: np.ndarray,
-            x_static: np.ndarray | None, inv_scale: np.ndarray, P: np.ndarray,
-            action: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
-    """(N, n) float32 observation of set ``kind`` (a new array)."""
-    if kind == "full":
-        return full_observation(x, x_static, inv_scale, P, action, low, high)
-    return sensor_observation(rows, x, box_acc, P, action, inv_scale, low, high,
-                              observation_layout(kind))
+#: observation sets by their code in :func:`observe` (``layouts.OBSERVATION_LAYOUTS``)
+OBSERVATION_KINDS = ("sensors", "sensors_load", "full")
+OBS_SENSORS, OBS_SENSORS_LOAD, OBS_FULL = range(len(OBSERVATION_KINDS))
+assert set(OBSERVATION_KINDS) == set(OBSERVATION_LAYOUTS)
+
+# --- observation layouts as constants (numba reads module-level ints at compile time) -----
+_CB_YAW_RATE = L.vel(L.CB_YAW)
+_SEN_ACC = SENSORS.slice("cb_acc_y").start
+_SEN_YAW_RATE = SENSORS.index("cb_yaw_rate")
+_SEN_BOX = SENSORS.slice("box_acc_y").start
+_SEN_STROKE = SENSORS.slice("damper_stroke").start
+_SEN_RATE = SENSORS.slice("damper_rate").start
+_SEN_FORCE = SENSORS.slice("damper_force").start
+_SEN_SPEED = SENSORS.index("speed")
+_SEN_ACTION = SENSORS.slice("action").start
+_SEN_LOAD = SENSORS_LOAD.slice("static_load").start
+assert SENSORS_LOAD.blocks[:len(SENSORS.blocks)] == SENSORS.blocks  # sensors, then the load
+_FULL_STATE = FULL.slice("state").start
+_FULL_SPEED = FULL.index("speed")
+_FULL_ACTION = FULL.slice("action").start
+_N_WS = L.N_WS
+_N_STATE = L.N_STATE
+assert SENSORS.slice("cb_acc_y").stop - _SEN_ACC == O.SLICES["cb_acc_y"].stop - O.O_ACC_Y
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _put(obs, j, value, low, high):
+    """obs[j] = value clipped to [low[j], high[j]] as float32 (np.clip: NaN stays NaN)."""
+    if value < low[j]:
+        value = low[j]
+    if value > high[j]:
+        value = high[j]
+    obs[j] = np.float32(value)
+
+
+@njit(cache=True, error_model="numpy")
+def observe(kind, row, x, box_acc, x_static, inv_scale, P, action, low, high, obs):
+    """One wagon's observation of set ``kind`` (``OBS_*``, ``observations.py``) into ``obs``
+    (float32): sensors from the output row, the state, the axlebox accelerations ``box_acc``
+    and the parameters ``P`` (speed, static load), or the full state relative to
+    ``x_static``; each raw signal times ``inv_scale``, clipped to [low, high]."""
+    speed = P[p.SPEED]
+    if kind == OBS_FULL:
+        for k in range(_N_STATE):
+            _put(obs, _FULL_STATE + k, (x[k] - x_static[k]) * inv_scale[k], low, high)
+        _put(obs, _FULL_SPEED, speed / SPEED_SCALE, low, high)
+        for k in range(N_ACTIONS):
+            _put(obs, _FULL_ACTION + k, action[k], low, high)
+        return
+    for w in range(_N_WS):
+        j = _SEN_ACC + w
+        _put(obs, j, row[O.O_ACC_Y + w] * inv_scale[j], low, high)
+        j = _SEN_BOX + w
+        _put(obs, j, box_acc[w] * inv_scale[j], low, high)
+    _put(obs, _SEN_YAW_RATE, x[_CB_YAW_RATE] * inv_scale[_SEN_YAW_RATE], low, high)
+    for k in range(N_ACTIONS):
+        j = _SEN_STROKE + k
+        _put(obs, j, row[O.O_DAMP_S + k] * inv_scale[j], low, high)
+        j = _SEN_RATE + k
+        _put(obs, j, row[O.O_DAMP_V + k] * inv_scale[j], low, high)
+        j = _SEN_FORCE + k
+        _put(obs, j, row[O.O_DAMP_F + k] * inv_scale[j], low, high)
+        j = _SEN_ACTION + k
+        _put(obs, j, action[k] * inv_scale[j], low, high)
+    _put(obs, _SEN_SPEED, speed * inv_scale[_SEN_SPEED], low, high)
+    if kind == OBS_SENSORS_LOAD:  # observations.static_wheelset_load: 2 Q0 per wheelset
+        for w in range(_N_WS):
+            j = _SEN_LOAD + w
+            _put(obs, j, 2.0 * P[p.Q0] * inv_scale[j], low, high)
