@@ -50,6 +50,7 @@ _N_WS = L.N_WS
 _WS_VY = (int(WS_VY[0]), int(WS_VY[1]))
 assert len(WS_VY) == _N_WS
 
+
 @njit(cache=True, error_model="numpy")
 def _wagon(i, mode, n_sub, dt, period, x, clock, P, mem, geo, creep, track, cmd, rec,
            rec_every, rec_count, status, rows, kind, x_static, inv_scale, low, high, action,
