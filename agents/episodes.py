@@ -10,7 +10,7 @@ oscillation survives (amplitude above ``SURVIVAL_AMPLITUDE``).
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import gymnasium
@@ -147,19 +147,13 @@ def critical_speed(policy: Any, preset: str, options: Mapping[str, Any] | None =
 TWIN_START_KMH = 140.0
 
 
-def critical_speed_twin(policy: Any, preset: str, options: Mapping[str, Any] | None = None,
-                        *, v_start_kmh: float = 220.0, twin_start_kmh: float = TWIN_START_KMH,
-                        **kwargs: Any) -> dict[str, Any]:
-    """:func:`critical_speed` from ``v_start_kmh`` and from its twin start ``twin_start_kmh``
-    (skipped if not below ``v_start_kmh``); the critical speed is the lower of the two.
+def combine_twin(ramps: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
+    """A ramp from the top (``ramps[0]``, :func:`critical_speed`) and its twin (``ramps[1]``,
+    from ``TWIN_START_KMH``, if run): the critical speed is the lower of the two;
     ``stable_to_top``: no oscillation survives anywhere on either ramp (the wagon with this
-    controller is stable up to ``v_start_kmh``, the ramp top), which is not a missing value."""
-    main = critical_speed(policy, preset, options, v_start_kmh=v_start_kmh, **kwargs)
-    ramps = [main]
-    if twin_start_kmh < v_start_kmh:
-        ramps.append(critical_speed(policy, preset, options, v_start_kmh=twin_start_kmh,
-                                    **kwargs))
+    controller is stable up to the ramp top), which is not a missing value."""
+    main = ramps[0]
     finite = [r["critical_speed"] for r in ramps if math.isfinite(r["critical_speed"])]
     return {**main, "critical_speed": min(finite) if finite else float("nan"),
-            "twin": ramps[1] if len(ramps) > 1 else None, "ramp_top": v_start_kmh / 3.6,
+            "twin": ramps[1] if len(ramps) > 1 else None, "ramp_top": float(main["speed"][0]),
             "stable_to_top": not finite}

@@ -15,12 +15,18 @@ is the committed evaluation's; quick looks use ``--episodes 2 --no-ramp``.
 
 Policies: ``passive`` (no supplementary dampers), ``kbps`` (the test's passive viscous
 dampers), ``viscous`` / ``viscous-best`` (viscous damping through the actuators, Kbps values
-/ best of ``python -m agents.passive_sweep``), ``skyhook``, ``lqr`` (full-state LQR on the
-linearised model, ``agents/lqr.py``), ``reference`` (the committed
-trained policy ``agents/reference/model.zip``) or a path to a model zip.
+/ best of ``python -m agents.passive_sweep``), ``viscous_cl<kN s/m>_cy<kN s/m>`` (any
+viscous setting), ``skyhook``, ``lqr`` (full-state LQR on the linearised model,
+``agents/lqr.py``), ``reference`` (the committed trained policy
+``agents/reference/model.zip``), any other policy shipped as ``agents/<name>/model.zip``
+(e.g. ``reference_laden``), a path to a model zip, or a seed group ``NAME=SPEC,SPEC,...``
+(several training seeds of one configuration: its row pools seeds x episodes, the mean and
+the 95 % bootstrap CI over all of them, and ``seeds.csv`` / ``seeds.md`` give each seed's
+means and the spread). A trained model runs on the env with the observation set, control
+period and damper mode of its training preset (``config.yml`` beside the model).
 
 The critical speed of each (policy, scenario) comes from a speed ramp with the controller in
-the loop (:func:`critical_speed_twin`, thesis ch. 5): ideal tangent track, one lateral kick
+the loop (``agents.episodes.critical_speed``, thesis ch. 5): ideal tangent track, one lateral kick
 at 220 km/h (and a twin ramp kicked at 140 km/h, as the validation's), then down in
 ``--ramp-step`` km/h steps held ``--ramp-hold`` s each; the lowest speed [km/h] at which the
 leading-wheelset oscillation survives (amplitude above 0.5 mm) on either ramp.
@@ -30,7 +36,11 @@ Modules: scenario names and seeds ``agents.scenarios``, episode runner and speed
 ``agents.episodes``, metrics ``agents.metrics``, writers ``agents.writers``; this module loads
 the policies and runs the (scenario, policy) rows.
 
-Writes ``<out>/evaluation.csv`` and ``evaluation.md`` (atomically), one bar chart
+The episodes and ramps run as tasks (``agents.tasks``) on ``--executor local`` (a process
+pool over every core, the default) or ``ray``; the numbers do not depend on it.
+
+Writes ``<out>/evaluation.csv`` and ``evaluation.md`` (atomically), every metric of every
+episode in ``evaluation_episodes.csv``, one bar chart
 ``evaluation_<metric>.png`` per metric, ``bifurcation_<scenario>.png`` (ramp amplitude
 against speed, every policy) and the ramp data ``ramps.csv`` (default ``--out
 docs/results``), with a progress bar over the (scenario, policy) rows.
@@ -40,57 +50,104 @@ from __future__ import annotations
 
 import argparse
 import difflib
+import json
+import math
+import re
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-import gymnasium
 import numpy as np
-from tqdm import tqdm
+import yaml
 
-from agents.controllers import CONTROLLERS, controller_env_kwargs, make_controller
-from agents.episodes import critical_speed_twin, run_on_seeds
-from agents.metrics import summarise
+from agents.controllers import CONTROLLERS, ViscousPolicy, controller_env_kwargs, make_controller
+from agents.episodes import TWIN_START_KMH, combine_twin
+from agents.metrics import summarise_metrics
 from agents.scenarios import DEFAULT_SCENARIOS, HELD_OUT_SEED, parse_scenario
+from agents.tasks import EpisodeTask, RampTask, TaskStore, run_tasks
 from agents.writers import write_results
 from wagon_env.cli import run_module
 from wagon_env.config import deep_merge
-from wagon_env.envs import ENV_ID
+from wagon_env.executor import add_executor_arguments, executor_from_args
 from wagon_env.resources import package_dir
 
 DEFAULT_POLICIES = ("passive", "kbps", "viscous", "viscous-best", "skyhook", "lqr",
                     "reference")
 #: the committed reference policy, package data of ``agents`` (with its vecnormalize.pkl)
 REFERENCE_MODEL = package_dir("agents") / "reference" / "model.zip"
+#: a viscous setting by name: c_lateral and c_yaw in kN s/m (``agents.tradeoff``'s grid)
+VISCOUS_GRID = re.compile(r"viscous_cl(?P<cl>\d+(?:\.\d+)?)_cy(?P<cy>\d+(?:\.\d+)?)")
+#: a seed group: NAME=SPEC,SPEC,...
+_GROUP = re.compile(r"(?P<name>[A-Za-z0-9_.-]+)=(?P<members>.+)")
+#: the env settings a trained model takes from its training preset
+MODEL_ENV_KEYS = ("observation", "control_period", "damper_mode")
 
 
-def make_policy(spec: str, control_period: float = 0.01, normalize: bool = True) -> Any:
-    """A controller name (``agents.controllers.CONTROLLERS``), ``reference`` or a model zip
-    (with its VecNormalize statistics; ``normalize=False``: on raw observations)."""
-    if spec in CONTROLLERS:
-        return make_controller(spec, control_period=control_period)
-    return load_model_policy(spec, normalize)
+def package_policies() -> dict[str, Path]:
+    """Trained policies shipped in ``agents/`` (folders ``agents/<name>/model.zip``, e.g.
+    ``reference_laden``): name -> model path; ``reference`` is ``REFERENCE_MODEL``."""
+    root = package_dir("agents")
+    found = {d.name: d / "model.zip" for d in sorted(root.iterdir())
+             if d.is_dir() and (d / "model.zip").is_file()}
+    return {**found, "reference": REFERENCE_MODEL}
+
+
+def model_path(spec: str) -> Path:
+    """The model zip of a policy spec: a package policy (:func:`package_policies`) or a
+    path."""
+    if spec == "reference":
+        return REFERENCE_MODEL
+    return package_policies().get(spec, Path(spec))
+
+
+def policy_members(spec: str) -> tuple[str, tuple[str, ...]]:
+    """(row label, member specs): a seed group ``NAME=SPEC,SPEC,...`` has several members,
+    any other spec one (itself)."""
+    m = _GROUP.fullmatch(spec)
+    if m is None:
+        return policy_name(spec), (canonical_spec(spec),)
+    members = tuple(canonical_spec(x.strip()) for x in m["members"].split(",") if x.strip())
+    if not members or any("=" in x for x in members):
+        raise ValueError(f"--policies: seed group {spec!r}: expected NAME=SPEC,SPEC,...")
+    return m["name"], members
+
+
+def canonical_spec(spec: str) -> str:
+    """A model path of a package policy as that policy's name (so that the selected seed,
+    given by path in a seed group, and ``reference`` are the same tasks); else ``spec``."""
+    if spec.endswith(".zip") and Path(spec).is_file():
+        path = Path(spec).resolve()
+        for name, p in package_policies().items():
+            if p.resolve() == path:
+                return name
+    return spec
 
 
 def check_policy_spec(spec: str, normalize: bool = True) -> Path | None:
     """Fail (ValueError naming the path) before any run on a policy that cannot be evaluated
     as asked: unknown name, a folder, a missing zip, or a model without the VecNormalize
     statistics it was trained with (unless ``normalize`` is False). Returns the model path
-    (None for a controller)."""
+    (None for a controller or a seed group, whose members are checked)."""
     from agents.train import vecnormalize_path_for
 
-    if spec in CONTROLLERS:
+    if spec in CONTROLLERS or VISCOUS_GRID.fullmatch(spec):
         return None
-    path = REFERENCE_MODEL if spec == "reference" else Path(spec)
+    if _GROUP.fullmatch(spec):
+        for member in policy_members(spec)[1]:
+            check_policy_spec(member, normalize)
+        return None
+    named = [n for n in package_policies() if n != "reference"]
+    path = model_path(spec)
     if path.is_dir():
         inside = path / "model.zip"
         hint = f"; did you mean {inside}?" if inside.is_file() else ""
         raise ValueError(f"--policies: {spec!r} is a folder, not a model zip{hint}")
-    if not spec.endswith(".zip") and spec != "reference":
-        close = difflib.get_close_matches(spec, [*CONTROLLERS, "reference"], n=1)
+    if not spec.endswith(".zip") and spec != "reference" and spec not in named:
+        close = difflib.get_close_matches(spec, [*CONTROLLERS, *named, "reference"], n=1)
         hint = f"; did you mean {close[0]}?" if close else ""
-        raise ValueError(f"--policies: {spec!r} is not one of {', '.join(CONTROLLERS)}, "
-                         f"reference or a model .zip{hint}")
+        raise ValueError(f"--policies: {spec!r} is not one of "
+                         f"{', '.join([*CONTROLLERS, *named])}, reference or a model .zip"
+                         f"{hint}")
     if not path.is_file():
         raise ValueError(f"--policies: model {str(path)!r} does not exist")
     norm = vecnormalize_path_for(path)
@@ -99,6 +156,18 @@ def check_policy_spec(spec: str, normalize: bool = True) -> Path | None:
                          "is missing): it would see raw observations it was not trained on. "
                          "Give --no-normalize to evaluate it on raw observations anyway")
     return path
+
+
+def make_policy(spec: str, control_period: float = 0.01, normalize: bool = True) -> Any:
+    """A controller name (``agents.controllers.CONTROLLERS``), a viscous setting
+    ``viscous_cl<kN s/m>_cy<kN s/m>``, a package policy or a model zip (with its
+    VecNormalize statistics; ``normalize=False``: on raw observations)."""
+    if spec in CONTROLLERS:
+        return make_controller(spec, control_period=control_period)
+    grid = VISCOUS_GRID.fullmatch(spec)
+    if grid:
+        return ViscousPolicy(float(grid["cl"]) * 1e3, float(grid["cy"]) * 1e3)
+    return load_model_policy(spec, normalize)
 
 
 def load_model_policy(spec: str | Path, normalize: bool = True) -> Any:
@@ -126,71 +195,144 @@ def load_model_policy(spec: str | Path, normalize: bool = True) -> Any:
 
 
 def policy_name(spec: str) -> str:
-    """Row label: the controller name, ``reference``, or the model file's stem."""
+    """Row label: the controller or package-policy name, the seed group's name, or the
+    model's file stem (its folder's name for a ``model.zip``)."""
+    if _GROUP.fullmatch(spec):
+        return spec.split("=", 1)[0]
+    spec = canonical_spec(spec)
     if spec.endswith(".zip"):
-        return "reference" if Path(spec).resolve() == REFERENCE_MODEL else Path(spec).stem
+        path = Path(spec)
+        return path.parent.name if path.stem == "model" else path.stem
     return spec
+
+
+def model_env_overrides(path: str | Path) -> dict[str, Any]:
+    """The env settings ``MODEL_ENV_KEYS`` of the preset a model was trained on (its run's
+    ``config.yml``, beside the model or above ``checkpoints/``); ``{}`` without one."""
+    from wagon_env.envs.presets import load_preset
+
+    path = Path(path)
+    cfg = next((d / "config.yml" for d in (path.parent, path.parent.parent)
+                if (d / "config.yml").is_file()), None)
+    if cfg is None:
+        return {}
+    run_cfg = yaml.safe_load(cfg.read_text()) or {}
+    if not run_cfg.get("preset"):
+        return {}
+    try:
+        preset = load_preset(run_cfg["preset"], run_cfg.get("env_kwargs") or {})
+    except (OSError, ValueError) as exc:
+        raise ValueError(f"--policies: {str(path)!r} was trained on preset "
+                         f"{run_cfg['preset']!r} ({cfg}), which cannot be loaded here: {exc}"
+                         ) from None
+    return {k: preset[k] for k in MODEL_ENV_KEYS}
 
 
 def policy_env_overrides(spec: str) -> dict[str, Any]:
     """Env keyword arguments a policy needs: what its controller registered
     (``agents.policies``; e.g. ``kbps`` runs on the ``active+passive`` mode, ``lqr`` reads
-    the ``full`` observation), nothing for a trained model."""
-    return controller_env_kwargs(spec) if spec in CONTROLLERS else {}
+    the ``full`` observation), those of ``viscous`` for a viscous setting, a trained model's
+    training-preset settings (:func:`model_env_overrides`)."""
+    if spec in CONTROLLERS:
+        return controller_env_kwargs(spec)
+    if VISCOUS_GRID.fullmatch(spec):
+        return controller_env_kwargs("viscous")
+    return model_env_overrides(model_path(spec))
 
 
-def held_out_episodes(spec: str, preset: str, options: Mapping[str, Any],
-                      env_kwargs: Mapping[str, Any], episodes: int, seed: int,
-                      normalize: bool = True) -> tuple[Any, list[dict[str, Any]]]:
-    """The policy ``spec`` (:func:`make_policy`) and its ``episodes`` episodes
-    (``agents.episodes.run_on_seeds``) with env seeds ``seed + i`` on the held-out
-    irregularity seeds ``HELD_OUT_SEED + seed + i`` of the scenario ``preset`` / ``options``,
-    on an env made with ``env_kwargs`` (the runner of one evaluation or robustness row)."""
-    env = gymnasium.make(ENV_ID, preset=preset, **env_kwargs)
-    policy = make_policy(spec, control_period=env.unwrapped.control_period,
-                         normalize=normalize)
-    eps = run_on_seeds(env, policy, options, HELD_OUT_SEED + seed, episodes, seed)
-    env.close()
-    return policy, eps
+def episode_tasks(spec: str, preset: str, options: Mapping[str, Any],
+                  env_kwargs: Mapping[str, Any] | None, episodes: int, seed: int = 0,
+                  track_seed0: int = HELD_OUT_SEED, normalize: bool = True
+                  ) -> list[EpisodeTask]:
+    """The ``episodes`` episode tasks of one member policy ``spec`` on a scenario: env seeds
+    ``seed + i``, irregularity seeds ``track_seed0 + seed + i`` (held out by default), on
+    the env ``env_kwargs`` merged with the policy's needs (:func:`policy_env_overrides`)."""
+    kw = json.dumps(deep_merge(dict(env_kwargs or {}), policy_env_overrides(spec)),
+                    sort_keys=True)
+    opts = json.dumps(dict(options), sort_keys=True)
+    return [EpisodeTask(spec, preset, opts, kw, seed + i, track_seed0 + seed + i, normalize)
+            for i in range(episodes)]
+
+
+def ramp_tasks(spec: str, preset: str, options: Mapping[str, Any],
+               env_kwargs: Mapping[str, Any] | None, *, step_kmh: float = 10.0,
+               hold: float = 6.0, v_start_kmh: float = 220.0, v_stop_kmh: float = 50.0,
+               twin_start_kmh: float = TWIN_START_KMH, seed: int = 0, normalize: bool = True
+               ) -> list[RampTask]:
+    """The down-ramp from ``v_start_kmh`` and its twin from ``twin_start_kmh`` (if lower) of
+    one member policy (``agents.episodes.critical_speed``, combined by ``combine_twin``).
+    The ramp runs on tangent track whatever the scenario's speed and seed, so scenarios
+    that differ only in those share it."""
+    kw = json.dumps(deep_merge(dict(env_kwargs or {}), policy_env_overrides(spec)),
+                    sort_keys=True)
+    opts = json.dumps({k: v for k, v in dict(options).items()
+                       if k not in ("speed", "track_seed")}, sort_keys=True)
+    starts = [v_start_kmh] + ([twin_start_kmh] if twin_start_kmh < v_start_kmh else [])
+    return [RampTask(spec, preset, opts, kw, float(v0), v_stop_kmh, step_kmh, hold, seed,
+                     normalize) for v0 in starts]
 
 
 def evaluate(policies: Sequence[str], scenarios: Sequence[str], *, episodes: int = 2,
              seed: int = 0, env_kwargs: Mapping[str, Any] | None = None,
              ramp: Mapping[str, Any] | None = None, progress: bool = False,
-             normalize: bool = True) -> list[dict[str, Any]]:
-    """One result row (``COLUMNS``) per (policy, scenario); ``ramp``: keyword arguments of
-    :func:`critical_speed` (``None``: no ramp, critical speed NaN). Rows carry the ramp
-    arrays under ``"ramp"``."""
-    rows = []
-    bar = tqdm(total=len(scenarios) * len(policies), desc="evaluate", unit="row",
-               disable=not progress)
+             normalize: bool = True, executor: Any = None, store: TaskStore | None = None,
+             log: Any = None) -> list[dict[str, Any]]:
+    """One result row (``agents.writers.COLUMNS``) per (policy, scenario); ``ramp``: keyword
+    arguments of :func:`ramp_tasks` (``None``: no ramp, critical speed NaN). A row carries
+    its ramps under ``"ramp"`` (the first member's), every episode's metrics under
+    ``"episodes"`` and, per member policy, ``"members"``: (spec, its summary, its critical
+    speed [km/h], stable to top)."""
+    plan = []
+    tasks: list[Any] = []
     for scenario in scenarios:
         preset, options = parse_scenario(scenario)
         for spec in policies:
-            bar.set_postfix_str(f"{scenario} {policy_name(spec)}")
-            kw = deep_merge(dict(env_kwargs or {}), policy_env_overrides(spec))
-            policy, eps = held_out_episodes(spec, preset, options, kw, episodes, seed,
-                                            normalize)
-            row = {"policy": policy_name(spec), "scenario": scenario, **summarise(eps),
-                   "critical_speed": float("nan"), "stable_to_top": False,
-                   "mean_return": float(np.mean([e["rewards"].sum() for e in eps])),
-                   "terminations": ";".join(e["termination_reason"] or "-" for e in eps)}
-            if ramp is not None:
-                res = critical_speed_twin(policy, preset, options, env_kwargs=kw, seed=seed,
-                                          **dict(ramp))
-                row["critical_speed"] = res["critical_speed"] * 3.6
-                row["stable_to_top"] = res["stable_to_top"]
-                row["ramp"] = res
-            rows.append(row)
-            bar.update(1)
-    bar.close()
-    return rows
+            label, members = policy_members(spec)
+            for member in members:
+                eps = episode_tasks(member, preset, options, env_kwargs, episodes, seed,
+                                    normalize=normalize)
+                rmp = ([] if ramp is None else
+                       ramp_tasks(member, preset, options, env_kwargs, seed=seed,
+                                  normalize=normalize, **dict(ramp)))
+                plan.append((scenario, label, member, len(tasks), len(eps), len(rmp)))
+                tasks += [*eps, *rmp]
+    results = run_tasks(tasks, executor, desc="evaluate", progress=progress, store=store,
+                        log=log)
+    rows: dict[tuple[str, str], dict[str, Any]] = {}
+    for scenario, label, member, at, n_eps, n_ramp in plan:
+        eps = results[at:at + n_eps]
+        row = rows.setdefault((label, scenario), {
+            "policy": label, "scenario": scenario, "episodes": [], "members": []})
+        for i, e in enumerate(eps):
+            row["episodes"].append({"member": member, "episode": i, **e})
+        res = combine_twin(results[at + n_eps:at + n_eps + n_ramp]) if n_ramp else None
+        row["members"].append({"spec": member, "summary": summarise_metrics(eps),
+                               "critical_speed": (res["critical_speed"] * 3.6 if res
+                                                  else float("nan")),
+                               "stable_to_top": bool(res and res["stable_to_top"])})
+        if res is not None and "ramp" not in row:
+            row["ramp"] = res
+    out = []
+    for row in rows.values():
+        eps = row["episodes"]
+        crit = [m["critical_speed"] for m in row["members"]]
+        finite = [c for c in crit if math.isfinite(c)]
+        has_ramp = "ramp" in row
+        row.update({
+            **summarise_metrics(eps),
+            "critical_speed": min(finite) if finite else float("nan"),
+            "stable_to_top": has_ramp and all(m["stable_to_top"] for m in row["members"]),
+            "mean_return": float(np.mean([e["return"] for e in eps])),
+            "terminations": ";".join(e["termination_reason"] or "-" for e in eps)})
+        out.append(row)
+    return out
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Arguments of ``wagon-env evaluate``."""
     parser.add_argument("--policies", nargs="+", default=list(DEFAULT_POLICIES),
-                        help=" | ".join((*CONTROLLERS, "reference", "path/to/model.zip")))
+                        help=" | ".join((*CONTROLLERS, "reference", "path/to/model.zip",
+                                         "NAME=SPEC,SPEC,... (seed group)")))
     parser.add_argument("--model", action="append", default=[],
                         help="trained model zip to add to the policies (repeatable)")
     parser.add_argument("--no-normalize", action="store_true",
@@ -208,24 +350,36 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--ramp-step", type=float, default=10.0, help="ramp step [km/h]")
     parser.add_argument("--ramp-hold", type=float, default=6.0,
                         help="time at each ramp speed [s]")
+    add_executor_arguments(parser)
 
 
-def run(args: argparse.Namespace) -> int:
-    """``wagon-env evaluate``."""
-    for spec in [*args.policies, *args.model]:
+def check_arguments(args: argparse.Namespace) -> None:
+    """Every policy, scenario and number of ``wagon-env evaluate`` (and ``results``),
+    before any run."""
+    for spec in [*args.policies, *getattr(args, "model", [])]:
         check_policy_spec(spec, normalize=not args.no_normalize)
     for name in args.scenarios:
-        parse_scenario(name)  # fail before any run
+        parse_scenario(name)
     if args.episodes < 1:
         raise SystemExit(f"--episodes = {args.episodes}: must be >= 1")
     if not (args.ramp_step > 0 and args.ramp_hold > 0):
         raise SystemExit(f"--ramp-step = {args.ramp_step} km/h and --ramp-hold = "
                          f"{args.ramp_hold} s must be > 0")
+
+
+def run(args: argparse.Namespace) -> int:
+    """``wagon-env evaluate``."""
+    check_arguments(args)
+    executor = executor_from_args(args)
     kw = {} if args.duration is None else {"episode": {"duration": args.duration}}
     ramp = None if args.no_ramp else {"step_kmh": args.ramp_step, "hold": args.ramp_hold}
-    rows = evaluate([*args.policies, *args.model], args.scenarios, episodes=args.episodes,
-                    seed=args.seed, env_kwargs=kw, ramp=ramp, progress=not args.no_progress,
-                    normalize=not args.no_normalize)
+    try:
+        rows = evaluate([*args.policies, *args.model], args.scenarios, episodes=args.episodes,
+                        seed=args.seed, env_kwargs=kw, ramp=ramp,
+                        progress=not args.no_progress, normalize=not args.no_normalize,
+                        executor=executor)
+    finally:
+        executor.shutdown()
     for p in write_results(rows, args.out)[:2]:
         print(f"wrote {p}")
     return 0

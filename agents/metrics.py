@@ -104,13 +104,19 @@ def episode_metrics(ep: Mapping[str, Any]) -> dict[str, float]:
 
 
 def summarise(episodes: Sequence[Mapping[str, Any]]) -> dict[str, float]:
-    """Per metric of ``EPISODE_METRICS``: the mean over episodes (``<metric>``) and its 95 %
-    bootstrap interval (``<metric>_ci_low``, ``<metric>_ci_high``); episodes whose metric is
-    NaN (no samples) are left out of that metric."""
-    per = [episode_metrics(e) for e in episodes]
+    """:func:`summarise_metrics` of the episodes' :func:`episode_metrics`."""
+    return summarise_metrics([episode_metrics(e) for e in episodes])
+
+
+def summarise_metrics(per_episode: Sequence[Mapping[str, Any]],
+                      names: Sequence[str] = EPISODE_METRICS) -> dict[str, float]:
+    """Per metric of ``names``: the mean over the episodes' metric values (one mapping per
+    episode, :func:`episode_metrics`) as ``<metric>`` and its 95 % bootstrap interval
+    (``<metric>_ci_low``, ``<metric>_ci_high``); episodes whose metric is NaN (no samples)
+    are left out of that metric."""
     out: dict[str, float] = {}
-    for m in EPISODE_METRICS:
-        mean, low, high = mean_ci([d[m] for d in per])
+    for m in names:
+        mean, low, high = mean_ci([d[m] for d in per_episode])
         out.update({m: mean, f"{m}_ci_low": low, f"{m}_ci_high": high})
     return out
 

@@ -5,7 +5,8 @@
 
 Each setting (c_lateral per axlebox damper, c_yaw per yaw linkage) runs as
 :class:`agents.controllers.ViscousPolicy` (a viscous damper realised by the actuators, with
-their lag and force limits) for ``--episodes`` episodes of the scenario on the validation
+their lag and force limits; policy spec ``viscous_cl<kN s/m>_cy<kN s/m>``, the episodes run
+as ``agents.tasks`` on ``--executor``) for ``--episodes`` episodes of the scenario on the validation
 irregularity seeds (``agents.scenarios.VALIDATION_SEED`` + i, inside the training range; the
 evaluation uses held-out seeds >= 900000). The score (``agents.metrics.target_score``) is
 the mean of the two target ratios of issue 7 against the wagon without supplementary
@@ -23,31 +24,51 @@ from typing import Any
 
 import numpy as np
 import yaml
-from tqdm import tqdm
 
-from agents.controllers import ViscousPolicy
-from agents.metrics import score_on_validation_seeds
+from agents.metrics import summarise_metrics, target_score
+from agents.scenarios import VALIDATION_SEED, parse_scenario
+from agents.tasks import run_tasks
 from wagon_env.cli import run_module
 from wagon_env.config import CONFIG_ROOT
+from wagon_env.executor import add_executor_arguments, executor_from_args
 from wagon_env.io import atomic_savefig, atomic_write_text
 
 C_LATERAL = (0.0, 10.0e3, 30.0e3, 60.0e3, 120.0e3)  # N s/m per axlebox damper
 C_YAW = (0.0, 30.0e3, 100.0e3, 200.0e3, 400.0e3)  # N s/m per yaw damper
 
 
+def setting_spec(c_lateral: float, c_yaw: float) -> str:
+    """The policy spec of a viscous setting (``agents.evaluate.VISCOUS_GRID``, kN s/m)."""
+    return f"viscous_cl{c_lateral / 1e3:g}_cy{c_yaw / 1e3:g}"
+
+
 def sweep(c_lateral: Sequence[float] = C_LATERAL, c_yaw: Sequence[float] = C_YAW, *,
           scenario: str = "laden_120_kx3ky3_low", episodes: int = 2,
-          duration: float | None = None, progress: bool = True) -> list[dict[str, Any]]:
-    """Rows (c_lateral, c_yaw, rms_carbody_lat_acc, max_wheelset_lat_amp, score)."""
+          duration: float | None = None, progress: bool = True, executor: Any = None,
+          store: Any = None, log: Any = None) -> list[dict[str, Any]]:
+    """Rows (c_lateral, c_yaw, rms_carbody_lat_acc, max_wheelset_lat_amp, score); the
+    episodes run as ``agents.tasks`` on ``executor`` (this process without one)."""
+    from agents.evaluate import episode_tasks
+
     kw = {} if duration is None else {"episode": {"duration": duration}}
+    preset, options = parse_scenario(scenario)
     grid = [(cl, cy) for cl in c_lateral for cy in c_yaw]
-    candidates = ((g, ViscousPolicy(*g)) for g in tqdm(grid, desc="passive sweep",
-                                                        unit="setting", disable=not progress))
+    specs = ["passive", *(setting_spec(cl, cy) for cl, cy in grid)]
+    tasks = [t for spec in specs
+             for t in episode_tasks(spec, preset, options, kw, episodes,
+                                    track_seed0=VALIDATION_SEED)]
+    results = run_tasks(tasks, executor, desc="passive sweep", progress=progress, store=store,
+                        log=log)
+    per = {spec: summarise_metrics(results[k * episodes:(k + 1) * episodes])
+           for k, spec in enumerate(specs)}
+    ref = per["passive"]
     rows = []
-    for (cl, cy), m, score in score_on_validation_seeds(candidates, scenario, episodes, kw):
+    for (cl, cy), spec in zip(grid, specs[1:]):
+        m = per[spec]
         rows.append({"c_lateral": cl, "c_yaw": cy,
                      "rms_carbody_lat_acc": m["rms_carbody_lat_acc"],
-                     "max_wheelset_lat_amp": m["max_wheelset_lat_amp"], "score": score})
+                     "max_wheelset_lat_amp": m["max_wheelset_lat_amp"],
+                     "score": target_score(m, ref)})
     return rows
 
 
@@ -105,14 +126,19 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", default="docs/results")
     parser.add_argument("--best", default=str(CONFIG_ROOT / "agents" / "viscous_best.yml"))
     parser.add_argument("--no-progress", action="store_true")
+    add_executor_arguments(parser)
 
 
 def run(args: argparse.Namespace) -> int:
     """``wagon-env passive-sweep``."""
     if args.episodes < 1:
         raise SystemExit(f"--episodes = {args.episodes}: must be >= 1")
-    rows = sweep(scenario=args.scenario, episodes=args.episodes, duration=args.duration,
-                 progress=not args.no_progress)
+    executor = executor_from_args(args)
+    try:
+        rows = sweep(scenario=args.scenario, episodes=args.episodes, duration=args.duration,
+                     progress=not args.no_progress, executor=executor)
+    finally:
+        executor.shutdown()
     for p in write(rows, args.out, args.best, args.scenario):
         print(f"wrote {p}")
     best = min(rows, key=lambda r: r["score"])

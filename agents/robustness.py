@@ -23,14 +23,15 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from tqdm import tqdm
 
-from agents.metrics import episode_metrics, summarise
+from agents.metrics import summarise_metrics
 from agents.scenarios import parse_scenario
+from agents.tasks import run_tasks
 from wagon_env.cli import run_module
 from wagon_env.config import deep_merge
 from wagon_env.envs.layouts import ACTIONS
 from wagon_env.envs.realism import FAULT_MODES
+from wagon_env.executor import add_executor_arguments, executor_from_args
 
 #: the laden and empty target scenarios of the evaluation
 DEFAULT_SCENARIOS = ("laden_120_kx3ky3_low", "empty_100_kx3ky3_low")
@@ -61,39 +62,48 @@ def conditions() -> dict[str, dict[str, Any]]:
     return out
 
 
-def exceeds(ep: Mapping[str, Any]) -> bool:
-    """Whether an episode exceeds an EN 14363 limit (or ended by a derailment criterion)."""
-    m = episode_metrics(ep)
+def exceeds(m: Mapping[str, Any]) -> bool:
+    """Whether an episode (its ``agents.metrics.episode_metrics`` and
+    ``termination_reason``, an ``agents.tasks.EpisodeTask`` result) exceeds an EN 14363
+    limit or ended by a derailment criterion."""
     return bool(m["max_Y_over_Q"] > YQ_LIMIT or m["p99_sumY_over_limit"] > SUMY_RATIO_LIMIT
-                or m["min_wheel_load_ratio"] < LIFT_RATIO or ep["termination_reason"])
+                or m["min_wheel_load_ratio"] < LIFT_RATIO or m["termination_reason"])
 
 
 def robustness(policy_spec: str, scenarios: Sequence[str], names: Sequence[str], *,
                episodes: int, seed: int = 0, env_kwargs: Mapping[str, Any] | None = None,
-               progress: bool = False) -> list[dict[str, Any]]:
-    """One row per (scenario, condition)."""
-    from agents.evaluate import held_out_episodes, policy_env_overrides, policy_name
+               progress: bool = False, executor: Any = None, store: Any = None,
+               log: Any = None) -> list[dict[str, Any]]:
+    """One row per (scenario, condition); the episodes run as ``agents.tasks`` on
+    ``executor`` (this process without one)."""
+    from agents.evaluate import episode_tasks, policy_name
 
     table = conditions()
-    rows = []
-    bar = tqdm(total=len(scenarios) * len(names), desc="robustness", unit="row",
-               disable=not progress)
+    plan, tasks = [], []
     for scenario in scenarios:
         preset, options = parse_scenario(scenario)
         for name in names:
-            bar.set_postfix_str(f"{scenario} {name}")
-            kw = deep_merge(deep_merge(dict(env_kwargs or {}), policy_env_overrides(policy_spec)),
-                            {"realism": table[name]})
-            _, eps = held_out_episodes(policy_spec, preset, options, kw, episodes, seed)
-            rows.append({"policy": policy_name(policy_spec), "scenario": scenario,
-                         "condition": name, **summarise(eps),
-                         "safety_exceedances": int(sum(exceeds(e) for e in eps)),
-                         "episodes": len(eps),
-                         "terminations": ";".join(e["termination_reason"] or "-"
-                                                  for e in eps)})
-            bar.update(1)
-    bar.close()
+            kw = deep_merge(dict(env_kwargs or {}), {"realism": table[name]})
+            eps = episode_tasks(policy_spec, preset, options, kw, episodes, seed)
+            plan.append((scenario, name, len(tasks), len(eps)))
+            tasks += eps
+    results = run_tasks(tasks, executor, desc="robustness", progress=progress, store=store,
+                        log=log)
+    rows = []
+    for scenario, name, at, n in plan:
+        eps = results[at:at + n]
+        rows.append({"policy": policy_name(policy_spec), "scenario": scenario,
+                     "condition": name, **summarise_metrics(eps),
+                     "safety_exceedances": int(sum(exceeds(e) for e in eps)),
+                     "episodes": len(eps),
+                     "terminations": ";".join(e["termination_reason"] or "-" for e in eps)})
     return rows
+
+
+def worst_row(rows: Sequence[Mapping[str, Any]]) -> Mapping[str, Any]:
+    """The row with the most safety exceedances, then the highest max Y/Q."""
+    return max(rows, key=lambda r: (r["safety_exceedances"],
+                                    np.nan_to_num(r["max_Y_over_Q"], nan=np.inf)))
 
 
 def write(rows: Sequence[Mapping[str, Any]], out: str | Path) -> list[Path]:
@@ -128,6 +138,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="episode length override [s]")
     parser.add_argument("--out", default="docs/results")
     parser.add_argument("--no-progress", action="store_true")
+    add_executor_arguments(parser)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -145,12 +156,16 @@ def run(args: argparse.Namespace) -> int:
     if args.episodes < 1:
         raise SystemExit(f"--episodes = {args.episodes}: must be >= 1")
     kw = {} if args.duration is None else {"episode": {"duration": args.duration}}
-    rows = robustness(args.policy, args.scenarios, names, episodes=args.episodes,
-                      seed=args.seed, env_kwargs=kw, progress=not args.no_progress)
+    executor = executor_from_args(args)
+    try:
+        rows = robustness(args.policy, args.scenarios, names, episodes=args.episodes,
+                          seed=args.seed, env_kwargs=kw, progress=not args.no_progress,
+                          executor=executor)
+    finally:
+        executor.shutdown()
     for p in write(rows, args.out):
         print(f"wrote {p}")
-    worst = max(rows, key=lambda r: (r["safety_exceedances"],
-                                     np.nan_to_num(r["max_Y_over_Q"], nan=np.inf)))
+    worst = worst_row(rows)
     print(f"worst row: {worst['scenario']} {worst['condition']}: max Y/Q "
           f"{worst['max_Y_over_Q']:.3g}, exceedances {worst['safety_exceedances']}/"
           f"{worst['episodes']}")

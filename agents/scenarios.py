@@ -15,10 +15,10 @@ from wagon_env.config import config_path
 
 CONTACT = {"low": "s1002_50e3_1in30_1435", "high": "s1002_bv50i30w_1431"}
 #: the committed evaluation (docs/results): the issue-7 target scenario first, then speed,
-#: wear (new kx4/ky1, worn kx1/ky5), conicity and load variations
+#: wear (new kx4/ky1, worn kx1/ky5), conicity and load variations (empty 6.5 t, test 18 t)
 DEFAULT_SCENARIOS = ("laden_120_kx3ky3_low", "laden_80_kx3ky3_low", "laden_160_kx3ky3_low",
                      "laden_120_kx4ky1_low", "laden_120_kx1ky5_low", "laden_120_kx3ky3_high",
-                     "empty_100_kx3ky3_low", "empty_140_kx3ky3_low")
+                     "empty_100_kx3ky3_low", "empty_140_kx3ky3_low", "test_100_kx3ky3_low")
 _SCENARIO = re.compile(r"(?P<preset>.+)_kx(?P<kx>[1-5])ky(?P<ky>[1-5])_(?P<con>low|high)")
 #: first irregularity seed of the evaluation; training presets draw theirs below 500000
 HELD_OUT_SEED = 900_000

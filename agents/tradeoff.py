@@ -6,57 +6,66 @@ against curving wear, for the passive damper settings and the active policies.
 
 Per policy (``policy`` column):
 
-* critical speed [m/s]: the speed ramp with the controller in the loop on ideal tangent
-  track (``agents.episodes.critical_speed``: laden Kbps, kick at the start speed, down in
-  ``--ramp-step`` km/h steps held ``--ramp-hold`` s);
+* critical speed [km/h]: the down-ramps with the controller in the loop on ideal tangent
+  track, laden Kbps kx3/ky3, low conicity, from 220 km/h and its twin from 140 km/h, as the
+  evaluation's (``agents.evaluate.ramp_tasks``; the same tasks, so ``wagon-env results``
+  runs them once for both); ``stable_over_ramp``: no oscillation survives up to 220 km/h;
 * curving wear: the mean T*gamma [Nm/m] of the leading outer wheel over the samples whose
-  leading wheelset runs in the R400-R600 circular curves (zone ``small_radius``) of the
+  leading wheelset runs in the R400-R600 circular curve (zone ``small_radius``) of the
   ``route_small_radius`` route (R450, 130 mm cant, QN2) at its route speed 80 km/h, laden,
-  irregularity seeds ``VALIDATION_SEED + i`` (``--episodes``); also the mean guiding force.
+  per episode, then the mean over ``--episodes`` held-out irregularity seeds
+  (``HELD_OUT_SEED + i``) with its 95 % bootstrap CI; also the mean guiding force.
 
 Passive settings: no supplementary dampers (``passive``), the Kbps test dampers
 (``kbps``: the passive viscous dampers in parallel, zero action) and the viscous grid of
 the passive sweep (``agents.passive_sweep.C_LATERAL`` x ``C_YAW``, realised by the actuators,
 ``viscous_cl<kN s/m>_cy<kN s/m>``); ``--coarse`` takes the sweep's first, middle and last
-coefficients. Active policies: ``lqr`` and ``reference`` (the RL policy, trained on tangent
-QN2 track only, not on routes).
+coefficients. Active policies (``--active``): ``lqr`` and the trained policies (controller
+names, package policies such as ``reference`` / ``reference_laden``, model zips, seed
+groups ``NAME=SPEC,...``). Every ramp and episode runs as an ``agents.tasks`` task on
+``--executor``.
 """
 
 from __future__ import annotations
 
 import argparse
-from collections.abc import Sequence
+import json
+import math
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-import gymnasium
 import numpy as np
-from tqdm import tqdm
 
-from agents.controllers import ViscousPolicy
-from agents.episodes import critical_speed
-from agents.evaluate import make_policy, policy_env_overrides
-from agents.metrics import zone_metrics
+from agents.episodes import combine_twin
+from agents.evaluate import policy_env_overrides, policy_members, ramp_tasks
 from agents.passive_sweep import C_LATERAL, C_YAW
-from agents.scenarios import VALIDATION_SEED
-from agents.zones import run_zone_episode
+from agents.scenarios import HELD_OUT_SEED, parse_scenario
+from agents.stats import mean_ci
+from agents.tasks import ZoneTask, run_tasks
+from agents.writers import fmt_value
 from wagon_env.cli import run_module
 from wagon_env.config import deep_merge
-from wagon_env.envs import ENV_ID
+from wagon_env.executor import add_executor_arguments, executor_from_args
 from wagon_env.io import atomic_savefig, atomic_write_text
 
 CURVE_PRESET = "route_small_radius"
 CURVE_ZONE = "small_radius"  # R400-R600
-RAMP_PRESET = "laden_120"
+#: the tangent-track ramps: the evaluation's laden target scenario (its suspension and
+#: contact; the ramp's speeds and ideal track replace the rest)
+RAMP_SCENARIO = "laden_120_kx3ky3_low"
+#: distance run on the curving route [m]: to the end of the R450 curve and its transition
+CURVE_DISTANCE = 620.0
 ACTIVE = ("lqr", "reference")
 COLUMNS = ("policy", "kind", "c_lateral", "c_yaw", "critical_speed_kmh", "stable_over_ramp",
-           "mean_Tgamma_Nm_m",
+           "mean_Tgamma_Nm_m", "mean_Tgamma_Nm_m_ci_low", "mean_Tgamma_Nm_m_ci_high",
            "min_episode_Tgamma_Nm_m", "max_episode_Tgamma_Nm_m", "std_Tgamma_Nm_m",
-           "mean_guiding_force_kN", "curve_samples", "curve_stops")
+           "mean_guiding_force_kN", "curve_samples", "curve_episodes", "curve_stops")
 
 
 def settings(coarse: bool) -> list[tuple[str, str, float, float]]:
-    """(policy name, spec, c_lateral, c_yaw): spec a controller name or ``viscous``."""
+    """(policy name, spec, c_lateral, c_yaw) of the passive settings; spec a controller
+    name or a viscous setting ``viscous_cl<kN s/m>_cy<kN s/m>``."""
     def pick(values: Sequence[float]) -> Sequence[float]:
         return (values[0], values[len(values) // 2], values[-1]) if coarse else values
 
@@ -65,64 +74,111 @@ def settings(coarse: bool) -> list[tuple[str, str, float, float]]:
         for cy in pick(C_YAW):
             if cl == 0.0 and cy == 0.0:
                 continue  # = passive
-            out.append((f"viscous_cl{cl / 1e3:g}_cy{cy / 1e3:g}", "viscous", cl, cy))
+            name = f"viscous_cl{cl / 1e3:g}_cy{cy / 1e3:g}"
+            out.append((name, name, cl, cy))
     return out
 
 
-def measure(spec: str, cl: float = 0.0, cy: float = 0.0, *, episodes: int = 1,
-            ramp: dict[str, float] | None = None, curve_distance: float = 620.0
-            ) -> dict[str, Any]:
-    """Critical speed and R400-R600 curving wear of one policy (see the module doc)."""
-    kw = {} if spec == "viscous" else policy_env_overrides(spec)
-    env = gymnasium.make(ENV_ID, preset=CURVE_PRESET, **deep_merge(
-        kw, {"episode": {"distance": curve_distance}}))  # to the end of the R450 curve
-    policy = (ViscousPolicy(cl, cy) if spec == "viscous" else
-              make_policy(spec, control_period=env.unwrapped.control_period))
-    res = critical_speed(policy, RAMP_PRESET, env_kwargs=kw, **(ramp or {}))
-    eps = [run_zone_episode(env, policy, i, {"load_case": "kbps_laden",
-                                             "track_seed": VALIDATION_SEED + i})
-           for i in range(episodes)]
-    env.close()
-    zm = zone_metrics(eps, CURVE_ZONE)
-    per_ep = [zone_metrics([e], CURVE_ZONE)["mean_Tgamma"] for e in eps]
-    in_curve = [np.asarray(e["zone"]) == CURVE_ZONE for e in eps]
-    stops = sum(int(not m.any()) for m in in_curve)
-    cat = np.concatenate([np.asarray(e["wear_lead_outer"])[m] for e, m in zip(eps, in_curve)])
-    guiding = np.concatenate([np.asarray(e["guiding_force"])[m] for e, m in zip(eps, in_curve)])
-    # NaN: no oscillation survived at any ramp speed, the critical speed is above the start
-    stable = bool(np.isnan(res["critical_speed"]))
-    return {"critical_speed_kmh": res["critical_speed"] * 3.6, "stable_over_ramp": stable,
-            "ramp_start_kmh": float(res["speed"][0]) * 3.6,
-            "mean_Tgamma_Nm_m": zm["mean_Tgamma"],
-            "min_episode_Tgamma_Nm_m": float(np.nanmin(per_ep)),
-            "max_episode_Tgamma_Nm_m": float(np.nanmax(per_ep)),
-            "std_Tgamma_Nm_m": float(np.std(cat)) if cat.size else float("nan"),
-            "mean_guiding_force_kN": float(np.mean(guiding)) * 1e-3 if cat.size
-            else float("nan"),
-            "curve_samples": int(zm["zone_samples"]), "curve_stops": stops,
-            "per_episode_Tgamma": per_ep, "ramp": res}
+def curve_tasks(spec: str, episodes: int, seed: int = 0) -> list[ZoneTask]:
+    """The curving episodes of one member policy (see the module doc)."""
+    kw = json.dumps(deep_merge({"episode": {"distance": CURVE_DISTANCE}},
+                               policy_env_overrides(spec)), sort_keys=True)
+    return [ZoneTask(spec, CURVE_PRESET, "kbps_laden", kw, seed + i, HELD_OUT_SEED + seed + i,
+                     (CURVE_ZONE,)) for i in range(episodes)]
 
 
-def tradeoff(coarse: bool = True, active: Sequence[str] = ACTIVE, *, episodes: int = 1,
-             ramp: dict[str, float] | None = None, progress: bool = True
+def summarise_policy(ramps: Sequence[Mapping[str, Any]],
+                     curves: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
+    """A trade-off row's numbers from its members' ramps (one ``combine_twin`` each) and
+    curving episodes (``ZoneTask`` results)."""
+    crit = [r["critical_speed"] * 3.6 for r in ramps]
+    finite = [c for c in crit if math.isfinite(c)]
+    zone = [c[CURVE_ZONE] for c in curves]
+    in_curve = [z for z in zone if z["zone_samples"] > 0]
+    per_ep = [z["mean_Tgamma"] for z in in_curve]
+    mean, low, high = mean_ci(per_ep)
+    nan = float("nan")
+    return {"critical_speed_kmh": min(finite) if finite else nan,
+            "stable_over_ramp": all(r["stable_to_top"] for r in ramps),
+            "ramp_start_kmh": float(ramps[0]["ramp_top"]) * 3.6,
+            "mean_Tgamma_Nm_m": mean, "mean_Tgamma_Nm_m_ci_low": low,
+            "mean_Tgamma_Nm_m_ci_high": high,
+            "min_episode_Tgamma_Nm_m": min(per_ep) if per_ep else nan,
+            "max_episode_Tgamma_Nm_m": max(per_ep) if per_ep else nan,
+            "std_Tgamma_Nm_m": float(np.mean([z["std_Tgamma"] for z in in_curve]))
+            if in_curve else nan,
+            "mean_guiding_force_kN": float(np.mean([z["mean_guiding_force"] for z in in_curve]))
+            * 1e-3 if in_curve else nan,
+            "curve_samples": int(sum(z["zone_samples"] for z in in_curve)),
+            "curve_episodes": len(in_curve), "curve_stops": len(zone) - len(in_curve),
+            "per_episode_Tgamma": per_ep}
+
+
+def tradeoff(coarse: bool = False, active: Sequence[str] = ACTIVE, *, episodes: int = 3,
+             ramp: Mapping[str, float] | None = None, progress: bool = True,
+             executor: Any = None, store: Any = None, log: Any = None
              ) -> list[dict[str, Any]]:
-    """One row (``COLUMNS``) per passive setting and active policy."""
-    todo = [(*s, "passive") for s in settings(coarse)]
-    todo += [(name, name, np.nan, np.nan, "active") for name in active]
+    """One row (``COLUMNS``) per passive setting and active policy; ``ramp``: keyword
+    arguments of ``agents.evaluate.ramp_tasks`` (step, hold, start, stop)."""
+    preset, options = parse_scenario(RAMP_SCENARIO)
+    todo = [(name, (spec,), cl, cy, "passive") for name, spec, cl, cy in settings(coarse)]
+    todo += [(*policy_members(spec), np.nan, np.nan, "active") for spec in active]
+    plan, tasks = [], []
+    for name, members, cl, cy, kind in todo:
+        parts = []
+        for member in members:
+            r = ramp_tasks(member, preset, options, None, **dict(ramp or {}))
+            c = curve_tasks(member, episodes)
+            parts.append((len(tasks), len(r), len(c)))
+            tasks += [*r, *c]
+        plan.append((name, kind, cl, cy, parts))
+    results = run_tasks(tasks, executor, desc="trade-off", progress=progress, store=store,
+                        log=log)
     rows = []
-    for name, spec, cl, cy, kind in tqdm(todo, desc="trade-off", unit="policy",
-                                         disable=not progress):
-        m = measure(spec, cl, cy, episodes=episodes, ramp=ramp)
-        rows.append({"policy": name, "kind": kind, "c_lateral": cl, "c_yaw": cy, **m})
+    for name, kind, cl, cy, parts in plan:
+        ramps = [combine_twin(results[at:at + nr]) for at, nr, _ in parts]
+        curves = [c for at, nr, nc in parts for c in results[at + nr:at + nr + nc]]
+        rows.append({"policy": name, "kind": kind, "c_lateral": cl, "c_yaw": cy,
+                     **summarise_policy(ramps, curves), "ramp": ramps[0]})
     return rows
 
 
-def _fmt(v: Any) -> str:
-    return f"{v:.6g}" if isinstance(v, float) else str(v)
+def passive_front(rows: Sequence[Mapping[str, Any]]) -> list[Mapping[str, Any]]:
+    """The passive settings no other passive setting beats on both axes (higher critical
+    speed and lower T*gamma), sorted by T*gamma; a setting stable to the ramp top counts at
+    the ramp top."""
+    def speed(r: Mapping[str, Any]) -> float:
+        return r["ramp_start_kmh"] if r["stable_over_ramp"] else r["critical_speed_kmh"]
+
+    pas = [r for r in rows if r["kind"] == "passive" and math.isfinite(speed(r))
+           and math.isfinite(r["mean_Tgamma_Nm_m"])]
+    front = [r for r in pas if not any(
+        o is not r and speed(o) >= speed(r) and o["mean_Tgamma_Nm_m"] <= r["mean_Tgamma_Nm_m"]
+        and (speed(o) > speed(r) or o["mean_Tgamma_Nm_m"] < r["mean_Tgamma_Nm_m"])
+        for o in pas)]
+    return sorted(front, key=lambda r: r["mean_Tgamma_Nm_m"])
 
 
-def write(rows: Sequence[dict[str, Any]], out: str | Path, note: str) -> list[Path]:
-    """``tradeoff.csv`` and ``tradeoff.png`` under ``out`` (atomically)."""
+def table_md(rows: Sequence[Mapping[str, Any]]) -> str:
+    """The trade-off table in Markdown: critical speed and curving T*gamma per policy."""
+    front = {id(r) for r in passive_front(rows)}
+    md = ["| policy | kind | c_lateral [kN s/m] | c_yaw [kN s/m] | critical speed [km/h] | "
+          "T·γ R400-R600 [Nm/m] (95 % CI) | guiding force [kN] | passive front |",
+          "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        crit = (f"> {r['ramp_start_kmh']:g} (stable to top)" if r["stable_over_ramp"]
+                else fmt_value(r["critical_speed_kmh"]))
+        coef = [fmt_value(r[c] / 1e3) if math.isfinite(r[c]) else "Kbps" if r["policy"] ==
+                "kbps" else "-" for c in ("c_lateral", "c_yaw")]
+        md.append(f"| {r['policy']} | {r['kind']} | {coef[0]} | {coef[1]} | {crit} | "
+                  f"{r['mean_Tgamma_Nm_m']:.3g} [{r['mean_Tgamma_Nm_m_ci_low']:.3g}, "
+                  f"{r['mean_Tgamma_Nm_m_ci_high']:.3g}] | {r['mean_guiding_force_kN']:.3g} | "
+                  f"{'yes' if id(r) in front else ''} |")
+    return "\n".join(md) + "\n"
+
+
+def write(rows: Sequence[Mapping[str, Any]], out: str | Path, note: str) -> list[Path]:
+    """``tradeoff.csv``, ``tradeoff.md`` and ``tradeoff.png`` under ``out`` (atomically)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -131,49 +187,44 @@ def write(rows: Sequence[dict[str, Any]], out: str | Path, note: str) -> list[Pa
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     lines = [f"# {note}", ",".join(COLUMNS)]
-    lines += [",".join(_fmt(r[c]) for c in COLUMNS) for r in rows]
-    paths = [atomic_write_text(out / "tradeoff.csv", "\n".join(lines) + "\n")]
-    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    lines += [",".join(fmt_value(r[c]) for c in COLUMNS) for r in rows]
+    paths = [atomic_write_text(out / "tradeoff.csv", "\n".join(lines) + "\n"),
+             atomic_write_text(out / "tradeoff.md", "# Stability vs curving trade-off\n\n"
+                               + note + "\n\n" + table_md(rows))]
+    fig, ax = plt.subplots(figsize=(7.2, 5.0))
     for kind, marker, color in (("passive", "o", "tab:blue"), ("active", "*", "tab:red")):
         sel = [r for r in rows if r["kind"] == kind]
         if not sel:
             continue
         x = np.array([r["mean_Tgamma_Nm_m"] for r in sel])
-        # stable over the whole ramp: drawn at the ramp's start speed with an up arrow
+        # stable over the whole ramp: drawn at the ramp's top speed with an up marker
         y = np.array([r["ramp_start_kmh"] if r["stable_over_ramp"] else r["critical_speed_kmh"]
                       for r in sel])
         up = np.array([r["stable_over_ramp"] for r in sel])
         if up.any():
-            ax.plot(x[up], y[up] + 4.0, "^", color=color, ms=7,
-                    label=f"{kind}: stable over the whole ramp (critical speed above)")
-        err = np.array([[xi - r["min_episode_Tgamma_Nm_m"], r["max_episode_Tgamma_Nm_m"] - xi]
+            ax.plot(x[up], y[up] + 5.0, "^", color=color, ms=7, mfc="none",
+                    label=f"{kind}: no oscillation survives up to the ramp top")
+        err = np.array([[xi - r["mean_Tgamma_Nm_m_ci_low"], r["mean_Tgamma_Nm_m_ci_high"] - xi]
                         for r, xi in zip(sel, x)]).T
-        ax.errorbar(x, y, xerr=err, fmt=marker, color=color, ms=8 if kind == "active" else 5,
-                    capsize=2, label=kind)
+        ax.errorbar(x, y, xerr=np.where(np.isfinite(err), err, 0.0), fmt=marker, color=color,
+                    ms=10 if kind == "active" else 5, capsize=2, label=kind)
         for r, xi, yi in zip(sel, x, y):
-            ax.annotate(r["policy"].replace("viscous_", "") + (" (>)" if r["stable_over_ramp"]
-                                                                else ""), (xi, yi), fontsize=6,
+            ax.annotate(r["policy"].replace("viscous_", ""), (xi, yi), fontsize=6,
                         xytext=(3, 3), textcoords="offset points")
-    # passive front: settings no other passive setting beats on both axes
-    pas = [r for r in rows if r["kind"] == "passive" and np.isfinite(r["critical_speed_kmh"])
-           and not r["stable_over_ramp"]]
-    front = [r for r in pas if not any(
-        o["critical_speed_kmh"] >= r["critical_speed_kmh"]
-        and o["mean_Tgamma_Nm_m"] <= r["mean_Tgamma_Nm_m"] and o is not r
-        and (o["critical_speed_kmh"] > r["critical_speed_kmh"]
-             or o["mean_Tgamma_Nm_m"] < r["mean_Tgamma_Nm_m"]) for o in pas)]
-    front.sort(key=lambda r: r["mean_Tgamma_Nm_m"])
-    if len(front) > 1:
+    front = passive_front(rows)
+    if front:
         ax.plot([r["mean_Tgamma_Nm_m"] for r in front],
-                [r["critical_speed_kmh"] for r in front], "--", color="tab:blue", lw=0.8,
-                label="passive front")
-    ax.set_xlabel("mean T*gamma, leading outer wheel, R400-R600 curves [Nm/m]")
-    ax.set_ylabel("critical speed, tangent track [km/h]")
-    ax.set_title("stability vs curving wear (laden Kbps); better: up and left\n"
-                 "x bars: range of the per-episode means (irregularity seeds); y: ramp step",
-                 fontsize=8)
+                [r["ramp_start_kmh"] if r["stable_over_ramp"] else r["critical_speed_kmh"]
+                 for r in front], "--", color="tab:blue", lw=0.9, label="passive front")
+    top = max((r["ramp_start_kmh"] for r in rows), default=220.0)
+    ax.axhline(top, color="0.5", lw=0.7, ls=":", label=f"ramp top {top:g} km/h")
+    ax.set_xlabel("mean T·γ of the leading outer wheel in the R450 curve [Nm/m]")
+    ax.set_ylabel("critical speed on tangent track [km/h]")
+    ax.set_title("Stability vs curving wear, laden Kbps (better: up and left)\n"
+                 "x bars: 95 % CI over held-out irregularity seeds; y resolution: the ramp "
+                 "step; viscous labels cl_cy in kN s/m", fontsize=8)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, loc="best")
+    ax.legend(fontsize=7, loc="lower right")
     fig.text(0.01, 0.005, note, fontsize=5)
     fig.tight_layout(rect=(0, 0.03, 1, 1))
     paths.append(atomic_savefig(fig, out / "tradeoff.png", dpi=110))
@@ -183,32 +234,53 @@ def write(rows: Sequence[dict[str, Any]], out: str | Path, note: str) -> list[Pa
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Arguments of ``wagon-env tradeoff``."""
-    parser.add_argument("--full", action="store_true",
-                        help="the whole sweep grid (default: --coarse, 3 x 3 coefficients)")
+    parser.add_argument("--coarse", action="store_true",
+                        help="the sweep's first, middle and last coefficients only (3 x 3); "
+                             "default: the whole grid")
     parser.add_argument("--active", nargs="*", default=list(ACTIVE),
-                        help="active policies (controller names, reference or a model zip)")
-    parser.add_argument("--episodes", type=int, default=2, help="curving episodes per policy")
+                        help="active policies (controller names, reference, a model zip or "
+                             "a seed group NAME=SPEC,...)")
+    parser.add_argument("--episodes", type=int, default=3, help="curving episodes per policy")
     parser.add_argument("--ramp-step", type=float, default=10.0, help="km/h")
     parser.add_argument("--ramp-hold", type=float, default=6.0, help="s per speed")
-    parser.add_argument("--ramp-start", type=float, default=160.0, help="km/h")
+    parser.add_argument("--ramp-start", type=float, default=220.0, help="km/h")
     parser.add_argument("--ramp-stop", type=float, default=50.0, help="km/h")
     parser.add_argument("--out", default="docs/results")
     parser.add_argument("--no-progress", action="store_true")
+    add_executor_arguments(parser)
+
+
+def ramp_arguments(args: argparse.Namespace) -> dict[str, float]:
+    """The ramp keyword arguments of a command line (``--ramp-*``)."""
+    return {"step_kmh": args.ramp_step, "hold": args.ramp_hold,
+            "v_start_kmh": args.ramp_start, "v_stop_kmh": args.ramp_stop}
+
+
+def describe(coarse: bool, episodes: int, ramp: Mapping[str, float]) -> str:
+    """The settings line written into tradeoff.csv / .md / .png."""
+    return (f"agents.tradeoff {'coarse 3 x 3 grid' if coarse else 'full sweep grid'}: ramps "
+            f"{ramp['v_start_kmh']:g} (and twin 140) -> {ramp['v_stop_kmh']:g} km/h in "
+            f"{ramp['step_kmh']:g} km/h steps held {ramp['hold']:g} s, laden kx3/ky3 low "
+            f"conicity; curving: {CURVE_PRESET} R450 laden 80 km/h, {episodes} held-out QN2 "
+            f"seed(s) from {HELD_OUT_SEED}")
 
 
 def run(args: argparse.Namespace) -> int:
     """``wagon-env tradeoff``."""
+    from agents.evaluate import check_policy_spec
+
     if args.episodes < 1:
         raise SystemExit(f"--episodes = {args.episodes}: must be >= 1")
-    ramp = {"step_kmh": args.ramp_step, "hold": args.ramp_hold,
-            "v_start_kmh": args.ramp_start, "v_stop_kmh": args.ramp_stop}
-    rows = tradeoff(not args.full, args.active, episodes=args.episodes, ramp=ramp,
-                    progress=not args.no_progress)
-    note = (f"python -m agents.tradeoff {'--full' if args.full else '(coarse grid)'}: ramp "
-            f"{args.ramp_start:g}->{args.ramp_stop:g} km/h in {args.ramp_step:g} km/h steps "
-            f"held {args.ramp_hold:g} s; curving: {CURVE_PRESET} R450 laden 80 km/h, "
-            f"{args.episodes} QN2 seed(s) from {VALIDATION_SEED}")
-    for p in write(rows, args.out, note):
+    for spec in args.active:
+        check_policy_spec(spec)
+    ramp = ramp_arguments(args)
+    executor = executor_from_args(args)
+    try:
+        rows = tradeoff(args.coarse, args.active, episodes=args.episodes, ramp=ramp,
+                        progress=not args.no_progress, executor=executor)
+    finally:
+        executor.shutdown()
+    for p in write(rows, args.out, describe(args.coarse, args.episodes, ramp)):
         print(f"wrote {p}")
     return 0
 

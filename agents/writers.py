@@ -47,7 +47,7 @@ COLUMNS = ("policy", "scenario",
            "critical_speed", "stable_to_top", "terminations")
 
 
-def _fmt(v: Any) -> str:
+def fmt_value(v: Any) -> str:
     if isinstance(v, bool):
         return str(v).lower()
     if isinstance(v, float):
@@ -60,7 +60,7 @@ def _cell(r: Mapping[str, Any], m: str) -> str:
     _, _, f, _ = DISPLAY[m]
     if m == "critical_speed":
         return ("stable to top" if r.get("stable_to_top")
-                else _fmt(float(r[m]) * f) if math.isfinite(r[m]) else "-")
+                else fmt_value(float(r[m]) * f) if math.isfinite(r[m]) else "-")
     lo, hi = r.get(f"{m}_ci_low", math.nan), r.get(f"{m}_ci_high", math.nan)
     return f"{r[m] * f:.3g} [{lo * f:.3g}, {hi * f:.3g}]"
 
@@ -74,7 +74,7 @@ def write_table(rows: Sequence[Mapping[str, Any]], out: Path, stem: str, title: 
     cols = [*keys, *(c for m in metrics for c in ((m, f"{m}_ci_low", f"{m}_ci_high")
                                                    if m != "critical_speed" else (m,))),
             *(c for c in ("stable_to_top", "terminations") if c in rows[0])]
-    csv = "\n".join([",".join(cols)] + [",".join(_fmt(r.get(c, "")) for c in cols)
+    csv = "\n".join([",".join(cols)] + [",".join(fmt_value(r.get(c, "")) for c in cols)
                                         for r in rows]) + "\n"
     paths = [atomic_write_text(out / f"{stem}.csv", csv)]
     head = [f"{DISPLAY[m][0]} [{DISPLAY[m][1]}]" for m in metrics]
@@ -141,6 +141,79 @@ def bar_chart(rows: Sequence[Mapping[str, Any]], metric: str, path: Path,
     return out
 
 
+#: the metrics of the seed table (``seeds.md``)
+SEED_METRICS = ("rms_carbody_lat_acc", "max_wheelset_lat_amp_settled", "p99_sumY",
+                "max_Y_over_Q", "min_wheel_load_ratio")
+
+
+def write_episodes(rows: Sequence[Mapping[str, Any]], out: Path) -> Path:
+    """``evaluation_episodes.csv``: every metric of every episode (SI units of
+    ``METRICS``), per (policy, member policy, scenario, episode index)."""
+    cols = ["policy", "member", "scenario", "episode", *EPISODE_METRICS, "return", "steps",
+            "termination_reason"]
+    lines = [",".join(cols)]
+    for r in rows:
+        for e in r.get("episodes", ()):
+            vals = {**e, "policy": r["policy"], "scenario": r["scenario"],
+                    "member": policy_label(e["member"]),
+                    "termination_reason": e["termination_reason"] or "-"}
+            lines.append(",".join(fmt_value(vals.get(c, "")) for c in cols))
+    return atomic_write_text(out / "evaluation_episodes.csv", "\n".join(lines) + "\n")
+
+
+def policy_label(spec: str) -> str:
+    """A member policy's label (``agents.evaluate.policy_name``)."""
+    from agents.evaluate import policy_name
+
+    return policy_name(spec)
+
+
+def write_seeds(rows: Sequence[Mapping[str, Any]], out: Path) -> list[Path]:
+    """``seeds.csv`` / ``seeds.md``: for every seed group (rows with several member
+    policies), each seed's mean and 95 % CI over its episodes, its critical speed, and the
+    group's spread (lowest and highest seed mean) beside the pooled mean over seeds x
+    episodes; nothing without a group."""
+    groups = [r for r in rows if len(r.get("members", ())) > 1]
+    if not groups:
+        return []
+    cols = ["policy", "seed_policy", "scenario", "episodes",
+            *(c for m in SEED_METRICS for c in (m, f"{m}_ci_low", f"{m}_ci_high")),
+            "critical_speed", "stable_to_top"]
+    lines = [",".join(cols)]
+    md = ["# Seed spread", "",
+          "Per seed group and scenario: each training seed's mean over its held-out episodes "
+          "with the 95 % bootstrap CI, its critical speed (ramps from 220 and 140 km/h), "
+          "then the spread of the seed means (lowest - highest) and the pooled mean over "
+          "seeds x episodes with its CI (the group's row in `evaluation.md`).", "",
+          "| policy | seed | scenario | "
+          + " | ".join(f"{DISPLAY[m][0]} [{DISPLAY[m][1]}]" for m in SEED_METRICS)
+          + " | critical speed [km/h] |", "|" + "---|" * (len(SEED_METRICS) + 4)]
+    for r in groups:
+        for mem in r["members"]:
+            s = mem["summary"]
+            n = sum(1 for e in r["episodes"] if e["member"] == mem["spec"])
+            vals = {**s, "policy": r["policy"], "seed_policy": policy_label(mem["spec"]),
+                    "scenario": r["scenario"], "episodes": n,
+                    "critical_speed": mem["critical_speed"],
+                    "stable_to_top": mem["stable_to_top"]}
+            lines.append(",".join(fmt_value(vals[c]) for c in cols))
+            md.append(f"| {r['policy']} | {vals['seed_policy']} | {r['scenario']} | "
+                      + " | ".join(_cell(s, m) for m in SEED_METRICS)
+                      + f" | {_cell(vals, 'critical_speed')} |")
+        spread = []
+        for m in SEED_METRICS:
+            _, _, f, _ = DISPLAY[m]
+            means = [mem["summary"][m] * f for mem in r["members"]]
+            spread.append(f"{min(means):.3g} - {max(means):.3g}; pooled {_cell(r, m)}")
+        crit = [mem["critical_speed"] for mem in r["members"]]
+        crit_txt = ", ".join("top" if mem["stable_to_top"] else fmt_value(c)
+                             for mem, c in zip(r["members"], crit))
+        md.append(f"| {r['policy']} | **spread** | {r['scenario']} | " + " | ".join(spread)
+                  + f" | {crit_txt} |")
+    return [atomic_write_text(out / "seeds.csv", "\n".join(lines) + "\n"),
+            atomic_write_text(out / "seeds.md", "\n".join(md) + "\n")]
+
+
 def write_results(rows: Sequence[Mapping[str, Any]], out: str | Path) -> list[Path]:
     """``evaluation.csv``, ``evaluation.md`` and one PNG per metric under ``out``."""
     import matplotlib
@@ -150,14 +223,19 @@ def write_results(rows: Sequence[Mapping[str, Any]], out: str | Path) -> list[Pa
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    n_eps = sorted({len(r.get("episodes", ())) for r in rows})
     note = ("Per (policy, scenario): mean over fixed-seed episodes on held-out irregularity "
-            "seeds and, in brackets, its 95 % bootstrap confidence interval (each metric "
-            "pooled within one episode; `agents/evaluate.py`, `agents/stats.py`). "
+            f"seeds ({'/'.join(map(str, n_eps))} per row; a seed group pools seeds x "
+            "episodes, `seeds.md`) and, in brackets, its 95 % bootstrap confidence interval "
+            "(each metric pooled within one episode; `agents/evaluate.py`, `agents/stats.py`;"
+            " every episode in `evaluation_episodes.csv`). "
             "'after the kick': samples from 5 s after the episode start on. Critical speed: "
             "lowest speed of the down-ramps from 220 and 140 km/h with the controller in the "
             "loop at which an oscillation survives; 'stable to top': none survives up to "
             "220 km/h; '-': no ramp run.")
     paths = write_table(rows, out, "evaluation", "Evaluation", note)
+    paths.append(write_episodes(rows, out))
+    paths += write_seeds(rows, out)
     ramp_lines = ["policy,scenario,ramp_start_kmh,speed_kmh,amplitude_m,stopped"]
     for r in rows:
         res = r.get("ramp")

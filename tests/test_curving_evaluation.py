@@ -10,6 +10,7 @@ import pytest
 
 from agents import tradeoff as T
 from agents.controllers import PassivePolicy
+from agents.evaluate import make_policy
 from agents.metrics import ZONE_METRICS, zone_metrics
 from agents.zones import leading_zones, run_zone_episode
 from wagon_env.envs import ENV_ID
@@ -65,33 +66,79 @@ def test_tradeoff_settings_cover_none_kbps_and_the_sweep_grid() -> None:
     assert names[:2] == ["passive", "kbps"] and len(names) == len(set(names)) == 2 + 8
     full = T.settings(coarse=False)
     assert len(full) == 2 + len(T.C_LATERAL) * len(T.C_YAW) - 1
-    assert ("viscous_cl120_cy400", "viscous", 120e3, 400e3) in full
+    assert ("viscous_cl120_cy400", "viscous_cl120_cy400", 120e3, 400e3) in full
+    # the spec is a policy the evaluation builds: the same coefficients
+    pol = make_policy("viscous_cl120_cy400")
+    assert (pol.c_lateral, pol.c_yaw) == (120e3, 400e3)
+
+
+def _tradeoff_row(policy, kind, cl, cy, v, t):
+    return {"policy": policy, "kind": kind, "c_lateral": cl, "c_yaw": cy,
+            "critical_speed_kmh": v, "stable_over_ramp": bool(np.isnan(v)),
+            "ramp_start_kmh": 220.0, "mean_Tgamma_Nm_m": t, "mean_Tgamma_Nm_m_ci_low": t - 1,
+            "mean_Tgamma_Nm_m_ci_high": t + 1, "min_episode_Tgamma_Nm_m": t - 1,
+            "max_episode_Tgamma_Nm_m": t + 1, "std_Tgamma_Nm_m": 5.0,
+            "mean_guiding_force_kN": 10.0, "curve_samples": 100, "curve_episodes": 2,
+            "curve_stops": 0}
 
 
 def test_tradeoff_writes_csv_with_a_policy_column_and_a_png(tmp_path) -> None:
-    rows = [{"policy": p, "kind": k, "c_lateral": cl, "c_yaw": cy, "critical_speed_kmh": v,
-             "stable_over_ramp": bool(np.isnan(v)), "ramp_start_kmh": 160.0,
-             "mean_Tgamma_Nm_m": t, "min_episode_Tgamma_Nm_m": t - 1,
-             "max_episode_Tgamma_Nm_m": t + 1, "std_Tgamma_Nm_m": 5.0,
-             "mean_guiding_force_kN": 10.0, "curve_samples": 100, "curve_stops": 0}
-            for p, k, cl, cy, v, t in (("passive", "passive", 0.0, 0.0, 100.0, 50.0),
-                                       ("viscous_cl10_cy30", "passive", 1e4, 3e4, 120.0, 60.0),
-                                       ("lqr", "active", np.nan, np.nan, np.nan, 55.0))]
+    rows = [_tradeoff_row(*r) for r in (("passive", "passive", 0.0, 0.0, 100.0, 50.0),
+                                        ("viscous_cl10_cy30", "passive", 1e4, 3e4, 120.0, 60.0),
+                                        ("viscous_cl0_cy30", "passive", 0.0, 3e4, 90.0, 70.0),
+                                        ("lqr", "active", np.nan, np.nan, np.nan, 55.0))]
     paths = T.write(rows, tmp_path, "test note")
     text = (tmp_path / "tradeoff.csv").read_text().splitlines()
     assert text[0] == "# test note" and text[1].split(",")[0] == "policy"
-    assert [line.split(",")[0] for line in text[2:]] == ["passive", "viscous_cl10_cy30", "lqr"]
-    assert text[-1].split(",")[4:6] == ["nan", "True"]  # above the ramp, said so
-    assert (tmp_path / "tradeoff.png").stat().st_size > 1000 and len(paths) == 2
+    assert [line.split(",")[0] for line in text[2:]] == ["passive", "viscous_cl10_cy30",
+                                                         "viscous_cl0_cy30", "lqr"]
+    assert text[-1].split(",")[4:6] == ["nan", "true"]  # above the ramp, said so
+    assert (tmp_path / "tradeoff.png").stat().st_size > 1000 and len(paths) == 3
+    md = (tmp_path / "tradeoff.md").read_text()
+    assert "> 220 (stable to top)" in md and "| viscous_cl0_cy30 |" in md
+    # the front: passive and cl10/cy30 (each better on one axis); cl0/cy30 is beaten by both
+    assert [r["policy"] for r in T.passive_front(rows)] == ["passive", "viscous_cl10_cy30"]
 
 
-def test_zone_table_csv_has_edge_units_and_the_terminations(tmp_path) -> None:
-    from agents.zones import write_zones
+def test_tradeoff_rows_take_the_lower_critical_speed_of_the_seeds_and_pool_the_curves():
+    ramps = [{"critical_speed": 100 / 3.6, "stable_to_top": False, "ramp_top": 220 / 3.6},
+             {"critical_speed": 90 / 3.6, "stable_to_top": False, "ramp_top": 220 / 3.6}]
+    curves = [{"small_radius": {"zone_samples": 10.0, "mean_Tgamma": t, "std_Tgamma": 1.0,
+                                "mean_guiding_force": 9e3}} for t in (40.0, 60.0)]
+    curves.append({"small_radius": {"zone_samples": 0.0, "mean_Tgamma": float("nan"),
+                                    "std_Tgamma": float("nan"),
+                                    "mean_guiding_force": float("nan")}})  # stopped before
+    row = T.summarise_policy(ramps, curves)
+    assert row["critical_speed_kmh"] == pytest.approx(90.0) and not row["stable_over_ramp"]
+    assert row["mean_Tgamma_Nm_m"] == pytest.approx(50.0)
+    assert row["mean_Tgamma_Nm_m_ci_low"] >= 40.0 and row["mean_Tgamma_Nm_m_ci_high"] <= 60.0
+    assert row["curve_episodes"] == 2 and row["curve_stops"] == 1
+    assert row["mean_guiding_force_kN"] == pytest.approx(9.0)
 
-    row = {m: 2000.0 if unit == "N" else 0.5 for m, unit in ZONE_METRICS}
-    row.update(policy="passive", load="laden", zone="small_radius", terminations="-;y_over_q")
-    write_zones([row], tmp_path / "zones.csv")
-    head, line = (tmp_path / "zones.csv").read_text().splitlines()
-    values = dict(zip(head.split(","), line.split(",")))
-    assert values["qst_Y_kN"] == "2" and values["mean_Tgamma_Nm_m"] == "2000"
+
+def test_zone_table_has_edge_units_cis_and_the_terminations(tmp_path) -> None:
+    from agents.zones import ZONE_VALUES, write_zones, zone_rows
+
+    per_zone = {m: 2000.0 if unit == "N" else 0.5 for m, unit in ZONE_METRICS}
+    other = {**per_zone, "zone_samples": 0.0}
+    results = [{"termination_reason": reason, **{z: dict(other) for z in
+                                                 ("tangent", "large_radius",
+                                                  "very_small_radius")},
+                "small_radius": {**per_zone, "mean_Tgamma": tg}}
+               for reason, tg in (("", 2000.0), ("y_over_q", 3000.0))]
+    rows = zone_rows("passive", "laden", results)
+    small = next(r for r in rows if r["zone"] == "small_radius")
+    assert small["episodes"] == 2 and small["zone_samples"] == 2 * per_zone["zone_samples"]
+    assert small["mean_Tgamma"] == pytest.approx(2500.0)
+    assert small["mean_Tgamma_ci_low"] >= 2000.0 and small["mean_Tgamma_ci_high"] <= 3000.0
+    tangent = next(r for r in rows if r["zone"] == "tangent")
+    assert tangent["episodes"] == 0 and np.isnan(tangent["qst_Y"])
+    assert set(ZONE_VALUES) < set(small)
+    csv_path, md_path = write_zones(rows, tmp_path / "zones.csv")
+    head, *lines = csv_path.read_text().splitlines()
+    values = dict(zip(head.split(","), lines[2].split(",")))
+    assert values["zone"] == "small_radius"
+    assert values["qst_Y_kN"] == "2" and values["mean_Tgamma_Nm_m"] == "2500"
     assert values["max_Y_over_Q"] == "0.5" and values["terminations"] == "-;y_over_q"
+    assert "mean_Tgamma_Nm_m_ci_high" in head
+    assert "| passive | laden | small_radius | 2 |" in md_path.read_text()

@@ -32,6 +32,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "passive-sweep": ("agents.passive_sweep", "best viscous damper setting (viscous-best)"),
     "tradeoff": ("agents.tradeoff", "critical speed vs curving wear, passive and active"),
     "zones": ("agents.zones", "EN 14363-style zone table on the route presets"),
+    "results": ("agents.results", "regenerate every table and chart of docs/results"),
     "select-checkpoint": ("agents.select_checkpoint",
                           "pick a training run's checkpoint on validation seeds"),
 }

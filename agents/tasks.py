@@ -1,0 +1,242 @@
+"""Units of work of the evaluation for an executor (``wagon_env.executor``): one episode,
+one speed ramp or one route episode of one policy, each a frozen, picklable task.
+
+Every study (``agents.evaluate``, ``robustness``, ``zones``, ``tradeoff``,
+``passive_sweep``) lists its tasks and :func:`run_tasks` maps them over the executor:
+``local`` (a process pool over every core, one numba thread per worker, the default of the
+commands), ``ray`` or, without an executor, this process. A task is a pure function of its
+fields (the env is made fresh from the preset, seeded, and the policy is rebuilt from its
+spec), so any executor gives bit-identical results (``tests/test_eval_executor.py``).
+Identical tasks of one call run once (a ramp that two studies need, the selected seed that
+is also the reference). A task returns only its episode's metrics, never the per-step
+records, so the results that travel back stay small.
+
+Policies are cached per process (:func:`cached_policy`): a trained model or the LQR gain is
+built once per worker, not once per episode; every policy keeps its per-episode state in
+``predict``'s ``state``, so a cached policy carries nothing from one episode to the next.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import os
+import pickle
+import sys
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, ClassVar
+
+import numpy as np
+from tqdm import tqdm
+
+from wagon_env.io import atomic_write
+
+
+def _json(d: Mapping[str, Any] | None) -> str:
+    """Canonical JSON of a mapping (sorted keys): a hashable, picklable task field."""
+    return json.dumps(dict(d or {}), sort_keys=True)
+
+
+@functools.lru_cache(maxsize=32)
+def cached_policy(spec: str, control_period: float, normalize: bool) -> Any:
+    """``agents.evaluate.make_policy`` once per process and (spec, period, normalize)."""
+    from agents.evaluate import make_policy
+
+    policy = make_policy(spec, control_period=control_period, normalize=normalize)
+    if "torch" in sys.modules:  # a trained model: one thread (one-sample MLP inference)
+        sys.modules["torch"].set_num_threads(1)
+    return policy
+
+
+def make_env(preset: str, env_kwargs_json: str) -> Any:
+    import gymnasium
+
+    from wagon_env.envs import ENV_ID
+
+    return gymnasium.make(ENV_ID, preset=preset, **json.loads(env_kwargs_json))
+
+
+@dataclass(frozen=True)
+class EpisodeTask:
+    """One fixed-seed episode (``agents.episodes.run_episode``) of ``policy`` on ``preset``
+    with the reset ``options`` (JSON) and the env keyword arguments ``env_kwargs`` (JSON,
+    the policy's needs included); returns its ``agents.metrics.episode_metrics`` plus
+    ``return``, ``termination_reason`` and ``steps``."""
+
+    policy: str
+    preset: str
+    options: str
+    env_kwargs: str
+    env_seed: int
+    track_seed: int
+    normalize: bool = True
+
+    cost: ClassVar[float] = 1.0  # relative run time, for the submission order
+
+    def run(self) -> dict[str, Any]:
+        from agents.episodes import run_episode
+        from agents.metrics import episode_metrics
+
+        env = make_env(self.preset, self.env_kwargs)
+        try:
+            policy = cached_policy(self.policy, env.unwrapped.control_period, self.normalize)
+            ep = run_episode(env, policy, self.env_seed,
+                             {**json.loads(self.options), "track_seed": self.track_seed})
+        finally:
+            env.close()
+        return {**episode_metrics(ep), "return": float(ep["rewards"].sum()),
+                "termination_reason": ep["termination_reason"] or "",
+                "steps": int(len(ep["rewards"]))}
+
+
+@dataclass(frozen=True)
+class RampTask:
+    """One speed ramp with the controller in the loop (``agents.episodes.critical_speed``)
+    from ``v_start_kmh``; returns its ``speed`` [m/s], ``amplitude`` [m], ``stopped`` and
+    ``critical_speed`` [m/s]."""
+
+    policy: str
+    preset: str
+    options: str
+    env_kwargs: str
+    v_start_kmh: float
+    v_stop_kmh: float
+    step_kmh: float
+    hold: float
+    seed: int = 0
+    normalize: bool = True
+
+    cost: ClassVar[float] = 6.0
+
+    def run(self) -> dict[str, Any]:
+        from agents.episodes import critical_speed
+
+        opts = {k: v for k, v in json.loads(self.options).items()
+                if k not in ("track_seed", "speed")}
+        period = _control_period(self.preset, self.env_kwargs)
+        policy = cached_policy(self.policy, period, self.normalize)
+        return critical_speed(policy, self.preset, opts, env_kwargs=json.loads(self.env_kwargs),
+                              step_kmh=self.step_kmh, hold=self.hold,
+                              v_start_kmh=self.v_start_kmh, v_stop_kmh=self.v_stop_kmh,
+                              seed=self.seed)
+
+
+@dataclass(frozen=True)
+class ZoneTask:
+    """One route episode (``agents.zones.run_zone_episode``) with the load case fixed;
+    returns per zone of ``zones`` the episode's ``agents.metrics.zone_metrics`` plus the
+    mean guiding force ``mean_guiding_force`` [N] and the T*gamma spread ``std_Tgamma``, and
+    the ``termination_reason``."""
+
+    policy: str
+    preset: str
+    load_case: str
+    env_kwargs: str
+    env_seed: int
+    track_seed: int
+    zones: tuple[str, ...]
+    normalize: bool = True
+
+    cost: ClassVar[float] = 8.0
+
+    def run(self) -> dict[str, Any]:
+        from agents.metrics import zone_metrics
+        from agents.zones import run_zone_episode
+
+        env = make_env(self.preset, self.env_kwargs)
+        try:
+            policy = cached_policy(self.policy, env.unwrapped.control_period, self.normalize)
+            ep = run_zone_episode(env, policy, self.env_seed,
+                                  {"load_case": self.load_case, "track_seed": self.track_seed})
+        finally:
+            env.close()
+        out: dict[str, Any] = {"termination_reason": ep["termination_reason"] or ""}
+        for zone in self.zones:
+            sel = np.asarray(ep["zone"]) == zone
+            extra = ({"mean_guiding_force": float(np.mean(ep["guiding_force"][sel])),
+                      "std_Tgamma": float(np.std(ep["wear_lead_outer"][sel]))} if sel.any()
+                     else {"mean_guiding_force": float("nan"), "std_Tgamma": float("nan")})
+            out[zone] = {**zone_metrics([ep], zone), **extra}
+        return out
+
+
+Task = EpisodeTask | RampTask | ZoneTask
+
+
+@functools.lru_cache(maxsize=64)
+def _control_period(preset: str, env_kwargs_json: str) -> float:
+    from wagon_env.envs.presets import load_preset
+
+    return float(load_preset(preset, json.loads(env_kwargs_json))["control_period"])
+
+
+def run_task(task: Task) -> Any:
+    """Module-level entry point an executor ships: ``task.run()``."""
+    return task.run()
+
+
+class TaskStore:
+    """Finished task results of a run, appended to ``path`` as each one arrives (a failed or
+    stopped run keeps them; ``resume`` reads them back and skips those tasks)."""
+
+    def __init__(self, path: str | Path | None, resume: bool = False) -> None:
+        self.path = None if path is None else Path(path)
+        self.done: dict[Task, Any] = {}
+        if self.path is None:
+            return
+        if resume and self.path.exists():
+            with open(self.path, "rb") as f:
+                while True:
+                    try:
+                        task, result = pickle.load(f)
+                    except EOFError:
+                        break
+                    except (pickle.UnpicklingError, AttributeError, ValueError):
+                        break  # a record cut short by a stop: the ones before it count
+                    self.done[task] = result
+            # rewrite the readable records, so the file ends on a whole record
+            data = b"".join(pickle.dumps(item) for item in self.done.items())
+            atomic_write(self.path, lambda f: f.write(data))
+        else:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            self.path.write_bytes(b"")
+
+    def add(self, task: Task, result: Any) -> None:
+        self.done[task] = result
+        if self.path is not None:
+            with open(self.path, "ab") as f:
+                f.write(pickle.dumps((task, result)))
+                f.flush()
+                os.fsync(f.fileno())
+
+
+def run_tasks(tasks: Sequence[Task], executor: Any = None, *, desc: str = "tasks",
+              progress: bool = False, store: TaskStore | None = None,
+              log: Callable[[str], None] | None = None) -> list[Any]:
+    """Results of ``tasks`` in their order; each distinct task runs once (on ``executor``,
+    or in this process without one), the costliest first; results already in ``store``
+    are reused and new ones added to it as they finish."""
+    store = store if store is not None else TaskStore(None)
+    unique = [t for t in dict.fromkeys(tasks) if t not in store.done]
+    unique.sort(key=lambda t: -t.cost)
+    bar = tqdm(total=len(unique), desc=desc, unit="task", disable=not progress)
+    t0 = time.perf_counter()
+
+    def finished(i: int, result: Any) -> None:
+        store.add(unique[i], result)
+        bar.update(1)
+
+    if unique:
+        if executor is None:
+            for i, task in enumerate(unique):
+                finished(i, run_task(task))
+        else:
+            executor.map(run_task, unique, on_result=finished)
+    bar.close()
+    if log is not None:
+        log(f"{desc}: {len(unique)} tasks run ({len(set(tasks)) - len(unique)} reused) in "
+            f"{time.perf_counter() - t0:.0f} s")
+    return [store.done[t] for t in tasks]
