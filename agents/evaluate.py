@@ -276,9 +276,11 @@ def evaluate(policies: Sequence[str], scenarios: Sequence[str], *, episodes: int
              seed: int = 0, env_kwargs: Mapping[str, Any] | None = None,
              ramp: Mapping[str, Any] | None = None, progress: bool = False,
              normalize: bool = True, executor: Any = None, store: TaskStore | None = None,
-             log: Any = None) -> list[dict[str, Any]]:
+             log: Any = None, ramp_scenarios: Sequence[str] | None = None
+             ) -> list[dict[str, Any]]:
     """One result row (``agents.writers.COLUMNS``) per (policy, scenario); ``ramp``: keyword
-    arguments of :func:`ramp_tasks` (``None``: no ramp, critical speed NaN). A row carries
+    arguments of :func:`ramp_tasks` (``None``: no ramp, critical speed NaN), run on the
+    scenarios ``ramp_scenarios`` (default: all). A row carries
     its ramps under ``"ramp"`` (the first member's), every episode's metrics under
     ``"episodes"`` and, per member policy, ``"members"``: (spec, its summary, its critical
     speed [km/h], stable to top)."""
@@ -291,7 +293,8 @@ def evaluate(policies: Sequence[str], scenarios: Sequence[str], *, episodes: int
             for member in members:
                 eps = episode_tasks(member, preset, options, env_kwargs, episodes, seed,
                                     normalize=normalize)
-                rmp = ([] if ramp is None else
+                rmp = ([] if ramp is None or (ramp_scenarios is not None
+                                              and scenario not in ramp_scenarios) else
                        ramp_tasks(member, preset, options, env_kwargs, seed=seed,
                                   normalize=normalize, **dict(ramp)))
                 plan.append((scenario, label, member, len(tasks), len(eps), len(rmp)))
@@ -350,6 +353,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--ramp-step", type=float, default=10.0, help="ramp step [km/h]")
     parser.add_argument("--ramp-hold", type=float, default=6.0,
                         help="time at each ramp speed [s]")
+    parser.add_argument("--ramp-scenarios", nargs="+", default=None,
+                        help="scenarios with ramps (default: all)")
     add_executor_arguments(parser)
 
 
@@ -360,6 +365,9 @@ def check_arguments(args: argparse.Namespace) -> None:
         check_policy_spec(spec, normalize=not args.no_normalize)
     for name in args.scenarios:
         parse_scenario(name)
+    extra = set(getattr(args, "ramp_scenarios", None) or ()) - set(args.scenarios)
+    if extra:
+        raise SystemExit(f"--ramp-scenarios: {sorted(extra)} are not in --scenarios")
     if args.episodes < 1:
         raise SystemExit(f"--episodes = {args.episodes}: must be >= 1")
     if not (args.ramp_step > 0 and args.ramp_hold > 0):
@@ -377,7 +385,7 @@ def run(args: argparse.Namespace) -> int:
         rows = evaluate([*args.policies, *args.model], args.scenarios, episodes=args.episodes,
                         seed=args.seed, env_kwargs=kw, ramp=ramp,
                         progress=not args.no_progress, normalize=not args.no_normalize,
-                        executor=executor)
+                        executor=executor, ramp_scenarios=args.ramp_scenarios)
     finally:
         executor.shutdown()
     for p in write_results(rows, args.out)[:2]:

@@ -50,7 +50,7 @@ from agents.evaluate import (
 from agents.passive_sweep import sweep
 from agents.passive_sweep import write as write_sweep
 from agents.scenarios import DEFAULT_SCENARIOS
-from agents.tasks import TaskStore
+from agents.tasks import TaskStore, cpu_seconds
 from agents.writers import DISPLAY, write_results
 from wagon_env.cli import run_module
 from wagon_env.executor import add_executor_arguments, executor_from_args
@@ -86,6 +86,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="episode length override [s] (default: the presets' 20 s)")
     parser.add_argument("--ramp-step", type=float, default=10.0, help="ramp step [km/h]")
     parser.add_argument("--ramp-hold", type=float, default=6.0, help="time per speed [s]")
+    parser.add_argument("--ramp-scenarios", nargs="+", default=None,
+                        help="scenarios with critical-speed ramps (default: all; scenarios "
+                             "that differ only in speed share one ramp)")
     parser.add_argument("--robustness-policy", default="reference")
     parser.add_argument("--robustness-episodes", type=int, default=10)
     parser.add_argument("--conditions", nargs="+", default=None,
@@ -120,7 +123,7 @@ def plan(args: argparse.Namespace) -> dict[str, Any]:
     ns = argparse.Namespace(policies=[*policies, *zone, *active, args.robustness_policy],
                             scenarios=args.scenarios, episodes=args.episodes,
                             ramp_step=args.ramp_step, ramp_hold=args.ramp_hold,
-                            no_normalize=False)
+                            ramp_scenarios=args.ramp_scenarios, no_normalize=False)
     check_arguments(ns)
     for n, name in ((args.robustness_episodes, "--robustness-episodes"),
                     (args.zone_episodes, "--zone-episodes"),
@@ -152,7 +155,7 @@ def run(args: argparse.Namespace) -> int:
     kw = {} if args.duration is None else {"episode": {"duration": args.duration}}
     ramp = {"step_kmh": args.ramp_step, "hold": args.ramp_hold}
     t_start = time.perf_counter()
-    cpu_start = _cpu_seconds()
+    cpu_start = cpu_seconds()
     done: dict[str, Any] = {}
     try:
         if "sweep" in args.stages:
@@ -169,7 +172,7 @@ def run(args: argparse.Namespace) -> int:
         if "evaluation" in args.stages:
             rows = evaluate(p["policies"], args.scenarios, episodes=args.episodes,
                             env_kwargs=kw, ramp=ramp, progress=progress, executor=executor,
-                            store=store, log=log)
+                            store=store, log=log, ramp_scenarios=args.ramp_scenarios)
             write_results(rows, out)
             tg.write(tg.targets(rows, [policy_members(s)[0] for s in p["policies"]
                                        if _is_trained(s)]), out)
@@ -197,7 +200,7 @@ def run(args: argparse.Namespace) -> int:
     finally:
         executor.shutdown()
         wall = time.perf_counter() - t_start
-        cpu = _cpu_seconds() - cpu_start
+        cpu = cpu_seconds() - cpu_start
         log(f"total: {wall:.0f} s wall, {cpu:.0f} CPU s (this process and its finished "
             f"workers), {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}")
         atomic_write_text(out / "RUN.md", run_md(args, log_lines))
@@ -211,12 +214,6 @@ def _is_trained(spec: str) -> bool:
     from agents.evaluate import VISCOUS_GRID
 
     return spec not in CONTROLLERS and not VISCOUS_GRID.fullmatch(spec)
-
-
-def _cpu_seconds() -> float:
-    """CPU seconds of this process and its waited-for children."""
-    t = os.times()
-    return t.user + t.system + t.children_user + t.children_system
 
 
 def run_md(args: argparse.Namespace, lines: Sequence[str]) -> str:

@@ -45,6 +45,10 @@ LIFT_RATIO = 0.1  # Q / Q0 below this: wheel lift (the env's termination criteri
 TABLE_METRICS = ("rms_carbody_lat_acc", "max_wheelset_lat_amp_settled", "p99_sumY",
                  "p99_sumY_over_limit", "max_Y_over_Q", "min_wheel_load_ratio",
                  "rms_actuator_force")
+#: the charts ``robustness_<metric>.png``: the EN 14363 safety quantities (limit lines) and
+#: the comfort figure
+CHART_METRICS = ("max_Y_over_Q", "p99_sumY_over_limit", "min_wheel_load_ratio",
+                 "rms_carbody_lat_acc")
 
 
 def conditions() -> dict[str, dict[str, Any]]:
@@ -108,7 +112,7 @@ def worst_row(rows: Sequence[Mapping[str, Any]]) -> Mapping[str, Any]:
 
 def write(rows: Sequence[Mapping[str, Any]], out: str | Path) -> list[Path]:
     """``robustness.csv`` / ``.md`` under ``out``."""
-    from agents.writers import write_table
+    from agents.writers import bar_chart, write_table
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -120,9 +124,17 @@ def write(rows: Sequence[Mapping[str, Any]], out: str | Path) -> list[Path]:
             "episodes and 95 % bootstrap CI. EN 14363 safety: max Y/Q < 0.8, p99 ΣY / "
             "Prud'homme limit < 1, no wheel lift (Q/Q0 >= 0.1); 'exceed': episodes over any "
             "of them (target 0).")
-    return write_table(rows, out, "robustness", "Robustness and safety", note,
-                       keys=("policy", "scenario", "condition", "exceed"),
-                       metrics=TABLE_METRICS)
+    paths = write_table(rows, out, "robustness", "Robustness and safety", note,
+                        keys=("policy", "scenario", "condition", "exceed"),
+                        metrics=TABLE_METRICS)
+    import matplotlib
+
+    matplotlib.use("Agg")
+    for metric in CHART_METRICS:
+        paths.append(bar_chart(rows, metric, out / f"robustness_{metric}.png",
+                               group="condition", series="scenario",
+                               title=f"policy {rows[0]['policy']}"))
+    return paths
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

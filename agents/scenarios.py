@@ -19,6 +19,10 @@ CONTACT = {"low": "s1002_50e3_1in30_1435", "high": "s1002_bv50i30w_1431"}
 DEFAULT_SCENARIOS = ("laden_120_kx3ky3_low", "laden_80_kx3ky3_low", "laden_160_kx3ky3_low",
                      "laden_120_kx4ky1_low", "laden_120_kx1ky5_low", "laden_120_kx3ky3_high",
                      "empty_100_kx3ky3_low", "empty_140_kx3ky3_low", "test_100_kx3ky3_low")
+#: the issue-17 target scenario and its rms carbody lateral acceleration target against the
+#: passive wagon (``agents.targets``; the line in the charts)
+LADEN_TARGET = "laden_120_kx3ky3_low"
+LADEN_CHANGE = -0.60
 _SCENARIO = re.compile(r"(?P<preset>.+)_kx(?P<kx>[1-5])ky(?P<ky>[1-5])_(?P<con>low|high)")
 #: first irregularity seed of the evaluation; training presets draw theirs below 500000
 HELD_OUT_SEED = 900_000

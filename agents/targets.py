@@ -24,6 +24,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from agents.scenarios import LADEN_CHANGE, LADEN_TARGET
 from agents.stats import paired_ratio_ci
 from agents.writers import fmt_value
 from wagon_env.io import atomic_write_text
@@ -31,8 +32,6 @@ from wagon_env.io import atomic_write_text
 #: (metric, label) of the "no worse than passive" checks
 NO_WORSE = (("rms_carbody_lat_acc", "rms carbody lat. acc."), ("p99_sumY", "p99 ΣY"),
             ("max_Y_over_Q", "max Y/Q"))
-LADEN_TARGET = "laden_120_kx3ky3_low"
-LADEN_CHANGE = -0.60  # rms carbody lateral acceleration, relative to passive
 REFERENCE = "passive"
 
 

@@ -213,6 +213,13 @@ class TaskStore:
                 os.fsync(f.fileno())
 
 
+def cpu_seconds() -> float:
+    """CPU seconds of this process and its finished children (a local pool's workers count
+    once the pool of a ``map`` has closed)."""
+    t = os.times()
+    return t.user + t.system + t.children_user + t.children_system
+
+
 def run_tasks(tasks: Sequence[Task], executor: Any = None, *, desc: str = "tasks",
               progress: bool = False, store: TaskStore | None = None,
               log: Callable[[str], None] | None = None) -> list[Any]:
@@ -223,7 +230,7 @@ def run_tasks(tasks: Sequence[Task], executor: Any = None, *, desc: str = "tasks
     unique = [t for t in dict.fromkeys(tasks) if t not in store.done]
     unique.sort(key=lambda t: -t.cost)
     bar = tqdm(total=len(unique), desc=desc, unit="task", disable=not progress)
-    t0 = time.perf_counter()
+    t0, cpu0 = time.perf_counter(), cpu_seconds()
 
     def finished(i: int, result: Any) -> None:
         store.add(unique[i], result)
@@ -238,5 +245,5 @@ def run_tasks(tasks: Sequence[Task], executor: Any = None, *, desc: str = "tasks
     bar.close()
     if log is not None:
         log(f"{desc}: {len(unique)} tasks run ({len(set(tasks)) - len(unique)} reused) in "
-            f"{time.perf_counter() - t0:.0f} s")
+            f"{time.perf_counter() - t0:.0f} s wall, {cpu_seconds() - cpu0:.0f} CPU s")
     return [store.done[t] for t in tasks]

@@ -224,7 +224,7 @@ def write(rows: Sequence[Mapping[str, Any]], out: str | Path, note: str) -> list
                  "x bars: 95 % CI over held-out irregularity seeds; y resolution: the ramp "
                  "step; viscous labels cl_cy in kN s/m", fontsize=8)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, loc="lower right")
+    ax.legend(fontsize=7, loc="center right", framealpha=0.8)
     fig.text(0.01, 0.005, note, fontsize=5)
     fig.tight_layout(rect=(0, 0.03, 1, 1))
     paths.append(atomic_savefig(fig, out / "tradeoff.png", dpi=110))

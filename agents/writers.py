@@ -19,6 +19,7 @@ import numpy as np
 
 from agents.episodes import SURVIVAL_AMPLITUDE
 from agents.metrics import EPISODE_METRICS, METRICS
+from agents.scenarios import LADEN_CHANGE, LADEN_TARGET
 from wagon_env.io import atomic_savefig, atomic_write_text
 
 #: metric -> (axis label, display unit, factor from the CSV unit, target line or None)
@@ -35,7 +36,7 @@ DISPLAY: dict[str, tuple[str, str, float, float | None]] = {
     "p99_sumY": ("99th percentile track shift force ΣY", "kN", 1e-3, None),
     "p99_sumY_over_limit": ("p99 ΣY / Prud'homme limit", "-", 1.0, 1.0),
     "max_Y_over_Q": ("max derailment quotient Y/Q", "-", 1.0, 0.8),
-    "min_wheel_load_ratio": ("min wheel load Q/Q0 (0: wheel lift)", "-", 1.0, None),
+    "min_wheel_load_ratio": ("min wheel load Q/Q0 (0: wheel lift)", "-", 1.0, 0.1),
     "rms_actuator_force": ("rms actuator force", "kN", 1e-3, None),
     "mean_actuator_power": ("mean actuator power", "kW", 1e-3, None),
     "critical_speed": ("critical speed with the controller", "km/h", 1.0, None),
@@ -89,18 +90,23 @@ def write_table(rows: Sequence[Mapping[str, Any]], out: Path, stem: str, title: 
 
 
 def bar_chart(rows: Sequence[Mapping[str, Any]], metric: str, path: Path,
-              group: str = "scenario", series: str = "policy", ramp_top_kmh: float = 220.0
+              group: str = "scenario", series: str = "policy", ramp_top_kmh: float = 220.0,
+              group_targets: Mapping[str, tuple[float, str]] | None = None,
+              title: str = "", display: tuple[str, str, float, float | None] | None = None
               ) -> Path:
     """Grouped bars of ``metric`` (display units) with 95 % CI error bars, its EN 14363
-    target line if any; critical speeds of a controller stable to the ramp top drawn as a
-    hatched bar to the top with a marker."""
+    target line if any and per-group targets (``group_targets``: group -> (value in CSV
+    units, label), a dashed segment over that group); critical speeds of a controller stable
+    to the ramp top drawn as a hatched bar to the top with a marker."""
     import matplotlib.pyplot as plt
 
-    label, unit, f, target = DISPLAY[metric]
+    label, unit, f, target = display or DISPLAY[metric]
     groups = list(dict.fromkeys(r[group] for r in rows))
     names = list(dict.fromkeys(r[series] for r in rows))
     width = 0.8 / max(len(names), 1)
-    fig, ax = plt.subplots(figsize=(max(6.4, 1.2 * len(groups) + 2.0), 4.4))
+    many = len(groups) > 10  # e.g. the robustness conditions: narrower groups, slanted names
+    fig, ax = plt.subplots(figsize=(max(6.4, (0.55 if many else 1.2) * len(groups) + 2.0),
+                                    5.2 if many else 4.4))
     stable_drawn = False
     for k, name in enumerate(names):
         sel = [next((r for r in rows if r[series] == name and r[group] == g), None)
@@ -125,13 +131,22 @@ def bar_chart(rows: Sequence[Mapping[str, Any]], metric: str, path: Path,
                         f"no oscillation survives up to {ramp_top_kmh:g} km/h")
                 stable_drawn = True
     if target is not None:
-        ax.axhline(target, color="r", lw=1.0, ls="--", label=f"EN 14363 limit {target:g}")
+        ax.axhline(target, color="r", lw=1.0, ls="--",
+                   label=(f"wheel-lift criterion {target:g}" if metric == "min_wheel_load_ratio"
+                          else f"EN 14363 limit {target:g}"))
+    for g, (value, text) in (group_targets or {}).items():
+        if g in groups and math.isfinite(value):
+            k = groups.index(g)
+            ax.plot([k - width / 2, k + 0.8 - width / 2], [value * f] * 2, color="r", lw=1.4,
+                    ls="--", label=text)
     if metric == "critical_speed":
         ax.axhline(ramp_top_kmh, color="0.5", lw=0.8, ls=":")
     ax.set_xticks(np.arange(len(groups)) + 0.4 - width / 2,
-                  [str(g).replace("_kx", "\nkx") for g in groups], fontsize=8)
+                  [str(g).replace("_kx", "\nkx") for g in groups], fontsize=8,
+                  rotation=40 if many else 0, ha="right" if many else "center")
     ax.set_ylabel(f"{label} [{unit}]", fontsize=9)
-    ax.set_title(f"{label}: mean and 95 % CI over episodes" if metric != "critical_speed"
+    ax.set_title(f"{label}: mean and 95 % CI over episodes"
+                 + (f" ({title})" if title else "") if metric != "critical_speed"
                  else f"{label} (down-ramps from {ramp_top_kmh:g} and 140 km/h)", fontsize=9)
     ax.grid(axis="y", lw=0.3, alpha=0.6)
     ax.legend(fontsize=7, ncol=2)
@@ -250,8 +265,15 @@ def write_results(rows: Sequence[Mapping[str, Any]], out: str | Path) -> list[Pa
                                   f"{a:.6g},{stop or '-'}")
     if len(ramp_lines) > 1:
         paths.append(atomic_write_text(out / "ramps.csv", "\n".join(ramp_lines) + "\n"))
+    passive = {r["scenario"]: r for r in rows if r["policy"] == "passive"}
+    acc_target = ({LADEN_TARGET: (passive[LADEN_TARGET]["rms_carbody_lat_acc"]
+                                  * (1.0 + LADEN_CHANGE),
+                                  f"target {LADEN_CHANGE:+.0%} of passive")}
+                  if LADEN_TARGET in passive else {})
     for metric in DISPLAY:
-        paths.append(bar_chart(rows, metric, out / f"evaluation_{metric}.png"))
+        paths.append(bar_chart(rows, metric, out / f"evaluation_{metric}.png",
+                               group_targets=acc_target if metric == "rms_carbody_lat_acc"
+                               else None))
     for scenario in dict.fromkeys(r["scenario"] for r in rows):
         ramps = [r for r in rows if r["scenario"] == scenario and "ramp" in r]
         if not ramps:

@@ -188,8 +188,33 @@ def write_zones(rows: Sequence[Mapping[str, Any]], path: str | Path) -> list[Pat
         lines.append(",".join(vals))
         md.append(f"| {r['policy']} | {r['load']} | {r['zone']} | {r['episodes']} | "
                   + " | ".join(cells) + " |")
-    return [atomic_write_text(path, "\n".join(lines) + "\n"),
-            atomic_write_text(path.with_suffix(".md"), "\n".join(md) + "\n")]
+    paths = [atomic_write_text(path, "\n".join(lines) + "\n"),
+             atomic_write_text(path.with_suffix(".md"), "\n".join(md) + "\n")]
+    return paths + zone_charts(rows, path.parent)
+
+
+#: the charts ``zones_<load>_<metric>.png``: (metric, axis label, unit, factor, limit)
+ZONE_CHARTS = (("mean_Tgamma", "mean T·γ, leading outer wheel", "N = Nm/m", 1.0, None),
+               ("max_Y", "guiding force Y (99.85 % quantile)", "kN", 1e-3, None),
+               ("max_Y_over_Q", "Y/Q (99.85 % quantile)", "-", 1.0, 0.8),
+               ("rms_carbody_acc", "rms carbody lateral acceleration", "m/s²", 1.0, None))
+
+
+def zone_charts(rows: Sequence[Mapping[str, Any]], out: Path) -> list[Path]:
+    """Bars per zone and policy with the 95 % CIs, one chart per load and quantity."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from agents.writers import bar_chart
+
+    paths = []
+    for load in dict.fromkeys(r["load"] for r in rows):
+        sel = [r for r in rows if r["load"] == load]
+        for metric, label, unit, f, limit in ZONE_CHARTS:
+            paths.append(bar_chart(sel, metric, out / f"zones_{load}_{metric}.png",
+                                   group="zone", title=f"{load}, route zones",
+                                   display=(label, unit, f, limit)))
+    return paths
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

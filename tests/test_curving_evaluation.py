@@ -134,7 +134,9 @@ def test_zone_table_has_edge_units_cis_and_the_terminations(tmp_path) -> None:
     tangent = next(r for r in rows if r["zone"] == "tangent")
     assert tangent["episodes"] == 0 and np.isnan(tangent["qst_Y"])
     assert set(ZONE_VALUES) < set(small)
-    csv_path, md_path = write_zones(rows, tmp_path / "zones.csv")
+    csv_path, md_path, *charts = write_zones(rows, tmp_path / "zones.csv")
+    assert [c.name for c in charts][:2] == ["zones_laden_mean_Tgamma.png", "zones_laden_max_Y.png"]
+    assert all(c.stat().st_size > 1000 for c in charts)
     head, *lines = csv_path.read_text().splitlines()
     values = dict(zip(head.split(","), lines[2].split(",")))
     assert values["zone"] == "small_radius"
