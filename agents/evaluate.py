@@ -208,17 +208,17 @@ def policy_name(spec: str) -> str:
 
 def model_env_overrides(path: str | Path) -> dict[str, Any]:
     """The env settings ``MODEL_ENV_KEYS`` of the preset a model was trained on (its run's
-    ``config.yml``, beside the model or above ``checkpoints/``); ``{}`` without one."""
+    ``config.yml``, beside the model or above ``checkpoints/``: ``preset`` and
+    ``env_kwargs``); without one, the observation set whose size the model's VecNormalize
+    statistics have (``layouts.observation_of_size``), else ``{}``."""
     from wagon_env.envs.presets import load_preset
 
     path = Path(path)
     cfg = next((d / "config.yml" for d in (path.parent, path.parent.parent)
                 if (d / "config.yml").is_file()), None)
-    if cfg is None:
-        return {}
-    run_cfg = yaml.safe_load(cfg.read_text()) or {}
+    run_cfg = (yaml.safe_load(cfg.read_text()) or {}) if cfg is not None else {}
     if not run_cfg.get("preset"):
-        return {}
+        return _observation_of_statistics(path)
     try:
         preset = load_preset(run_cfg["preset"], run_cfg.get("env_kwargs") or {})
     except (OSError, ValueError) as exc:
@@ -226,6 +226,21 @@ def model_env_overrides(path: str | Path) -> dict[str, Any]:
                          f"{run_cfg['preset']!r} ({cfg}), which cannot be loaded here: {exc}"
                          ) from None
     return {k: preset[k] for k in MODEL_ENV_KEYS}
+
+
+def _observation_of_statistics(path: Path) -> dict[str, Any]:
+    """``{"observation": ...}`` from the size of a model's VecNormalize statistics."""
+    import pickle
+
+    from agents.train import vecnormalize_path_for
+    from wagon_env.envs.layouts import observation_of_size
+
+    norm = vecnormalize_path_for(path)
+    if not norm.is_file():
+        return {}
+    with open(norm, "rb") as f:
+        size = int(np.shape(pickle.load(f).obs_rms.mean)[0])
+    return {"observation": observation_of_size(size)}
 
 
 def policy_env_overrides(spec: str) -> dict[str, Any]:
