@@ -62,10 +62,15 @@ SEED_GROUP = "reference_seeds"
 STAGES = ("sweep", "evaluation", "robustness", "zones", "tradeoff")
 
 
+#: the trained policies of the committed results, if shipped (``agents/<name>/model.zip``):
+#: the laden-only policy of issue 7 and the reference (the generalist of issue 17)
+TRAINED = ("reference_laden", "reference")
+
+
 def trained_policies() -> list[str]:
-    """The package policies (``agents/<name>/model.zip``), ``reference`` last."""
-    names = [n for n in package_policies() if n != "reference"]
-    return [*names, "reference"]
+    """The policies of ``TRAINED`` that are shipped (``reference`` always is)."""
+    shipped = package_policies()
+    return [n for n in TRAINED if n in shipped]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -73,8 +78,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", default="docs/results")
     parser.add_argument("--policies", nargs="+", default=None,
                         help="evaluated policies (default: the classical controllers and "
-                             "every package policy: " + " ".join(CONTROLLER_POLICIES) + " "
-                             + " ".join(trained_policies()) + ")")
+                             "the shipped trained policies: " + " ".join(CONTROLLER_POLICIES)
+                             + " " + " ".join(TRAINED) + ")")
     parser.add_argument("--seeds", nargs="*", default=[],
                         help="model zips (or package policy names) of the training seeds of "
                              f"the reference configuration: evaluated as the seed group "
@@ -90,15 +95,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="scenarios with critical-speed ramps (default: all; scenarios "
                              "that differ only in speed share one ramp)")
     parser.add_argument("--robustness-policy", default="reference")
-    parser.add_argument("--robustness-episodes", type=int, default=10)
+    parser.add_argument("--robustness-episodes", type=int, default=8)
     parser.add_argument("--conditions", nargs="+", default=None,
                         help="robustness conditions (default: all)")
     parser.add_argument("--zone-policies", nargs="+", default=None,
-                        help="default: passive kbps lqr and the package policies")
-    parser.add_argument("--zone-episodes", type=int, default=4,
+                        help="default: passive kbps lqr and the shipped trained policies")
+    parser.add_argument("--zone-episodes", type=int, default=3,
                         help="held-out episodes per route preset and load")
     parser.add_argument("--tradeoff-active", nargs="+", default=None,
-                        help="default: lqr and the package policies")
+                        help="default: lqr and the shipped trained policies")
     parser.add_argument("--tradeoff-episodes", type=int, default=3)
     parser.add_argument("--coarse", action="store_true",
                         help="trade-off on the 3 x 3 coarse grid (default: the whole grid)")
