@@ -218,8 +218,14 @@ def spin_scale(ab):
 @njit(cache=True, error_model="numpy", inline="always")
 def kalker_from_table(creep, ab):
     """(C11, C22, C23) at a/b from the table's Kalker grid (reduction NOT applied)."""
+    return kalker_from_log(creep, np.log(ab))
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def kalker_from_log(creep, lab):
+    """(C11, C22, C23) at ln(a/b) = ``lab`` from the table's Kalker grid."""
     n = int(creep[C_NKC])
-    u = (np.log(ab) - creep[C_LKC0]) / creep[C_DLKC]
+    u = (lab - creep[C_LKC0]) / creep[C_DLKC]
     if u < 0.0:
         u = 0.0
     if u > n - 1.000001:
@@ -260,9 +266,18 @@ def _grid_pos(x, c, umax, n, half):
     return i, t
 
 
-@njit(cache=True, error_model="numpy")
-def creep_table_normalised(creep, ab, xi_n, eta_n, phi_n, out3):
-    """Normalised (Fx/muN, Fy/muN, Mz/(muN sqrt(ab))) from the table, 4-D multilinear."""
+@njit(cache=True, error_model="numpy", inline="always")
+def creep_force_nodes(creep):
+    """The float32 node forces of the table (a view; see :func:`build_creep_table`). Kernels
+    take it once per call and pass it on: a view made per contact point costs reference
+    counting in the time loop."""
+    return creep[int(creep[C_OFF_F]):].view(np.float32)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def creep_table_lookup(creep, ft, ab, lab, xi_n, eta_n, phi_n):
+    """Normalised (Fx/muN, Fy/muN, Mz/(muN sqrt(ab))) from the table, 4-D multilinear;
+    ``ft`` = :func:`creep_force_nodes`, ``lab`` = ln(a/b)."""
     n = int(creep[C_NXI])
     nph = int(creep[C_NPHI])
     nab = int(creep[C_NAB])
@@ -293,7 +308,7 @@ def creep_table_normalised(creep, ab, xi_n, eta_n, phi_n, out3):
     elif phi_t < -rp:
         phi_t = -rp
     k, tk = _grid_pos(phi_t, creep[C_CPHI], creep[C_UPHI], nph, False)
-    v = (np.log(ab) - creep[C_LAB0]) / creep[C_DLAB]
+    v = (lab - creep[C_LAB0]) / creep[C_DLAB]
     if v < 0.0:
         v = 0.0
     if v > nab - 1.000001:
@@ -304,7 +319,6 @@ def creep_table_normalised(creep, ab, xi_n, eta_n, phi_n, out3):
     s_ab = nab * s3
     s_ph = nph * s_ab
     s_eta = n * s_ph
-    ft = creep[int(creep[C_OFF_F]):].view(np.float32)  # float32 forces, see build_creep_table
     base = i * s_eta + j * s_ph + k * s_ab + la * s3
     f0 = 0.0
     f1 = 0.0
@@ -326,9 +340,14 @@ def creep_table_normalised(creep, ab, xi_n, eta_n, phi_n, out3):
         f0 = w * f0 - (1.0 - w) * xi_n / h
         f1 = w * f1 - (1.0 - w) * eta_n / h
         f2 = w * f2
-    out3[0] = sx * f0
-    out3[1] = sy * f1
-    out3[2] = sy * f2
+    return sx * f0, sy * f1, sy * f2
+
+
+@njit(cache=True, error_model="numpy")
+def creep_table_normalised(creep, ab, xi_n, eta_n, phi_n, out3):
+    """Normalised (Fx/muN, Fy/muN, Mz/(muN sqrt(ab))) from the table, 4-D multilinear."""
+    out3[0], out3[1], out3[2] = creep_table_lookup(creep, creep_force_nodes(creep), ab,
+                                                   np.log(ab), xi_n, eta_n, phi_n)
 
 
 @njit(cache=True, error_model="numpy")
@@ -341,26 +360,31 @@ def creep_forces(creep, a, b, normal_force, xi, eta, phi, mu, G, out3):
     creep_forces_k(creep, a, b, normal_force, xi, eta, phi, mu, G, creep[C_REDUCTION], out3)
 
 
-@njit(cache=True, error_model="numpy")
-def creep_forces_k(creep, a, b, normal_force, xi, eta, phi, mu, G, reduction, out3):
-    """As :func:`creep_forces` with an explicit Kalker reduction factor."""
+@njit(cache=True, error_model="numpy", inline="always")
+def creep_forces_at(creep, ft, a, b, normal_force, xi, eta, phi, mu, G, reduction):
+    """Creep forces ON THE WHEEL (Fx, Fy, Mz) [N, N, Nm] from the table with the Kalker
+    reduction factor ``reduction``; ``ft`` = :func:`creep_force_nodes` (the time-loop form
+    of :func:`creep_forces_k`)."""
     if normal_force <= 0.0 or a <= 0.0 or b <= 0.0 or mu <= 0.0:
-        out3[0] = 0.0
-        out3[1] = 0.0
-        out3[2] = 0.0
-        return
+        return 0.0, 0.0, 0.0
     ab = a / b
-    c11, c22, c23 = kalker_from_table(creep, ab)
+    lab = np.log(ab)
+    c11, c22, c23 = kalker_from_log(creep, lab)
     mun = mu * normal_force
     gab = G * a * b * reduction
     sab = np.sqrt(a * b)
     xi_n = gab * c11 * xi / mun
     eta_n = gab * c22 * eta / mun
     phi_n = gab * sab * c23 * phi / mun
-    creep_table_normalised(creep, ab, xi_n, eta_n, phi_n, out3)
-    out3[0] *= mun
-    out3[1] *= mun
-    out3[2] *= mun * sab
+    f0, f1, f2 = creep_table_lookup(creep, ft, ab, lab, xi_n, eta_n, phi_n)
+    return f0 * mun, f1 * mun, f2 * (mun * sab)
+
+
+@njit(cache=True, error_model="numpy")
+def creep_forces_k(creep, a, b, normal_force, xi, eta, phi, mu, G, reduction, out3):
+    """As :func:`creep_forces` with an explicit Kalker reduction factor."""
+    out3[0], out3[1], out3[2] = creep_forces_at(creep, creep_force_nodes(creep), a, b,
+                                                normal_force, xi, eta, phi, mu, G, reduction)
 
 
 def table_axes(creep: np.ndarray) -> dict:

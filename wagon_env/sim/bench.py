@@ -81,8 +81,9 @@ def _time_subsystem(which, n, x, P, mem, geo, creep, track, cmd, s):
     fbuf = np.zeros(S.N_CREEP)
     sbuf = np.zeros(S.N_SBUF)
     rec = np.zeros(256)
-    sbuf[S.SB_LOADS[0]] = P[K.p.FZ0]
-    sbuf[S.SB_LOADS[0] + 1] = P[K.p.FZ0]
+    ft = K.creep_force_nodes(creep)
+    sbuf[S.LOADS0] = P[K.p.FZ0]
+    sbuf[S.LOADS0 + 1] = P[K.p.FZ0]
     # a consistent scratch state: one full right-hand side first
     K.rhs(x, 0.0, s, P, mem, geo, creep, track, cmd, xdot, rec, False, False, gbuf, tbuf, fbuf,
           sbuf)
@@ -94,12 +95,12 @@ def _time_subsystem(which, n, x, P, mem, geo, creep, track, cmd, s):
     count = np.zeros(1, dtype=np.int64)
     for i in range(n):
         if which == 0:
-            sbuf[S.SB_TRACK_KEY[0] + S.TK_KEY_VALID] = 0.0
+            sbuf[S.TK_KEY0 + S.TK_KEY_VALID] = 0.0
             K.track_lookups(track, s + 1e-6 * i, P, tbuf, sbuf)
         elif which == 1:
             K.apparent_forces_wheelset(0, P, tbuf, xdot)
         elif which == 2:
-            K.wheel_rail_contact(0, i & 1, x, P, tbuf, geo, creep, xdot, gbuf, fbuf, rec, False)
+            K.wheel_rail_contact(0, i & 1, x, P, tbuf, geo, creep, ft, xdot, gbuf, rec, False)
         elif which == 3:
             K.track_masses(0, x, P, xdot)
         elif which == 4:

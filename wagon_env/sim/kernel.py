@@ -28,7 +28,7 @@ import math
 import numpy as np
 from numba import njit
 
-from wagon_env.contact.creep import creep_forces_k
+from wagon_env.contact.creep import creep_force_nodes, creep_forces_at
 from wagon_env.contact.geometry import (
     G_ACOEF,
     G_ANGLE,
@@ -79,7 +79,6 @@ from wagon_env.sim.layout import (
 )
 from wagon_env.suspension.coupling import (
     CM_SIZE,
-    CP_SIZE,
     coupling_force,
     coupling_init,
     coupling_update,
@@ -87,9 +86,7 @@ from wagon_env.suspension.coupling import (
 )
 from wagon_env.suspension.dampers import (
     DA_FMAX,
-    DA_SIZE,
     DA_TAU,
-    DP_SIZE,
     action_to_coefficient,
     active_force,
     active_rate,
@@ -122,7 +119,6 @@ from wagon_env.suspension.horizontal import (
     HO_MZ_LS_L,
     HO_MZ_LS_R,
     HO_MZ_WS,
-    HP_SIZE,
     HQ_PSIC,
     HQ_PSILS_L,
     HQ_PSILS_R,
@@ -133,8 +129,8 @@ from wagon_env.suspension.horizontal import (
     HQ_YLS_L,
     HQ_YLS_R,
     HQ_YWS,
-    horizontal_wheelset_forces_work,
-    horizontal_wheelset_update_work,
+    horizontal_forces_at,
+    horizontal_update_at,
     link_deflections,
 )
 from wagon_env.track.track import N_OUT as N_TK
@@ -151,21 +147,25 @@ from wagon_env.vehicle import pindex as p
 from wagon_env.vehicle.pindex import MEM_WS
 
 N_SBUF = S.N_SBUF
-KIN0 = S.SB_KIN[0]
-LOADS0 = S.SB_LOADS[0]
+KIN0 = S.KIN0
+LOADS0 = S.LOADS0
+HQ0 = S.HQ0
+HO0 = S.HO0
 
 # status codes of the integrator
 OK, NONFINITE, RUNAWAY = 0, 1, 2
 
 
-@njit(cache=True, error_model="numpy")
-def _freeze_horizontal(hq, hp, mem_h, hd):
-    """Static solve: friction parts zero at the current deflections, sliders unloaded."""
-    link_deflections(hq, hp, hd)
+@njit(cache=True, error_model="numpy", inline="always")
+def _freeze_horizontal(sbuf, P, mem, mo):
+    """Static solve: friction parts zero at the current deflections (horizontal block of
+    ``sbuf``), sliders unloaded; memory of the wheelset at ``mem[mo:]``."""
+    hd = S.HD0
+    link_deflections(sbuf, P, sbuf, HQ0, p.HP0, hd)
     for k in range(6):
-        coupling_init(mem_h[k * CM_SIZE:(k + 1) * CM_SIZE], hd[k], 0.0)
-    mem_h[HM_THETA_L] = hd[6]
-    mem_h[HM_THETA_R] = hd[7]
+        coupling_init(mem, sbuf[hd + k], 0.0, mo + k * CM_SIZE)
+    mem[mo + HM_THETA_L] = sbuf[hd + 6]
+    mem[mo + HM_THETA_R] = sbuf[hd + 7]
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -194,15 +194,15 @@ def track_lookups(track, s, P, tbuf, sbuf):
     already hold distance ``s`` (RK stages 2 and 3, and stage 4 = next step's stage 1, share
     their distance). The key lives in ``sbuf`` (zeroed buffers hold no key), so a set of
     buffers must serve one track only."""
-    key = sbuf[S.SB_TRACK_KEY[0]:S.SB_TRACK_KEY[1]]
-    if key[S.TK_KEY_VALID] > 0.5 and key[S.TK_KEY_S] == s:
+    key = S.TK_KEY0
+    if sbuf[key + S.TK_KEY_VALID] > 0.5 and sbuf[key + S.TK_KEY_S] == s:
         return
     a = P[p.A]
     track_lookup(track, s, tbuf[S.TB_CB])
     track_lookup(track, s + a, tbuf[S.TB_WS])
     track_lookup(track, s - a, tbuf[S.TB_WS + 1])
-    key[S.TK_KEY_S] = s
-    key[S.TK_KEY_VALID] = 1.0
+    sbuf[key + S.TK_KEY_S] = s
+    sbuf[key + S.TK_KEY_VALID] = 1.0
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -226,10 +226,10 @@ def apparent_forces_wheelset(w, P, tbuf, xdot):
 
 # ------------------------------------------------------------------ wheel-rail contact
 @njit(cache=True, error_model="numpy", inline="always")
-def wheel_rail_contact(w, side, x, P, tbuf, geo, creep, xdot, gbuf, fbuf, rec, record):
+def wheel_rail_contact(w, side, x, P, tbuf, geo, creep, ft, xdot, gbuf, rec, record):
     """Normal and creep forces of wheel ``2 w + side`` (all its contact points) on the
-    wheelset and the rail (thesis sec. 3.4). Returns RUNAWAY if the wheel left the lateral
-    limit or the geometry table, else OK."""
+    wheelset and the rail (thesis sec. 3.4); ``ft`` = ``creep_force_nodes(creep)``. Returns
+    RUNAWAY if the wheel left the lateral limit or the geometry table, else OK."""
     V = P[p.SPEED]
     static = P[p.STATIC] > 0.5
     rigid_track = P[p.TR_RIGID] > 0.5
@@ -296,11 +296,8 @@ def wheel_rail_contact(w, side, x, P, tbuf, geo, creep, xdot, gbuf, fbuf, rec, r
             n13 = nf ** (1.0 / 3.0)
             ca = gbuf[k, G_ACOEF] * n13
             cb = gbuf[k, G_BCOEF] * n13
-            creep_forces_k(creep, ca, cb, nf, xi, eta, spin, P[p.MU], P[p.G_SHEAR],
-                           P[p.KALKER_RED], fbuf)
-            fx = fbuf[0]
-            fy = fbuf[1]
-            mz = fbuf[2]
+            fx, fy, mz = creep_forces_at(creep, ft, ca, cb, nf, xi, eta, spin, P[p.MU],
+                                         P[p.G_SHEAR], P[p.KALKER_RED])
         # force on the wheel in track axes
         fwy = fy * cg - sg * nf * sgam
         fwz = sg * fy * sgam + nf * cg
@@ -388,7 +385,6 @@ def vertical_leaf_springs(w, x, P, mem, sbuf, xdot, rec, record, update):
     flex = P[p.FLEXIBLE]
     wb = P[p.W_BEND_AXLE]
     z_link = P[p.H_LINK] - P[p.H_CG]
-    vp = P[p.VP0:p.VP0 + CP_SIZE]
     xw_pos = _x_of(w, P)
     iw = WS0 + N_WS_POS * w
     zw, phw = x[iw + WS_Z], x[iw + WS_ROLL]
@@ -399,16 +395,16 @@ def vertical_leaf_springs(w, x, P, mem, sbuf, xdot, rec, record, update):
         zb = zw + py * phw
         zcp = x[CB_Z] + py * ph_end - xw_pos * x[CB_PITCH] + flex * wb * x[CB_BEND]
         comp = P[p.VZ_STATIC] + (zb - zcp)
-        mv = mem[MEM_WS * w + HM_SIZE + side * CM_SIZE:HM_SIZE + (side + 1) * CM_SIZE]
-        scale = elastic_force(comp, vp, 1.0)
+        mo = MEM_WS * w + HM_SIZE + side * CM_SIZE
+        scale = elastic_force(comp, P, 1.0, p.VP0)
         if scale < 0.0:
             scale = 0.0
         if update:
             if static:
-                coupling_init(mv, comp, 0.0)
+                coupling_init(mem, comp, 0.0, mo)
             else:
-                coupling_update(comp, vp, mv, scale)
-        fz_el = coupling_force(comp, vp, mv, scale)
+                coupling_update(comp, P, mem, scale, p.VP0, mo)
+        fz_el = coupling_force(comp, P, mem, scale, p.VP0, mo)
         sbuf[LOADS0 + 2 + side] = fz_el
         # +fz_el on the carbody (up, rolled lever), -fz_el on the wheelset
         lever_y = py - z_link * ph_end
@@ -434,13 +430,9 @@ def horizontal_suspension(w, x, P, mem, sbuf, xdot, rec, record, update):
     flex = P[p.FLEXIBLE]
     z_link = P[p.H_LINK] - P[p.H_CG]
     h_box = P[p.H_BOX] - P[p.R0]  # box seat above axle centre
-    hp = P[p.HP0:p.HP0 + HP_SIZE]
-    hq = sbuf[S.SB_HQ[0]:S.SB_HQ[1]]
-    ho = sbuf[S.SB_HO[0]:S.SB_HO[1]]
-    hd = sbuf[S.SB_HD[0]:S.SB_HD[1]]
-    loads = sbuf[S.SB_LOADS[0]:S.SB_LOADS[1]]
-    hw = sbuf[S.SB_HW[0]:S.SB_HW[1]]
-    mem_h = mem[MEM_WS * w:MEM_WS * w + HM_SIZE]
+    mo = MEM_WS * w
+    hq = HQ0
+    ho = HO0
     xw_pos = _x_of(w, P)
     iw = WS0 + N_WS_POS * w
     ils = LS0 + N_LS_POS * 2 * w
@@ -448,48 +440,48 @@ def horizontal_suspension(w, x, P, mem, sbuf, xdot, rec, record, update):
     phw, psw = x[iw + WS_ROLL], x[iw + WS_YAW]
     psc_w = sbuf[KIN0 + S.KIN_PSI]
     ph_end = sbuf[KIN0 + S.KIN_ROLL]
-    hq[HQ_XC] = x[CB_X] + z_link * x[CB_PITCH]
-    hq[HQ_YC] = x[CB_Y] + xw_pos * x[CB_YAW] - z_link * ph_end - sbuf[KIN0 + S.KIN_VERSINE]
-    hq[HQ_PSIC] = psc_w
-    hq[HQ_XWS] = xw
-    hq[HQ_YWS] = yw - h_box * phw
-    hq[HQ_PSIWS] = psw
-    hq[HQ_PSILS_L] = x[ils + LS_YAW]
-    hq[HQ_PSILS_R] = x[ils + N_LS_POS + LS_YAW]
-    hq[HQ_YLS_L] = x[ils + LS_Y]
-    hq[HQ_YLS_R] = x[ils + N_LS_POS + LS_Y]
+    sbuf[hq + HQ_XC] = x[CB_X] + z_link * x[CB_PITCH]
+    sbuf[hq + HQ_YC] = x[CB_Y] + xw_pos * x[CB_YAW] - z_link * ph_end - sbuf[KIN0 + S.KIN_VERSINE]
+    sbuf[hq + HQ_PSIC] = psc_w
+    sbuf[hq + HQ_XWS] = xw
+    sbuf[hq + HQ_YWS] = yw - h_box * phw
+    sbuf[hq + HQ_PSIWS] = psw
+    sbuf[hq + HQ_PSILS_L] = x[ils + LS_YAW]
+    sbuf[hq + HQ_PSILS_R] = x[ils + N_LS_POS + LS_YAW]
+    sbuf[hq + HQ_YLS_L] = x[ils + LS_Y]
+    sbuf[hq + HQ_YLS_R] = x[ils + N_LS_POS + LS_Y]
     if update:
         if static:
-            _freeze_horizontal(hq, hp, mem_h, hd)
+            _freeze_horizontal(sbuf, P, mem, mo)
         else:
-            horizontal_wheelset_update_work(hq, hp, mem_h, loads, hw)
-    horizontal_wheelset_forces_work(hq, hp, mem_h, loads, ho, hw)
-    xdot[V0 + iw + WS_X] += ho[HO_FX_WS]
-    xdot[V0 + iw + WS_Y] += ho[HO_FY_WS]
-    xdot[V0 + iw + WS_YAW] += ho[HO_MZ_WS]
-    xdot[V0 + iw + WS_ROLL] += -h_box * ho[HO_FY_WS]
-    xdot[V0 + ils + LS_Y] += ho[HO_FY_LS_L]
-    xdot[V0 + ils + LS_YAW] += ho[HO_MZ_LS_L]
-    xdot[V0 + ils + N_LS_POS + LS_Y] += ho[HO_FY_LS_R]
-    xdot[V0 + ils + N_LS_POS + LS_YAW] += ho[HO_MZ_LS_R]
-    xdot[V0 + CB_X] += ho[HO_FX_C]
-    xdot[V0 + CB_PITCH] += z_link * ho[HO_FX_C]
-    xdot[V0 + CB_Y] += ho[HO_FY_C]
-    xdot[V0 + CB_ROLL] += -z_link * ho[HO_FY_C]
-    xdot[V0 + CB_TWIST] += -flex * z_link * ho[HO_FY_C] * xw_pos / (2.0 * a)
-    xdot[V0 + CB_YAW] += ho[HO_MZ_C] + xw_pos * ho[HO_FY_C]
+            horizontal_update_at(sbuf, S.H0, P, p.HP0, mem, mo)
+    horizontal_forces_at(sbuf, S.H0, P, p.HP0, mem, mo)
+    xdot[V0 + iw + WS_X] += sbuf[ho + HO_FX_WS]
+    xdot[V0 + iw + WS_Y] += sbuf[ho + HO_FY_WS]
+    xdot[V0 + iw + WS_YAW] += sbuf[ho + HO_MZ_WS]
+    xdot[V0 + iw + WS_ROLL] += -h_box * sbuf[ho + HO_FY_WS]
+    xdot[V0 + ils + LS_Y] += sbuf[ho + HO_FY_LS_L]
+    xdot[V0 + ils + LS_YAW] += sbuf[ho + HO_MZ_LS_L]
+    xdot[V0 + ils + N_LS_POS + LS_Y] += sbuf[ho + HO_FY_LS_R]
+    xdot[V0 + ils + N_LS_POS + LS_YAW] += sbuf[ho + HO_MZ_LS_R]
+    xdot[V0 + CB_X] += sbuf[ho + HO_FX_C]
+    xdot[V0 + CB_PITCH] += z_link * sbuf[ho + HO_FX_C]
+    xdot[V0 + CB_Y] += sbuf[ho + HO_FY_C]
+    xdot[V0 + CB_ROLL] += -z_link * sbuf[ho + HO_FY_C]
+    xdot[V0 + CB_TWIST] += -flex * z_link * sbuf[ho + HO_FY_C] * xw_pos / (2.0 * a)
+    xdot[V0 + CB_YAW] += sbuf[ho + HO_MZ_C] + xw_pos * sbuf[ho + HO_FY_C]
     if record:
         j0 = 2 * w
-        rec[O.O_SLAT_F + j0] = ho[HO_F1] + ho[HO_F2]
-        rec[O.O_SLAT_F + j0 + 1] = ho[HO_F3] + ho[HO_F4]
-        rec[O.O_SLAT_S + j0] = hq[HQ_YLS_L] - hq[HQ_YC]
-        rec[O.O_SLAT_S + j0 + 1] = hq[HQ_YLS_R] - hq[HQ_YC]
-        rec[O.O_SLON_F + j0] = ho[HO_FX_L]
-        rec[O.O_SLON_F + j0 + 1] = ho[HO_FX_R]
-        rec[O.O_SLON_S + j0] = (xw - bl * psw) - (hq[HQ_XC] - bl * psc_w)
-        rec[O.O_SLON_S + j0 + 1] = (xw + bl * psw) - (hq[HQ_XC] + bl * psc_w)
-        rec[O.O_LSA_M + j0] = ho[HO_MYAW_L]
-        rec[O.O_LSA_M + j0 + 1] = ho[HO_MYAW_R]
+        rec[O.O_SLAT_F + j0] = sbuf[ho + HO_F1] + sbuf[ho + HO_F2]
+        rec[O.O_SLAT_F + j0 + 1] = sbuf[ho + HO_F3] + sbuf[ho + HO_F4]
+        rec[O.O_SLAT_S + j0] = sbuf[hq + HQ_YLS_L] - sbuf[hq + HQ_YC]
+        rec[O.O_SLAT_S + j0 + 1] = sbuf[hq + HQ_YLS_R] - sbuf[hq + HQ_YC]
+        rec[O.O_SLON_F + j0] = sbuf[ho + HO_FX_L]
+        rec[O.O_SLON_F + j0 + 1] = sbuf[ho + HO_FX_R]
+        rec[O.O_SLON_S + j0] = (xw - bl * psw) - (sbuf[hq + HQ_XC] - bl * psc_w)
+        rec[O.O_SLON_S + j0 + 1] = (xw + bl * psw) - (sbuf[hq + HQ_XC] + bl * psc_w)
+        rec[O.O_LSA_M + j0] = sbuf[ho + HO_MYAW_L]
+        rec[O.O_LSA_M + j0 + 1] = sbuf[ho + HO_MYAW_R]
 
 
 # ------------------------------------------------------------------ dampers / actuators
@@ -501,23 +493,24 @@ def _damper(x, xdot, P, cmd, j, stroke, srate, pp, pa):
     commanded force (cmd in [-1, 1] x F_max) through a first-order lag (force state),
     optionally with the passive damper in parallel (``D_BASE``); semi-active: commanded
     coefficient in [c_min, c_max] through the same lag (coefficient state), always dissipative.
+    ``pp``, ``pa``: offsets of the passive and actuator parameter blocks in ``P``.
     """
     mode = int(P[p.D_MODE])
     if mode == p.DAMPER_NONE:
         return 0.0
     z = x[D0 + j]
     if mode == p.DAMPER_PASSIVE:
-        xdot[D0 + j] = passive_rate(stroke, z, pp)
-        return passive_force(stroke, z, pp)
+        xdot[D0 + j] = passive_rate(stroke, z, P, pp)
+        return passive_force(stroke, z, P, pp)
     u = min(max(cmd[j], -1.0), 1.0)
     if mode == p.DAMPER_ACTIVE:
-        xdot[D0 + j] = active_rate(z, u * pa[DA_FMAX], pa)
-        f = active_force(z, pa)
+        xdot[D0 + j] = active_rate(z, u * P[pa + DA_FMAX], P, pa)
+        f = active_force(z, P, pa)
         if P[p.D_BASE] > 0.5:
-            f += passive_force_rigid(srate, pp)
+            f += passive_force_rigid(srate, P, pp)
         return f
-    xdot[D0 + j] = (action_to_coefficient(u, pa) - z) / pa[DA_TAU]
-    return semi_active_force(srate, z, pa)
+    xdot[D0 + j] = (action_to_coefficient(u, P, pa) - z) / P[pa + DA_TAU]
+    return semi_active_force(srate, z, P, pa)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -540,10 +533,6 @@ def supplementary_dampers(w, x, xdot, P, cmd, sbuf, rec, record):
     flex = P[p.FLEXIBLE]
     z_ld = P[p.H_LDAMP] - P[p.H_CG]
     h_ld_ws = P[p.H_LDAMP] - P[p.R0]
-    dlp = P[p.DLP0:p.DLP0 + DP_SIZE]
-    dla = P[p.DLA0:p.DLA0 + DA_SIZE]
-    dyp = P[p.DYP0:p.DYP0 + DP_SIZE]
-    dya = P[p.DYA0:p.DYA0 + DA_SIZE]
     xw_pos = _x_of(w, P)
     iw = WS0 + N_WS_POS * w
     yw, phw, psw = x[iw + WS_Y], x[iw + WS_ROLL], x[iw + WS_YAW]
@@ -557,7 +546,7 @@ def supplementary_dampers(w, x, xdot, P, cmd, sbuf, rec, record):
                 - sbuf[KIN0 + S.KIN_VERSINE_RATE])
         stroke = (yw - h_ld_ws * phw) - ycd
         srate = (vyw - h_ld_ws * vphw) - vycd
-        fd = _damper(x, xdot, P, cmd, j, stroke, srate, dlp, dla)
+        fd = _damper(x, xdot, P, cmd, j, stroke, srate, p.DLP0, p.DLA0)
         xdot[V0 + iw + WS_Y] -= fd
         xdot[V0 + iw + WS_ROLL] += h_ld_ws * fd
         xdot[V0 + CB_Y] += fd
@@ -569,7 +558,7 @@ def supplementary_dampers(w, x, xdot, P, cmd, sbuf, rec, record):
     lev = P[p.YAW_LEVER]
     stroke = lev * (psw - sbuf[KIN0 + S.KIN_PSI])
     srate = lev * (vpsw - sbuf[KIN0 + S.KIN_PSI_RATE])
-    fd = _damper(x, xdot, P, cmd, 4 + w, stroke, srate, dyp, dya)
+    fd = _damper(x, xdot, P, cmd, 4 + w, stroke, srate, p.DYP0, p.DYA0)
     xdot[V0 + iw + WS_YAW] -= lev * fd
     xdot[V0 + CB_YAW] += lev * fd
     if record:
@@ -684,14 +673,28 @@ def rhs(x, t, s, P, mem, geo, creep, track, cmd, xdot, rec, record, update, gbuf
 
     ``update``: move friction memories to the current deformations first (first RK stage).
     ``record``: write the measured outputs into ``rec`` (length ``outputs.N_OUT``).
-    Scratch buffers: ``rhs_buffers()`` (layout in ``sim/scratch.py``). Returns OK, or RUNAWAY
-    if a wheel left the contact tables / the runaway limit.
+    Scratch buffers: ``rhs_buffers()`` (layout in ``sim/scratch.py``; ``fbuf`` is unused and
+    kept for the call signature). Returns OK, or RUNAWAY if a wheel left the contact tables /
+    the runaway limit.
     """
+    return rhs_nodes(x, t, s, P, mem, geo, creep, creep_force_nodes(creep), track, cmd, xdot,
+                     rec, record, update, gbuf, tbuf, sbuf)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def rhs_nodes(x, t, s, P, mem, geo, creep, ft, track, cmd, xdot, rec, record, update, gbuf,
+              tbuf, sbuf):
+    """:func:`rhs` with the creep-table node forces ``ft = creep_force_nodes(creep)`` taken
+    once by the caller (the integrator: once per call, not per contact point).
+
+    Compiled without reference counting (``_nrt=False``): nothing here allocates, and numba
+    would otherwise place atomic reference counts on every array argument of every inlined
+    subsystem call (they cost about 40 % of the run time)."""
     status = OK
     for i in range(N_STATE):
         xdot[i] = 0.0
     # generalised forces: the velocity block of xdot, divided by the masses at the end;
-    # the subsystems index the whole arrays (slices passed to calls cost reference counts)
+    # the subsystems index the whole arrays (slices cost atomic reference counts)
     sbuf[LOADS0 + HL_FZ0_L] = P[p.FZ0]
     sbuf[LOADS0 + HL_FZ0_R] = P[p.FZ0]
     track_lookups(track, s, P, tbuf, sbuf)
@@ -702,7 +705,7 @@ def rhs(x, t, s, P, mem, geo, creep, track, cmd, xdot, rec, record, update, gbuf
     for w in range(2):
         apparent_forces_wheelset(w, P, tbuf, xdot)
         for side in range(2):
-            if wheel_rail_contact(w, side, x, P, tbuf, geo, creep, xdot, gbuf, fbuf, rec,
+            if wheel_rail_contact(w, side, x, P, tbuf, geo, creep, ft, xdot, gbuf, rec,
                                   record) != OK:
                 status = RUNAWAY
         track_masses(w, x, P, xdot)
@@ -732,46 +735,61 @@ def integrate(x, clock, n_steps, dt, P, mem, geo, creep, track, cmd, rec, rec_ev
     chunks gives bit-identical results to one long call. Recorded rows are written into
     ``rec[rec_count[0]:]`` (rec_count is advanced). Returns a status code (0 ok, 1 non-finite
     state, 2 runaway/contact-table exit: OK, NONFINITE, RUNAWAY) and stops at the first
-    failure.
+    failure. Allocates the work arrays and runs :func:`integrate_steps`.
     """
     n = x.shape[0]
-    k1 = np.empty(n)
-    k2 = np.empty(n)
-    k3 = np.empty(n)
-    k4 = np.empty(n)
-    xt = np.empty(n)
-    row = np.zeros(rec.shape[1])
-    gbuf = np.zeros((N_POINTS, N_FIELDS))
-    tbuf = np.zeros((S.N_TRACK_ROWS, N_TK))
-    fbuf = np.zeros(S.N_CREEP)
-    sbuf = np.zeros(S.N_SBUF)
+    return integrate_steps(x, clock, n_steps, dt, P, mem, geo, creep, creep_force_nodes(creep),
+                           track, cmd, rec, rec_every, rec_count, np.empty((5, n)),
+                           np.zeros(rec.shape[1]), np.zeros((N_POINTS, N_FIELDS)),
+                           np.zeros((S.N_TRACK_ROWS, N_TK)), np.zeros(S.N_SBUF))
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def integrate_steps(x, clock, n_steps, dt, P, mem, geo, creep, ft, track, cmd, rec, rec_every,
+                    rec_count, work, row, gbuf, tbuf, sbuf):
+    """The time loop of :func:`integrate` on caller-provided arrays: ``ft`` =
+    ``creep_force_nodes(creep)``, ``work`` (5, N_STATE) for the RK stages, ``row`` (N_OUT),
+    ``gbuf``, ``tbuf``, ``sbuf`` as :func:`rhs_buffers` (a fresh ``tbuf``/``sbuf`` per track).
+
+    Compiled without reference counting (``_nrt=False``, as :func:`rhs_nodes`): it allocates
+    nothing, and the atomic reference counts numba otherwise places on every array argument
+    of every call cost about 40 % of the run time.
+    """
+    n = x.shape[0]
+    k1 = work[0]
+    k2 = work[1]
+    k3 = work[2]
+    k4 = work[3]
+    xt = work[4]
     V = P[p.SPEED]
     for _ in range(n_steps):
         t = clock[0]
         s = clock[1]
         do_rec = (int(clock[2]) % rec_every == 0) and rec_count[0] < rec.shape[0]
         if do_rec:
-            row[:] = 0.0
-        st = rhs(x, t, s, P, mem, geo, creep, track, cmd, k1, row, do_rec, True, gbuf, tbuf, fbuf,
-                 sbuf)
+            for i in range(row.shape[0]):
+                row[i] = 0.0
+        st = rhs_nodes(x, t, s, P, mem, geo, creep, ft, track, cmd, k1, row, do_rec, True, gbuf,
+                       tbuf, sbuf)
         if do_rec:
-            rec[rec_count[0], :] = row
+            for i in range(row.shape[0]):
+                rec[rec_count[0], i] = row[i]
             rec_count[0] += 1
         if st != 0:
             return st
         h2 = 0.5 * dt
         for i in range(n):
             xt[i] = x[i] + h2 * k1[i]
-        rhs(xt, t + h2, s + V * h2, P, mem, geo, creep, track, cmd, k2, row, False, False,
-            gbuf, tbuf, fbuf, sbuf)
+        rhs_nodes(xt, t + h2, s + V * h2, P, mem, geo, creep, ft, track, cmd, k2, row, False,
+                  False, gbuf, tbuf, sbuf)
         for i in range(n):
             xt[i] = x[i] + h2 * k2[i]
-        rhs(xt, t + h2, s + V * h2, P, mem, geo, creep, track, cmd, k3, row, False, False,
-            gbuf, tbuf, fbuf, sbuf)
+        rhs_nodes(xt, t + h2, s + V * h2, P, mem, geo, creep, ft, track, cmd, k3, row, False,
+                  False, gbuf, tbuf, sbuf)
         for i in range(n):
             xt[i] = x[i] + dt * k3[i]
-        rhs(xt, t + dt, s + V * dt, P, mem, geo, creep, track, cmd, k4, row, False, False,
-            gbuf, tbuf, fbuf, sbuf)
+        rhs_nodes(xt, t + dt, s + V * dt, P, mem, geo, creep, ft, track, cmd, k4, row, False,
+                  False, gbuf, tbuf, sbuf)
         bad = False
         for i in range(n):
             x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])

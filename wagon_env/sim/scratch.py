@@ -8,15 +8,17 @@ loop allocates nothing:
 - ``tbuf`` (N_TRACK_ROWS, N_TK): track lookups, row ``TB_WS + w`` at wheelset ``w`` and row
   ``TB_CB`` at the carbody centre;
 - ``fbuf`` (N_CREEP): creep forces of one contact point (Fx, Fy, Mz);
-- ``sbuf`` (N_SBUF): flat scratch, sliced into the named blocks of :data:`SBUF` below.
+- ``sbuf`` (N_SBUF): flat scratch, laid out in the named blocks of :data:`SBUF` below.
 
 A block is a ``(start, stop)`` pair of ints (numba reads module-level tuples as constants).
+The kernels index the whole buffers at ``start + name`` (``H0``, ``KIN0``, ...) and never
+slice them: a numba slice costs two atomic reference-count operations.
 """
 
 from __future__ import annotations
 
 from wagon_env.contact.geometry import N_FIELDS, N_POINTS
-from wagon_env.suspension.horizontal import HL_SIZE, HO_SIZE, HQ_SIZE, HW_SIZE
+from wagon_env.suspension.horizontal import HX_D, HX_LOADS, HX_OUT, HX_Q, HX_SIZE
 from wagon_env.track.track import N_OUT as N_TK
 
 Block = tuple[int, int]
@@ -50,22 +52,22 @@ TK_KEY_S, TK_KEY_VALID = 0, 1
 N_TK_KEY = 2
 
 SBUF: dict[str, Block] = consecutive_blocks(
-    ("hq", HQ_SIZE),          # horizontal suspension: displacements (suspension.horizontal)
-    ("ho", HO_SIZE),          # horizontal suspension: generalised forces
-    ("hd", 8),                # horizontal suspension: deflections of the static freeze
-    ("loads", HL_SIZE),       # axlebox loads, static then dynamic (HL_* of horizontal)
-    ("hw", HW_SIZE),          # horizontal suspension: work array
+    ("horizontal", HX_SIZE),  # horizontal suspension block: q, loads, out, deflections, scales
     ("kin", N_KIN),           # carbody kinematics at the wheelset (KIN_*)
     ("track_key", N_TK_KEY),  # track-lookup cache key (TK_KEY_*)
 )
-SB_HQ = SBUF["hq"]
-SB_HO = SBUF["ho"]
-SB_HD = SBUF["hd"]
-SB_LOADS = SBUF["loads"]
-SB_HW = SBUF["hw"]
+SB_H = SBUF["horizontal"]
 SB_KIN = SBUF["kin"]
 SB_TRACK_KEY = SBUF["track_key"]
 N_SBUF = block_size(SBUF)
+# start indices in sbuf (the kernels index the whole buffer: no slices in the time loop)
+H0 = SB_H[0]                 # the horizontal block (HX_* of suspension.horizontal)
+HQ0 = H0 + HX_Q              # its displacements (HQ_*)
+LOADS0 = H0 + HX_LOADS       # axlebox loads, static then dynamic (HL_*)
+HO0 = H0 + HX_OUT            # its generalised forces (HO_*)
+HD0 = H0 + HX_D              # element deflections (the static freeze reads them)
+KIN0 = SB_KIN[0]
+TK_KEY0 = SB_TRACK_KEY[0]
 
 # --- rows of tbuf --------------------------------------------------------------------------
 TB_WS = 0        # rows 0, 1: at wheelset 0 (x = +a) and 1 (x = -a)

@@ -79,65 +79,71 @@ def friction_branch(delta: float, d1: float, u1: float, dirn: float, g: float,
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _norm_gradient(params: np.ndarray, scale: float) -> float:
-    if params[CP_KF_SCALED] != 0.0:
-        return params[CP_KF]
-    return params[CP_KF] / scale
+def _norm_gradient(params: np.ndarray, scale: float, po: int = 0) -> float:
+    if params[po + CP_KF_SCALED] != 0.0:
+        return params[po + CP_KF]
+    return params[po + CP_KF] / scale
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def elastic_force(delta: float, params: np.ndarray, scale: float) -> float:
+def elastic_force(delta: float, params: np.ndarray, scale: float, po: int = 0) -> float:
     """Elastic part Fe = F0 + Ke delta (Eq. 10), two-stage beyond the knee [N]."""
-    ke = params[CP_KE]
-    ke2 = params[CP_KE2]
-    if params[CP_KE_SCALED] != 0.0:
+    ke = params[po + CP_KE]
+    ke2 = params[po + CP_KE2]
+    if params[po + CP_KE_SCALED] != 0.0:
         ke *= scale
         ke2 *= scale
-    f = params[CP_F0] + ke * delta
-    e = delta - params[CP_DKNEE]
+    f = params[po + CP_F0] + ke * delta
+    e = delta - params[po + CP_DKNEE]
     if e > 0.0:
         f += (ke2 - ke) * e
     return f
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def friction_force(delta: float, params: np.ndarray, mem: np.ndarray, scale: float) -> float:
+def friction_force(delta: float, params: np.ndarray, mem: np.ndarray, scale: float,
+                   po: int = 0, mo: int = 0) -> float:
     """Friction part Ff (Eq. 11-12) for the stored memory [N]; pure in delta."""
     s = max(scale, MIN_SCALE)
-    u = friction_branch(delta, mem[CM_D1], mem[CM_U1], mem[CM_DIR], _norm_gradient(params, s),
-                        params[CP_FFA])
+    u = friction_branch(delta, mem[mo + CM_D1], mem[mo + CM_U1], mem[mo + CM_DIR],
+                        _norm_gradient(params, s, po), params[po + CP_FFA])
     return s * u
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def coupling_force(delta: float, params: np.ndarray, mem: np.ndarray, scale: float) -> float:
-    """Total coupling force F = Fe + Ff (Eq. 9) [N]; pure function of delta given mem."""
-    return elastic_force(delta, params, scale) + friction_force(delta, params, mem, scale)
+def coupling_force(delta: float, params: np.ndarray, mem: np.ndarray, scale: float,
+                   po: int = 0, mo: int = 0) -> float:
+    """Total coupling force F = Fe + Ff (Eq. 9) [N]; pure function of delta given mem.
+
+    ``po``, ``mo``: offsets of the element's parameters in ``params`` and of its memory in
+    ``mem`` (kernels pass whole arrays: a slice costs reference counting in the time loop)."""
+    return (elastic_force(delta, params, scale, po)
+            + friction_force(delta, params, mem, scale, po, mo))
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def coupling_update(delta_new: float, params: np.ndarray, mem: np.ndarray,
-                    scale: float) -> None:
+                    scale: float, po: int = 0, mo: int = 0) -> None:
     """Move the memory after an accepted step (reversal detection, Eq. 11-12 switching)."""
-    dprev = mem[CM_DPREV]
-    dirn = mem[CM_DIR]
+    dprev = mem[mo + CM_DPREV]
+    dirn = mem[mo + CM_DIR]
     if (delta_new - dprev) * dirn < 0.0:
         s = max(scale, MIN_SCALE)
-        u_r = friction_branch(dprev, mem[CM_D1], mem[CM_U1], dirn, _norm_gradient(params, s),
-                              params[CP_FFA])
-        mem[CM_D1] = dprev
-        mem[CM_U1] = u_r
-        mem[CM_DIR] = -dirn
-    mem[CM_DPREV] = delta_new
+        u_r = friction_branch(dprev, mem[mo + CM_D1], mem[mo + CM_U1], dirn,
+                              _norm_gradient(params, s, po), params[po + CP_FFA])
+        mem[mo + CM_D1] = dprev
+        mem[mo + CM_U1] = u_r
+        mem[mo + CM_DIR] = -dirn
+    mem[mo + CM_DPREV] = delta_new
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def coupling_init(mem: np.ndarray, delta0: float, u0: float) -> None:
+def coupling_init(mem: np.ndarray, delta0: float, u0: float, mo: int = 0) -> None:
     """Start at rest at delta0 with normalised friction force u0 (usually 0, 0)."""
-    mem[CM_D1] = delta0
-    mem[CM_U1] = u0
-    mem[CM_DIR] = 1.0
-    mem[CM_DPREV] = delta0
+    mem[mo + CM_D1] = delta0
+    mem[mo + CM_U1] = u0
+    mem[mo + CM_DIR] = 1.0
+    mem[mo + CM_DPREV] = delta0
 
 
 @njit(cache=True, error_model="numpy")

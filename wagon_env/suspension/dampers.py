@@ -40,74 +40,74 @@ DA_SIZE = 4
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def passive_force(x: float, x_d: float, p: np.ndarray) -> float:
+def passive_force(x: float, x_d: float, p: np.ndarray, o: int = 0) -> float:
     """Force of the passive damper with series stiffness, F = k_s (x - x_d) [N]."""
-    return p[DP_KS] * (x - x_d)
+    return p[o + DP_KS] * (x - x_d)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def damper_velocity(f: float, p: np.ndarray) -> float:
+def damper_velocity(f: float, p: np.ndarray, o: int = 0) -> float:
     """Piston velocity for a damper force f (inverse of the bilinear blow-off law) [m/s]."""
-    c = p[DP_C]
-    fbo = p[DP_FBO]
+    c = p[o + DP_C]
+    fbo = p[o + DP_FBO]
     if fbo <= 0.0 or abs(f) <= fbo:
         return f / c
-    c2 = c * p[DP_BO_RATIO]
+    c2 = c * p[o + DP_BO_RATIO]
     extra = (abs(f) - fbo) / c2
     v = fbo / c + extra
     return v if f > 0.0 else -v
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def passive_rate(x: float, x_d: float, p: np.ndarray) -> float:
+def passive_rate(x: float, x_d: float, p: np.ndarray, o: int = 0) -> float:
     """Rate of the internal state x_d: c x_d' = k_s (x - x_d) (with blow-off) [m/s]."""
-    return damper_velocity(p[DP_KS] * (x - x_d), p)
+    return damper_velocity(p[o + DP_KS] * (x - x_d), p, o)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def passive_force_rigid(v: float, p: np.ndarray) -> float:
+def passive_force_rigid(v: float, p: np.ndarray, o: int = 0) -> float:
     """Force of the passive damper without series stiffness (k_s -> inf), c(v) v [N]."""
-    c = p[DP_C]
-    fbo = p[DP_FBO]
+    c = p[o + DP_C]
+    fbo = p[o + DP_FBO]
     f = c * v
     if fbo <= 0.0 or abs(f) <= fbo:
         return f
-    f2 = fbo + c * p[DP_BO_RATIO] * (abs(v) - fbo / c)
+    f2 = fbo + c * p[o + DP_BO_RATIO] * (abs(v) - fbo / c)
     return f2 if v > 0.0 else -f2
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def active_rate(f_state: float, f_cmd: float, p: np.ndarray) -> float:
+def active_rate(f_state: float, f_cmd: float, p: np.ndarray, o: int = 0) -> float:
     """Rate of the actuator force state: (clip(F_cmd, +-F_max) - F)/tau [N/s]."""
-    fmax = p[DA_FMAX]
+    fmax = p[o + DA_FMAX]
     target = min(max(f_cmd, -fmax), fmax)
-    return (target - f_state) / p[DA_TAU]
+    return (target - f_state) / p[o + DA_TAU]
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def active_force(f_state: float, p: np.ndarray) -> float:
+def active_force(f_state: float, p: np.ndarray, o: int = 0) -> float:
     """Actuator force (the lagged state, within the force limit) [N]."""
-    fmax = p[DA_FMAX]
+    fmax = p[o + DA_FMAX]
     return min(max(f_state, -fmax), fmax)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def semi_active_coefficient(c_cmd: float, p: np.ndarray) -> float:
+def semi_active_coefficient(c_cmd: float, p: np.ndarray, o: int = 0) -> float:
     """Commanded coefficient clipped to [c_min, c_max] [Ns/m]."""
-    return min(max(c_cmd, p[DA_CMIN]), p[DA_CMAX])
+    return min(max(c_cmd, p[o + DA_CMIN]), p[o + DA_CMAX])
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def semi_active_force(v: float, c_cmd: float, p: np.ndarray) -> float:
+def semi_active_force(v: float, c_cmd: float, p: np.ndarray, o: int = 0) -> float:
     """Semi-active damper force c v with c in [c_min, c_max]: always dissipative [N]."""
-    return semi_active_coefficient(c_cmd, p) * v
+    return semi_active_coefficient(c_cmd, p, o) * v
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def action_to_coefficient(a: float, p: np.ndarray) -> float:
+def action_to_coefficient(a: float, p: np.ndarray, o: int = 0) -> float:
     """Map an action in [-1, 1] linearly onto [c_min, c_max]."""
     a = min(max(a, -1.0), 1.0)
-    return p[DA_CMIN] + 0.5 * (a + 1.0) * (p[DA_CMAX] - p[DA_CMIN])
+    return p[o + DA_CMIN] + 0.5 * (a + 1.0) * (p[o + DA_CMAX] - p[o + DA_CMIN])
 
 
 # --- damper kinematics -------------------------------------------------------------------------

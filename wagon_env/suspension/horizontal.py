@@ -105,143 +105,175 @@ HO_SIZE = 18
 
 HW_SIZE = 16  # scratch: 8 deflections, 8 load scales
 
-
-@njit(cache=True, error_model="numpy", inline="always")
-def link_deflections(q: np.ndarray, p: np.ndarray, d: np.ndarray) -> None:
-    """Element deflections (body minus carbody), Eq. 36-47, into d[0:8]."""
-    a_al = p[HP_A_AL]
-    b_l = p[HP_B_L]
-    xc, yc, psic = q[HQ_XC], q[HQ_YC], q[HQ_PSIC]
-    xw, psiw = q[HQ_XWS], q[HQ_PSIWS]
-    d[0] = (xw - b_l * psiw) - (xc - b_l * psic)  # longitudinal left, Eq. 42 - Eq. 36
-    d[1] = (xw + b_l * psiw) - (xc + b_l * psic)  # longitudinal right, Eq. 43 - Eq. 37
-    yl, yr = q[HQ_YLS_L], q[HQ_YLS_R]
-    pl, pr = q[HQ_PSILS_L], q[HQ_PSILS_R]
-    d[2] = (yl + a_al * pl) - (yc + a_al * psic)  # element 1, Eq. 44 - Eq. 38
-    d[3] = (yl - a_al * pl) - (yc - a_al * psic)  # element 2, Eq. 45 - Eq. 39
-    d[4] = (yr + a_al * pr) - (yc + a_al * psic)  # element 3, Eq. 46 - Eq. 40
-    d[5] = (yr - a_al * pr) - (yc - a_al * psic)  # element 4, Eq. 47 - Eq. 41
-    d[6] = pl - psiw  # relative yaw leaf spring - wheelset, left
-    d[7] = pr - psiw
+# --- one scratch block holding q, loads, out and the work array (kernel time loop) --------------
+# The kernels pass whole arrays with offsets: slices (views) of numba arrays cost two atomic
+# reference-count operations each, a large part of the right-hand side when taken per call.
+HX_Q = 0
+HX_LOADS = HX_Q + HQ_SIZE
+HX_OUT = HX_LOADS + HL_SIZE
+HX_D = HX_OUT + HO_SIZE  # 8 element deflections (the first half of the work array)
+HX_SC = HX_D + 8  # 8 load scales
+HX_SIZE = HX_SC + 8
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _scales(p: np.ndarray, mem: np.ndarray, loads: np.ndarray, d: np.ndarray,
-            sc: np.ndarray) -> None:
-    """Load scales of the six coupling elements and the yaw-coupling loads, into sc[0:8]."""
-    var = p[HP_VARIABLE]
-    geo = p[HP_GEO:HP_GEO + LG_SIZE]
-    cx = p[HP_CX:HP_CX + CP_SIZE]
+def link_deflections(q: np.ndarray, p: np.ndarray, d: np.ndarray, qo: int = 0, po: int = 0,
+                     do: int = 0) -> None:
+    """Element deflections (body minus carbody), Eq. 36-47, into d[do:do + 8]; q and p at
+    offsets qo, po."""
+    a_al = p[po + HP_A_AL]
+    b_l = p[po + HP_B_L]
+    xc, yc, psic = q[qo + HQ_XC], q[qo + HQ_YC], q[qo + HQ_PSIC]
+    xw, psiw = q[qo + HQ_XWS], q[qo + HQ_PSIWS]
+    d[do] = (xw - b_l * psiw) - (xc - b_l * psic)  # longitudinal left, Eq. 42 - Eq. 36
+    d[do + 1] = (xw + b_l * psiw) - (xc + b_l * psic)  # longitudinal right, Eq. 43 - Eq. 37
+    yl, yr = q[qo + HQ_YLS_L], q[qo + HQ_YLS_R]
+    pl, pr = q[qo + HQ_PSILS_L], q[qo + HQ_PSILS_R]
+    d[do + 2] = (yl + a_al * pl) - (yc + a_al * psic)  # element 1, Eq. 44 - Eq. 38
+    d[do + 3] = (yl - a_al * pl) - (yc - a_al * psic)  # element 2, Eq. 45 - Eq. 39
+    d[do + 4] = (yr + a_al * pr) - (yc + a_al * psic)  # element 3, Eq. 46 - Eq. 40
+    d[do + 5] = (yr - a_al * pr) - (yc - a_al * psic)  # element 4, Eq. 47 - Eq. 41
+    d[do + 6] = pl - psiw  # relative yaw leaf spring - wheelset, left
+    d[do + 7] = pr - psiw
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _scales(b: np.ndarray, bo: int, p: np.ndarray, po: int, mem: np.ndarray, mo: int) -> None:
+    """Load scales of the six coupling elements and the yaw-coupling loads into the HX_SC
+    part of the block ``b[bo:]``, from its loads and deflections."""
+    var = p[po + HP_VARIABLE]
+    d = bo + HX_D
+    sc = bo + HX_SC
     for side in range(2):
-        fz0 = loads[HL_FZ0_L + side]
-        fz = loads[HL_FZ_L + side]
+        fz0 = b[bo + HX_LOADS + HL_FZ0_L + side]
+        fz = b[bo + HX_LOADS + HL_FZ_L + side]
         sx = longitudinal_scale(fz, fz0, var)
-        sc[side] = sx
+        b[sc + side] = sx
         if var != 0.0:
-            mo = HM_X_L + side * CM_SIZE
-            fx_el = coupling_force(d[side], cx, mem[mo:mo + CM_SIZE], sx)
+            fx_el = coupling_force(b[d + side], p, mem, sx, po + HP_CX,
+                                   mo + HM_X_L + side * CM_SIZE)
             # force on the axlebox is -fx_el; axlebox offset relative to the carbody d[side]
-            s1, s2 = lateral_scales(fz, -fx_el, d[side], geo)
+            s1, s2 = lateral_scales(fz, -fx_el, b[d + side], p, po + HP_GEO)
             fzy = fz
         else:
             s1 = 0.5 * fz0
             s2 = 0.5 * fz0
             fzy = fz0
-        sc[2 + 2 * side] = s1
-        sc[3 + 2 * side] = s2
-        sc[6 + side] = fzy
+        b[sc + 2 + 2 * side] = s1
+        b[sc + 3 + 2 * side] = s2
+        b[sc + 6 + side] = fzy
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def horizontal_forces_at(b: np.ndarray, bo: int, p: np.ndarray, po: int, mem: np.ndarray,
+                         mo: int) -> None:
+    """Generalised suspension forces of one wheelset (pure in q for given mem), see module
+    doc: the block ``b[bo:bo + HX_SIZE]`` holds q (HX_Q), loads (HX_LOADS) and receives out
+    (HX_OUT); parameters at ``p[po:]``, memory at ``mem[mo:]``."""
+    q = bo + HX_Q
+    d = bo + HX_D
+    sc = bo + HX_SC
+    out = bo + HX_OUT
+    link_deflections(b, p, b, q, po, d)
+    _scales(b, bo, p, po, mem, mo)
+    cx = po + HP_CX
+    cy = po + HP_CY
+    a_al = p[po + HP_A_AL]
+    b_l = p[po + HP_B_L]
+    fxl = coupling_force(b[d], p, mem, b[sc], cx, mo + HM_X_L)
+    fxr = coupling_force(b[d + 1], p, mem, b[sc + 1], cx, mo + HM_X_R)
+    f1 = coupling_force(b[d + 2], p, mem, b[sc + 2], cy, mo + HM_Y1)
+    f2 = coupling_force(b[d + 3], p, mem, b[sc + 3], cy, mo + HM_Y2)
+    f3 = coupling_force(b[d + 4], p, mem, b[sc + 4], cy, mo + HM_Y3)
+    f4 = coupling_force(b[d + 5], p, mem, b[sc + 5], cy, mo + HM_Y4)
+    kpsi = p[po + HP_K_PSI]
+    ml = yaw_coupling_moment(b[d + 6], mem[mo + HM_THETA_L], kpsi,
+                             yaw_breakout_moment(p[po + HP_MU_LSA], p[po + HP_R_LSA],
+                                                 b[sc + 6]))
+    mr = yaw_coupling_moment(b[d + 7], mem[mo + HM_THETA_R], kpsi,
+                             yaw_breakout_moment(p[po + HP_MU_LSA], p[po + HP_R_LSA],
+                                                 b[sc + 7]))
+    # bump stops per axlebox (wheelset - carbody) and bearing play (leaf spring - axlebox)
+    on = p[po + HP_STOP_ONSET]
+    sxl = bumpstop_force(b[d], p[po + HP_STOP_X_PLAY], p[po + HP_STOP_X_K], on)
+    sxr = bumpstop_force(b[d + 1], p[po + HP_STOP_X_PLAY], p[po + HP_STOP_X_K], on)
+    dy_box = b[q + HQ_YWS] - b[q + HQ_YC]
+    sy = 2.0 * bumpstop_force(dy_box, p[po + HP_STOP_Y_PLAY], p[po + HP_STOP_Y_K], on)
+    pon = p[po + HP_PLAY_ONSET]
+    fpl = bearing_play_force(b[q + HQ_YLS_L] - b[q + HQ_YWS], p[po + HP_PLAY],
+                             p[po + HP_PLAY_K], pon)
+    fpr = bearing_play_force(b[q + HQ_YLS_R] - b[q + HQ_YWS], p[po + HP_PLAY],
+                             p[po + HP_PLAY_K], pon)
+
+    txl = fxl + sxl
+    txr = fxr + sxr
+    b[out + HO_FX_WS] = -txl - txr
+    b[out + HO_FY_WS] = fpl + fpr - sy
+    b[out + HO_MZ_WS] = b_l * txl - b_l * txr + ml + mr
+    b[out + HO_FY_LS_L] = -(f1 + f2) - fpl
+    b[out + HO_MZ_LS_L] = -a_al * (f1 - f2) - ml  # Eq. 31 (sign: forces on the leaf spring)
+    b[out + HO_FY_LS_R] = -(f3 + f4) - fpr
+    b[out + HO_MZ_LS_R] = -a_al * (f3 - f4) - mr  # Eq. 32
+    b[out + HO_FX_C] = txl + txr
+    b[out + HO_FY_C] = f1 + f2 + f3 + f4 + sy
+    b[out + HO_MZ_C] = -b_l * txl + b_l * txr + a_al * (f1 - f2 + f3 - f4)
+    b[out + HO_FX_L] = fxl
+    b[out + HO_FX_R] = fxr
+    b[out + HO_F1] = f1
+    b[out + HO_F2] = f2
+    b[out + HO_F3] = f3
+    b[out + HO_F4] = f4
+    b[out + HO_MYAW_L] = ml
+    b[out + HO_MYAW_R] = mr
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def horizontal_update_at(b: np.ndarray, bo: int, p: np.ndarray, po: int, mem: np.ndarray,
+                         mo: int) -> None:
+    """Move all element memories after an accepted step (reversals, slider angles); block,
+    parameter and memory offsets as :func:`horizontal_forces_at`."""
+    d = bo + HX_D
+    sc = bo + HX_SC
+    link_deflections(b, p, b, bo + HX_Q, po, d)
+    _scales(b, bo, p, po, mem, mo)  # scales with the memory valid during the step
+    cx = po + HP_CX
+    cy = po + HP_CY
+    coupling_update(b[d], p, mem, b[sc], cx, mo + HM_X_L)
+    coupling_update(b[d + 1], p, mem, b[sc + 1], cx, mo + HM_X_R)
+    for k in range(4):
+        coupling_update(b[d + 2 + k], p, mem, b[sc + 2 + k], cy, mo + HM_Y1 + k * CM_SIZE)
+    kpsi = p[po + HP_K_PSI]
+    mem[mo + HM_THETA_L] = yaw_coupling_update(
+        b[d + 6], mem[mo + HM_THETA_L], kpsi,
+        yaw_breakout_moment(p[po + HP_MU_LSA], p[po + HP_R_LSA], b[sc + 6]))
+    mem[mo + HM_THETA_R] = yaw_coupling_update(
+        b[d + 7], mem[mo + HM_THETA_R], kpsi,
+        yaw_breakout_moment(p[po + HP_MU_LSA], p[po + HP_R_LSA], b[sc + 7]))
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _block(q: np.ndarray, loads: np.ndarray) -> np.ndarray:
+    b = np.zeros(HX_SIZE)
+    b[HX_Q:HX_Q + HQ_SIZE] = q
+    b[HX_LOADS:HX_LOADS + HL_SIZE] = loads
+    return b
 
 
 @njit(cache=True, error_model="numpy")
 def horizontal_wheelset_forces(q: np.ndarray, p: np.ndarray, mem: np.ndarray,
                                loads: np.ndarray, out: np.ndarray) -> None:
-    """Generalised suspension forces of one wheelset (pure in q for given mem), see module doc."""
-    horizontal_wheelset_forces_work(q, p, mem, loads, out, np.empty(HW_SIZE))
-
-
-@njit(cache=True, error_model="numpy")
-def horizontal_wheelset_forces_work(q: np.ndarray, p: np.ndarray, mem: np.ndarray,
-                                    loads: np.ndarray, out: np.ndarray, work: np.ndarray) -> None:
-    """As :func:`horizontal_wheelset_forces` with a caller-provided scratch array (HW_SIZE),
-    so the time loop allocates nothing."""
-    d = work[0:8]
-    sc = work[8:16]
-    link_deflections(q, p, d)
-    _scales(p, mem, loads, d, sc)
-    cx = p[HP_CX:HP_CX + CP_SIZE]
-    cy = p[HP_CY:HP_CY + CP_SIZE]
-    a_al = p[HP_A_AL]
-    b_l = p[HP_B_L]
-    fxl = coupling_force(d[0], cx, mem[HM_X_L:HM_X_L + CM_SIZE], sc[0])
-    fxr = coupling_force(d[1], cx, mem[HM_X_R:HM_X_R + CM_SIZE], sc[1])
-    f1 = coupling_force(d[2], cy, mem[HM_Y1:HM_Y1 + CM_SIZE], sc[2])
-    f2 = coupling_force(d[3], cy, mem[HM_Y2:HM_Y2 + CM_SIZE], sc[3])
-    f3 = coupling_force(d[4], cy, mem[HM_Y3:HM_Y3 + CM_SIZE], sc[4])
-    f4 = coupling_force(d[5], cy, mem[HM_Y4:HM_Y4 + CM_SIZE], sc[5])
-    kpsi = p[HP_K_PSI]
-    ml = yaw_coupling_moment(d[6], mem[HM_THETA_L], kpsi,
-                             yaw_breakout_moment(p[HP_MU_LSA], p[HP_R_LSA], sc[6]))
-    mr = yaw_coupling_moment(d[7], mem[HM_THETA_R], kpsi,
-                             yaw_breakout_moment(p[HP_MU_LSA], p[HP_R_LSA], sc[7]))
-    # bump stops per axlebox (wheelset - carbody) and bearing play (leaf spring - axlebox)
-    on = p[HP_STOP_ONSET]
-    sxl = bumpstop_force(d[0], p[HP_STOP_X_PLAY], p[HP_STOP_X_K], on)
-    sxr = bumpstop_force(d[1], p[HP_STOP_X_PLAY], p[HP_STOP_X_K], on)
-    dy_box = q[HQ_YWS] - q[HQ_YC]
-    sy = 2.0 * bumpstop_force(dy_box, p[HP_STOP_Y_PLAY], p[HP_STOP_Y_K], on)
-    pon = p[HP_PLAY_ONSET]
-    fpl = bearing_play_force(q[HQ_YLS_L] - q[HQ_YWS], p[HP_PLAY], p[HP_PLAY_K], pon)
-    fpr = bearing_play_force(q[HQ_YLS_R] - q[HQ_YWS], p[HP_PLAY], p[HP_PLAY_K], pon)
-
-    txl = fxl + sxl
-    txr = fxr + sxr
-    out[HO_FX_WS] = -txl - txr
-    out[HO_FY_WS] = fpl + fpr - sy
-    out[HO_MZ_WS] = b_l * txl - b_l * txr + ml + mr
-    out[HO_FY_LS_L] = -(f1 + f2) - fpl
-    out[HO_MZ_LS_L] = -a_al * (f1 - f2) - ml  # Eq. 31 (sign: forces on the leaf spring)
-    out[HO_FY_LS_R] = -(f3 + f4) - fpr
-    out[HO_MZ_LS_R] = -a_al * (f3 - f4) - mr  # Eq. 32
-    out[HO_FX_C] = txl + txr
-    out[HO_FY_C] = f1 + f2 + f3 + f4 + sy
-    out[HO_MZ_C] = -b_l * txl + b_l * txr + a_al * (f1 - f2 + f3 - f4)
-    out[HO_FX_L] = fxl
-    out[HO_FX_R] = fxr
-    out[HO_F1] = f1
-    out[HO_F2] = f2
-    out[HO_F3] = f3
-    out[HO_F4] = f4
-    out[HO_MYAW_L] = ml
-    out[HO_MYAW_R] = mr
+    """Generalised suspension forces of one wheelset (pure in q for given mem), see module doc
+    (separate arrays; the time loop uses :func:`horizontal_forces_at`)."""
+    b = _block(q, loads)
+    horizontal_forces_at(b, 0, p, 0, mem, 0)
+    out[:] = b[HX_OUT:HX_OUT + HO_SIZE]
 
 
 @njit(cache=True, error_model="numpy")
 def horizontal_wheelset_update(q: np.ndarray, p: np.ndarray, mem: np.ndarray,
                                loads: np.ndarray) -> None:
     """Move all element memories after an accepted step (reversals, slider angles)."""
-    horizontal_wheelset_update_work(q, p, mem, loads, np.empty(HW_SIZE))
-
-
-@njit(cache=True, error_model="numpy")
-def horizontal_wheelset_update_work(q: np.ndarray, p: np.ndarray, mem: np.ndarray,
-                                    loads: np.ndarray, work: np.ndarray) -> None:
-    """As :func:`horizontal_wheelset_update` with a caller-provided scratch array."""
-    d = work[0:8]
-    sc = work[8:16]
-    link_deflections(q, p, d)
-    _scales(p, mem, loads, d, sc)  # scales with the memory valid during the step
-    cx = p[HP_CX:HP_CX + CP_SIZE]
-    cy = p[HP_CY:HP_CY + CP_SIZE]
-    coupling_update(d[0], cx, mem[HM_X_L:HM_X_L + CM_SIZE], sc[0])
-    coupling_update(d[1], cx, mem[HM_X_R:HM_X_R + CM_SIZE], sc[1])
-    for k in range(4):
-        o = HM_Y1 + k * CM_SIZE
-        coupling_update(d[2 + k], cy, mem[o:o + CM_SIZE], sc[2 + k])
-    kpsi = p[HP_K_PSI]
-    mem[HM_THETA_L] = yaw_coupling_update(
-        d[6], mem[HM_THETA_L], kpsi, yaw_breakout_moment(p[HP_MU_LSA], p[HP_R_LSA], sc[6]))
-    mem[HM_THETA_R] = yaw_coupling_update(
-        d[7], mem[HM_THETA_R], kpsi, yaw_breakout_moment(p[HP_MU_LSA], p[HP_R_LSA], sc[7]))
+    horizontal_update_at(_block(q, loads), 0, p, 0, mem, 0)
 
 
 @njit(cache=True, error_model="numpy")

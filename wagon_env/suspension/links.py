@@ -32,24 +32,27 @@ LG_SIZE = 4
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def link_forces(fz: float, fx: float, x: float, geo: np.ndarray) -> tuple[float, float]:
-    """Forces F1, F2 along the front/rear double links, Eq. 56-64 [N] (fz clipped at 0)."""
-    a = geo[LG_A]
+def link_forces(fz: float, fx: float, x: float, geo: np.ndarray,
+                go: int = 0) -> tuple[float, float]:
+    """Forces F1, F2 along the front/rear double links, Eq. 56-64 [N] (fz clipped at 0);
+    the link geometry at offset ``go`` of ``geo``."""
+    a = geo[go + LG_A]
     if fz <= 0.0:
         return 0.0, 0.0
-    fx0 = 0.5 * fz * geo[LG_TAN_A0]
+    fx0 = 0.5 * fz * geo[go + LG_TAN_A0]
     fx1 = fx0 - 0.5 * fx
     fx2 = fx0 + 0.5 * fx
-    fz1 = (fz * (0.5 * a + x) + fx * geo[LG_H]) / a
+    fz1 = (fz * (0.5 * a + x) + fx * geo[go + LG_H]) / a
     fz2 = fz - fz1
     return math.sqrt(fx1 * fx1 + fz1 * fz1), math.sqrt(fx2 * fx2 + fz2 * fz2)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def lateral_scales(fz: float, fx: float, x: float, geo: np.ndarray) -> tuple[float, float]:
+def lateral_scales(fz: float, fx: float, x: float, geo: np.ndarray,
+                   go: int = 0) -> tuple[float, float]:
     """Load scales of the front/rear lateral elements: F_i cos(alpha0); sum = Fz at Fx = 0."""
-    f1, f2 = link_forces(fz, fx, x, geo)
-    c = geo[LG_COS_A0]
+    f1, f2 = link_forces(fz, fx, x, geo, go)
+    c = geo[go + LG_COS_A0]
     return f1 * c, f2 * c
 
 
