@@ -111,3 +111,92 @@ def test_golden_trajectories_are_reproduced_bit_for_bit() -> None:
         new = run_case(name)
         for ch in ("time", *CHANNELS):
             np.testing.assert_array_equal(new[ch], ref[ch], err_msg=f"{name}: {ch}")
+
+
+# --- whole arrays at offsets (the time-loop forms) equal the per-element forms -----------------
+def test_horizontal_block_layout_is_disjoint() -> None:
+    from wagon_env.suspension import horizontal as H
+
+    spans = sorted([(H.HX_Q, H.HQ_SIZE), (H.HX_LOADS, H.HL_SIZE), (H.HX_OUT, H.HO_SIZE),
+                    (H.HX_D, 8), (H.HX_SC, 8)])
+    for (a, na), (b, _) in zip(spans, spans[1:]):
+        assert a + na == b, spans
+    assert spans[-1][0] + spans[-1][1] == H.HX_SIZE
+    assert S.N_SBUF == S.SB_TRACK_KEY[1] and S.H0 + H.HX_SIZE <= S.KIN0
+
+
+def test_offset_forms_equal_the_array_forms_bit_for_bit() -> None:
+    """Coupling elements, the horizontal assembly and the creep lookup, evaluated on a larger
+    array at an offset, give exactly the floats of their per-element (slice) forms."""
+    from wagon_env.contact.creep import (
+        build_creep_table,
+        creep_force_nodes,
+        creep_forces_at,
+        creep_forces_k,
+        table_grid,
+    )
+    from wagon_env.suspension import axlebox_load, load_suspension_cases, wheelset_params
+    from wagon_env.suspension import coupling as C
+    from wagon_env.suspension import horizontal as H
+
+    rng = np.random.default_rng(3)
+    cp = C.params_from_characteristics(2.0e3, 1.0e2, 0.15)
+    P = np.concatenate([rng.normal(size=5), cp, rng.normal(size=3)])
+    mem = np.concatenate([rng.normal(size=7), [1e-4, 0.05, -1.0, 2e-4], rng.normal(size=2)])
+    m_el = mem[7:11].copy()
+    for delta in (-3e-3, 1e-4, 2.5e-4, 4e-3):
+        assert C.coupling_force(delta, P, mem, 4e4, 5, 7) == C.coupling_force(delta, cp, m_el,
+                                                                               4e4)
+    m1, m2 = mem.copy(), m_el.copy()
+    C.coupling_update(-1e-3, P, m1, 4e4, 5, 7)
+    C.coupling_update(-1e-3, cp, m2, 4e4)
+    np.testing.assert_array_equal(m1[7:11], m2)
+
+    cfg = load_suspension_cases()
+    for variable in (False, True):
+        hp = wheelset_params(cfg, "kx3", "ky3", variable=variable)
+        q = rng.normal(scale=2e-3, size=H.HQ_SIZE)
+        loads = np.full(H.HL_SIZE, axlebox_load(22.5)) * (1.0 + 0.1 * rng.normal(size=4))
+        hm = H.new_horizontal_memory()
+        out = np.zeros(H.HO_SIZE)
+        H.horizontal_wheelset_forces(q, hp, hm, loads, out)
+        big_p = np.concatenate([np.zeros(3), hp])
+        big_m = np.concatenate([np.zeros(2), hm])
+        b = np.zeros(4 + H.HX_SIZE)
+        b[4 + H.HX_Q:4 + H.HX_Q + H.HQ_SIZE] = q
+        b[4 + H.HX_LOADS:4 + H.HX_LOADS + H.HL_SIZE] = loads
+        H.horizontal_forces_at(b, 4, big_p, 3, big_m, 2)
+        np.testing.assert_array_equal(b[4 + H.HX_OUT:4 + H.HX_OUT + H.HO_SIZE], out)
+
+    creep = build_creep_table(grid=table_grid(n_xi=5, n_phi=7, n_ab=3), nx=4, ny=4)
+    ft = creep_force_nodes(creep)
+    out3 = np.zeros(3)
+    for xi, eta, phi in ((1e-3, -2e-3, 0.1), (-0.02, 0.01, -1.0), (0.5, 0.4, 3.0)):
+        creep_forces_k(creep, 6e-3, 4e-3, 8e4, xi, eta, phi, 0.35, 8e10, 0.8, out3)
+        assert creep_forces_at(creep, ft, 6e-3, 4e-3, 8e4, xi, eta, phi, 0.35, 8e10,
+                               0.8) == tuple(out3)
+
+
+def test_integrate_steps_on_caller_arrays_equals_integrate() -> None:
+    from wagon_env.contact.creep import creep_force_nodes
+    from wagon_env.sim.simulator import Simulator
+
+    sim = Simulator("kbps_laden", speed=100 / 3.6, track="qn2", track_seed=4)
+    sim.reset()
+    sim.step(40)
+    args = (sim.P, sim.contact.geo, sim.contact.creep, sim.track.array, np.zeros(6))
+    x1, c1, m1 = sim.x.copy(), sim.clock.copy(), sim.mem.copy()
+    rec1, n1 = np.zeros((4, O.N_OUT)), np.zeros(1, dtype=np.int64)
+    st1 = K.integrate(x1, c1, 60, sim.dt, args[0], m1, *args[1:], rec1, 20, n1)
+    x2, c2, m2 = sim.x.copy(), sim.clock.copy(), sim.mem.copy()
+    rec2, n2 = np.zeros((4, O.N_OUT)), np.zeros(1, dtype=np.int64)
+    gbuf, tbuf, _, sbuf = K.rhs_buffers()
+    work, row = np.empty((5, x2.size)), np.zeros(O.N_OUT)
+    for _ in range(3):  # in chunks, reusing the buffers
+        st2 = K.integrate_steps(x2, c2, 20, sim.dt, args[0], m2, args[1], args[2],
+                                creep_force_nodes(args[2]), args[3], args[4], rec2, 20, n2,
+                                work, row, gbuf, tbuf, sbuf)
+    assert st1 == st2 == K.OK and n1[0] == n2[0] == 3
+    for a, b in ((x1, x2), (c1, c2), (m1, m2), (rec1, rec2)):
+        np.testing.assert_array_equal(a, b)
+    assert not np.array_equal(x1, sim.x)  # it moved

@@ -74,25 +74,34 @@ SUBSYSTEMS = (
 
 @njit(cache=True, error_model="numpy")
 def _time_subsystem(which, n, x, P, mem, geo, creep, track, cmd, s):
-    """Call subsystem ``which`` (index into SUBSYSTEMS) ``n`` times; returns a checksum."""
+    """Call subsystem ``which`` (index into SUBSYSTEMS) ``n`` times; returns a checksum.
+
+    Allocates the buffers and runs the loop in :func:`_time_loop`, compiled like the kernel's
+    time loop (no reference counting), so each figure is what the subsystem costs there."""
     xdot = np.zeros(x.shape[0])
     gbuf = np.zeros((N_POINTS, N_FIELDS))
     tbuf = np.zeros((S.N_TRACK_ROWS, N_TK))
-    fbuf = np.zeros(S.N_CREEP)
     sbuf = np.zeros(S.N_SBUF)
     rec = np.zeros(256)
     ft = K.creep_force_nodes(creep)
     sbuf[S.LOADS0] = P[K.p.FZ0]
     sbuf[S.LOADS0 + 1] = P[K.p.FZ0]
     # a consistent scratch state: one full right-hand side first
-    K.rhs(x, 0.0, s, P, mem, geo, creep, track, cmd, xdot, rec, False, False, gbuf, tbuf, fbuf,
-          sbuf)
+    K.rhs_nodes(x, 0.0, s, P, mem, geo, creep, ft, track, cmd, xdot, rec, False, False, gbuf,
+                tbuf, sbuf)
     K.carbody_at_wheelset(0, x, P, tbuf, sbuf)
-    acc = 0.0
-    xs = x.copy()
     clock = np.array([0.0, s, 0.0])
     rows = np.zeros((1, 256))
     count = np.zeros(1, dtype=np.int64)
+    work = np.empty((5, x.shape[0]))
+    return _time_loop(which, n, x, x.copy(), P, mem, geo, creep, ft, track, cmd, s, xdot, rec,
+                      gbuf, tbuf, sbuf, clock, rows, count, work)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def _time_loop(which, n, x, xs, P, mem, geo, creep, ft, track, cmd, s, xdot, rec, gbuf, tbuf,
+               sbuf, clock, rows, count, work):
+    acc = 0.0
     for i in range(n):
         if which == 0:
             sbuf[S.TK_KEY0 + S.TK_KEY_VALID] = 0.0
@@ -120,14 +129,14 @@ def _time_subsystem(which, n, x, P, mem, geo, creep, track, cmd, s):
         elif which == 11:
             K.record_bodies(x, xdot, 0.0, s, P, rec)
         elif which == 12:
-            K.rhs(x, 0.0, s, P, mem, geo, creep, track, cmd, xdot, rec, False, False, gbuf, tbuf,
-                  fbuf, sbuf)
-        elif which == 13:
-            K.rhs(x, 0.0, s, P, mem, geo, creep, track, cmd, xdot, rec, False, True, gbuf, tbuf,
-                  fbuf, sbuf)
+            K.rhs_nodes(x, 0.0, s, P, mem, geo, creep, ft, track, cmd, xdot, rec, False, False,
+                        gbuf, tbuf, sbuf)
+        elif which == 13:  # run-time flags, as the integrator's stage 1
+            K.rhs_nodes(x, 0.0, s, P, mem, geo, creep, ft, track, cmd, xdot, rec, which < 0,
+                        which == 13, gbuf, tbuf, sbuf)
         else:
-            K.integrate(xs, clock, 1, 5.0e-4, P, mem, geo, creep, track, cmd, rows, 1 << 30,
-                        count)
+            K.integrate_steps(xs, clock, 1, 5.0e-4, P, mem, geo, creep, ft, track, cmd, rows,
+                              1 << 30, count, work, rec, gbuf, tbuf, sbuf)
         acc += xdot[K.V0 + K.WS0 + 1]
     return acc
 

@@ -762,6 +762,10 @@ def integrate_steps(x, clock, n_steps, dt, P, mem, geo, creep, ft, track, cmd, r
     k4 = work[3]
     xt = work[4]
     V = P[p.SPEED]
+    # stage 1 moves the memories: a run-time True, so that it shares the compiled rhs_nodes of
+    # rhs() (a literal True would compile a third specialisation, ~5 s of cold start);
+    # stages 2-4 pass literal False flags: the specialisation without update and record code
+    update = n_steps >= 0
     for _ in range(n_steps):
         t = clock[0]
         s = clock[1]
@@ -769,8 +773,8 @@ def integrate_steps(x, clock, n_steps, dt, P, mem, geo, creep, ft, track, cmd, r
         if do_rec:
             for i in range(row.shape[0]):
                 row[i] = 0.0
-        st = rhs_nodes(x, t, s, P, mem, geo, creep, ft, track, cmd, k1, row, do_rec, True, gbuf,
-                       tbuf, sbuf)
+        st = rhs_nodes(x, t, s, P, mem, geo, creep, ft, track, cmd, k1, row, do_rec, update,
+                       gbuf, tbuf, sbuf)
         if do_rec:
             for i in range(row.shape[0]):
                 rec[rec_count[0], i] = row[i]
