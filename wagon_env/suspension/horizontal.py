@@ -12,6 +12,10 @@ Signature (all flat float64 arrays; index constants below)::
     horizontal_wheelset_forces(q, p, mem, loads, out) -> None   # pure: every RK stage
     horizontal_wheelset_update(q, p, mem, loads) -> None         # once per accepted step
 
+The time loop uses the same assembly on whole arrays at offsets (no slices):
+``horizontal_forces_at(b, bo, p, po, mem, mo)`` / ``horizontal_update_at(...)`` with q, loads
+and out in one scratch block ``b[bo:bo + HX_SIZE]`` (``HX_*`` layout below).
+
 ``q`` (HQ_SIZE) displacements in the track frame, small angles:
     HQ_XC, HQ_YC, HQ_PSIC: carbody longitudinal, lateral displacement and yaw AT THE WHEELSET
         (the carbody point above the wheelset centre: y_c + a_ca psi_c for a rigid carbody,
