@@ -87,8 +87,9 @@ def _time_subsystem(which, n, x, P, mem, geo, creep, track, cmd, s):
     sbuf[S.LOADS0] = P[K.p.FZ0]
     sbuf[S.LOADS0 + 1] = P[K.p.FZ0]
     # a consistent scratch state: one full right-hand side first
-    K.rhs_nodes(x, 0.0, s, P, mem, geo, creep, ft, track, cmd, xdot, rec, False, False, gbuf,
-                tbuf, sbuf)
+    off = n < 0  # run-time False: the one compiled specialisation of rhs_nodes
+    K.rhs_nodes(x, 0.0, s, P, mem, geo, creep, ft, track, cmd, xdot, rec, off, off, gbuf, tbuf,
+                sbuf)
     K.carbody_at_wheelset(0, x, P, tbuf, sbuf)
     clock = np.array([0.0, s, 0.0])
     rows = np.zeros((1, 256))
@@ -128,10 +129,10 @@ def _time_loop(which, n, x, xs, P, mem, geo, creep, ft, track, cmd, s, xdot, rec
             K.accelerations(x, P, xdot, 0.0)
         elif which == 11:
             K.record_bodies(x, xdot, 0.0, s, P, rec)
-        elif which == 12:
-            K.rhs_nodes(x, 0.0, s, P, mem, geo, creep, ft, track, cmd, xdot, rec, False, False,
-                        gbuf, tbuf, sbuf)
-        elif which == 13:  # run-time flags, as the integrator's stage 1
+        elif which == 12:  # run-time flags, as in the integrator
+            K.rhs_nodes(x, 0.0, s, P, mem, geo, creep, ft, track, cmd, xdot, rec, which < 0,
+                        which < 0, gbuf, tbuf, sbuf)
+        elif which == 13:
             K.rhs_nodes(x, 0.0, s, P, mem, geo, creep, ft, track, cmd, xdot, rec, which < 0,
                         which == 13, gbuf, tbuf, sbuf)
         else:

@@ -762,10 +762,10 @@ def integrate_steps(x, clock, n_steps, dt, P, mem, geo, creep, ft, track, cmd, r
     k4 = work[3]
     xt = work[4]
     V = P[p.SPEED]
-    # stage 1 moves the memories: a run-time True, so that it shares the compiled rhs_nodes of
-    # rhs() (a literal True would compile a third specialisation, ~5 s of cold start);
-    # stages 2-4 pass literal False flags: the specialisation without update and record code
+    # run-time flags (a literal True/False would compile another specialisation of the large
+    # rhs_nodes: ~25 s of cold start each); all stages share the one compiled for rhs()
     update = n_steps >= 0
+    off = not update
     for _ in range(n_steps):
         t = clock[0]
         s = clock[1]
@@ -784,16 +784,16 @@ def integrate_steps(x, clock, n_steps, dt, P, mem, geo, creep, ft, track, cmd, r
         h2 = 0.5 * dt
         for i in range(n):
             xt[i] = x[i] + h2 * k1[i]
-        rhs_nodes(xt, t + h2, s + V * h2, P, mem, geo, creep, ft, track, cmd, k2, row, False,
-                  False, gbuf, tbuf, sbuf)
+        rhs_nodes(xt, t + h2, s + V * h2, P, mem, geo, creep, ft, track, cmd, k2, row, off,
+                  off, gbuf, tbuf, sbuf)
         for i in range(n):
             xt[i] = x[i] + h2 * k2[i]
-        rhs_nodes(xt, t + h2, s + V * h2, P, mem, geo, creep, ft, track, cmd, k3, row, False,
-                  False, gbuf, tbuf, sbuf)
+        rhs_nodes(xt, t + h2, s + V * h2, P, mem, geo, creep, ft, track, cmd, k3, row, off,
+                  off, gbuf, tbuf, sbuf)
         for i in range(n):
             xt[i] = x[i] + dt * k3[i]
-        rhs_nodes(xt, t + dt, s + V * dt, P, mem, geo, creep, ft, track, cmd, k4, row, False,
-                  False, gbuf, tbuf, sbuf)
+        rhs_nodes(xt, t + dt, s + V * dt, P, mem, geo, creep, ft, track, cmd, k4, row, off,
+                  off, gbuf, tbuf, sbuf)
         bad = False
         for i in range(n):
             x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
