@@ -246,18 +246,28 @@ def test_lqr_designed_on_the_linearised_model() -> None:
     assert len(out["rewards"]) == 50 and np.abs(out["F"]).max() > 0.0
 
 
-def test_committed_reference_policy_loads_and_damps_the_laden_hunting() -> None:
-    """The committed reference (model + VecNormalize) reproduces its headline on a short
-    held-out episode: much less carbody acceleration than the passive wagon."""
-    assert ev.REFERENCE_MODEL.exists()
+@pytest.mark.parametrize("name", ["reference_laden", "reference"])
+def test_committed_policies_load_and_damp_the_laden_hunting(name: str) -> None:
+    """The committed laden and generalist policies (model + VecNormalize, on the observation
+    set of their training preset) reproduce their headline on a short held-out episode: much
+    less carbody acceleration than the passive wagon."""
+    path = ev.model_path(name)
+    assert path.exists()
     env = gymnasium.make("wagon_env/WagonDamping-v0", preset="laden_120",
-                         episode={"duration": 6.0})
+                         episode={"duration": 6.0}, **ev.policy_env_overrides(name))
     opts = {"track_seed": scenarios.HELD_OUT_SEED}
     passive = metrics.metrics([episodes.run_episode(env, PassivePolicy(), 0, opts)])
-    ref = metrics.metrics([episodes.run_episode(env, ev.make_policy("reference"), 0, opts)])
+    ref = metrics.metrics([episodes.run_episode(env, ev.make_policy(name), 0, opts)])
     assert ref["rms_carbody_lat_acc"] < 0.7 * passive["rms_carbody_lat_acc"]
     assert ref["rms_actuator_force"] > 0.0
-    assert ev.policy_name(str(ev.REFERENCE_MODEL)) == "reference"
+    assert ev.policy_name(str(path)) == name
+
+
+def test_generalist_reads_the_load_signal() -> None:
+    """The generalist observes ``sensors_load`` (its training preset's), the laden one the
+    30 sensors."""
+    assert ev.policy_env_overrides("reference")["observation"] == "sensors_load"
+    assert ev.policy_env_overrides("reference_laden")["observation"] == "sensors"
 
 
 def test_validation_seed_scoring_is_relative_to_the_passive_wagon() -> None:

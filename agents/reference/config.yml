@@ -1,19 +1,27 @@
 algo: ppo
-preset: train_laden
+preset: train_general
 n_envs: 16
-timesteps: 9000000
-seed: 0
+timesteps: 2500000
+seed: 2
 env_kwargs: {}
 resume: null
 config:
   policy: MlpPolicy
   n_envs: 16
-  total_timesteps: 9000000
+  n_timesteps: 4000000
   normalize:
     norm_obs: true
     norm_reward: true
     clip_obs: 10.0
     gamma: 0.99
+  env_kwargs:
+    preset: train_general
+  action_noise: null
+  policy_kwargs:
+    net_arch:
+    - 64
+    - 64
+    log_std_init: -1.0
   hyperparams:
     n_steps: 256
     batch_size: 512
@@ -26,8 +34,3 @@ config:
     vf_coef: 0.5
     max_grad_norm: 0.5
     use_sde: false
-  policy_kwargs:
-    net_arch:
-    - 64
-    - 64
-    log_std_init: -1.0

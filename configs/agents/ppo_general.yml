@@ -5,7 +5,7 @@
 wagon_env/WagonDamping-v0:
   policy: MlpPolicy            # MLP actor-critic on the 32 sensors_load values (30 sensors + 2 static wheelset loads)
   n_envs: 16                   # wagons per rollout
-  n_timesteps: 4000000         # env steps (10 ms each): 11 h of simulated running, ~1300 episodes of 30 s
+  n_timesteps: 2500000         # env steps (10 ms each): 7 h of simulated running, ~830 episodes of 30 s; 3 seeds at once took 44 min on 2 cores (agents/reference/README.md)
   env_kwargs:                  # all load cases, speeds, wear, conicities, mu, QN1/QN2, random routes, sim-to-real
     preset: train_general
   callback: agents.rollout_log.RolloutLogCallback  # reward terms + physics per rollout (rl_zoo3 only; agents.train adds it with --tensorboard)

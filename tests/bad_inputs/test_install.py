@@ -81,7 +81,8 @@ def test_pyproject_ships_every_package_folder_and_data_file() -> None:
         for f in folder.iterdir():
             if f.is_file() and f.suffix not in (".py", ".pyc"):
                 shipped = any(f.match(p) for p in patterns)
-                docs_only = package == "agents.reference" and f.suffix in (".csv", ".png")
+                docs_only = (package.startswith("agents.reference")
+                             and f.suffix in (".csv", ".png", ".txt"))
                 assert shipped or docs_only, f"{f} is not package data of {package}"
 
 
