@@ -2,7 +2,9 @@
 
 An executor maps a module-level function over picklable items and returns the results in
 the order of the items; ``on_result(index, result)`` is called as each one finishes (for
-progress bars and incremental writes). Every worker runs numba single-threaded
+progress bars and incremental writes). With ``on_progress(index, value)`` the function is
+called as ``fn(item, report)`` and every ``report(value)`` inside a task reaches the driver
+(for progress within long tasks, e.g. the speeds of a ramp). Every worker runs numba single-threaded
 (``NUMBA_NUM_THREADS=1``), so a pool of N workers uses N cores and a task's floating-point
 result does not depend on where it ran.
 
@@ -13,6 +15,7 @@ result does not depend on where it ran.
 from __future__ import annotations
 
 import argparse
+import functools
 import os
 from collections.abc import Callable, Sequence
 from typing import Any, Protocol
@@ -24,6 +27,7 @@ RAY_INSTALL = ("--executor ray needs the optional Ray extra: pip install -e \".[
                "(or pip install 'ray[default]')")
 
 OnResult = Callable[[int, Any], None]
+OnProgress = Callable[[int, Any], None]
 
 
 class Executor(Protocol):
@@ -31,8 +35,9 @@ class Executor(Protocol):
 
     name: str
 
-    def map(self, fn: Callable[[Any], Any], items: Sequence[Any],
-            on_result: OnResult | None = None) -> list[Any]: ...
+    def map(self, fn: Callable[..., Any], items: Sequence[Any],
+            on_result: OnResult | None = None,
+            on_progress: OnProgress | None = None) -> list[Any]: ...
 
     def shutdown(self) -> None: ...
 
@@ -53,31 +58,56 @@ class LocalExecutor:
             raise ValueError(f"workers = {workers}: must be >= 1")
         self.workers = n
 
-    def map(self, fn: Callable[[Any], Any], items: Sequence[Any],
-            on_result: OnResult | None = None) -> list[Any]:
+    def map(self, fn: Callable[..., Any], items: Sequence[Any],
+            on_result: OnResult | None = None,
+            on_progress: OnProgress | None = None) -> list[Any]:
         items = list(items)
         out: list[Any] = [None] * len(items)
         if self.workers <= 1 or len(items) <= 1:
             for i, item in enumerate(items):
-                out[i] = fn(item)
+                if on_progress is None:
+                    out[i] = fn(item)
+                else:
+                    out[i] = fn(item, functools.partial(on_progress, i))
                 if on_result is not None:
                     on_result(i, out[i])
             return out
         import multiprocessing as mp
+        import queue
         from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
         ctx = mp.get_context("spawn")
-        with ProcessPoolExecutor(max_workers=min(self.workers, len(items)), mp_context=ctx,
-                                 initializer=_init_worker) as pool:
-            futures = {pool.submit(fn, item): i for i, item in enumerate(items)}
-            pending = set(futures)
-            while pending:
-                done, pending = wait(pending, return_when=FIRST_COMPLETED)
-                for f in sorted(done, key=futures.__getitem__):
-                    i = futures[f]
-                    out[i] = f.result()
-                    if on_result is not None:
-                        on_result(i, out[i])
+        manager = ctx.Manager() if on_progress is not None else None
+        q = manager.Queue() if manager is not None else None
+
+        def drain() -> None:
+            while q is not None:
+                try:
+                    i, value = q.get_nowait()
+                except queue.Empty:
+                    return
+                on_progress(i, value)
+
+        try:
+            with ProcessPoolExecutor(max_workers=min(self.workers, len(items)),
+                                     mp_context=ctx, initializer=_init_worker) as pool:
+                futures = {(pool.submit(fn, item) if q is None else
+                            pool.submit(_with_report, fn, item, _QueueReport(q, i))): i
+                           for i, item in enumerate(items)}
+                pending = set(futures)
+                while pending:
+                    done, pending = wait(pending, timeout=0.25 if q is not None else None,
+                                         return_when=FIRST_COMPLETED)
+                    drain()
+                    for f in sorted(done, key=futures.__getitem__):
+                        i = futures[f]
+                        out[i] = f.result()
+                        if on_result is not None:
+                            on_result(i, out[i])
+                drain()
+        finally:
+            if manager is not None:
+                manager.shutdown()
         return out
 
     def shutdown(self) -> None:
@@ -135,24 +165,44 @@ class RayExecutor:
                               ).remote(self.warm) for n in nodes])
         return len(nodes)
 
-    def map(self, fn: Callable[[Any], Any], items: Sequence[Any],
-            on_result: OnResult | None = None) -> list[Any]:
+    def map(self, fn: Callable[..., Any], items: Sequence[Any],
+            on_result: OnResult | None = None,
+            on_progress: OnProgress | None = None) -> list[Any]:
         items = list(items)
         self._init()
         self.warm_nodes()
         ray = self.ray
-        task = ray.remote(num_cpus=1)(_apply)
-        refs = [task.remote(fn, item) for item in items]
+        q = None
+        if on_progress is not None:
+            from ray.util.queue import Queue
+
+            q = Queue(actor_options={"num_cpus": 0})
+        task = ray.remote(num_cpus=1)(_apply if q is None else _with_report)
+        refs = [task.remote(fn, item) if q is None else
+                task.remote(fn, item, _QueueReport(q, i)) for i, item in enumerate(items)]
         index = {r: i for i, r in enumerate(refs)}
         out: list[Any] = [None] * len(items)
         pending = list(refs)
-        while pending:
-            done, pending = ray.wait(pending, num_returns=1)
-            for r in done:
-                i = index[r]
-                out[i] = ray.get(r)
-                if on_result is not None:
-                    on_result(i, out[i])
+
+        def drain() -> None:
+            if q is not None:
+                for i, value in q.get_nowait_batch(q.qsize()):
+                    on_progress(i, value)
+
+        try:
+            while pending:
+                done, pending = ray.wait(pending, num_returns=1,
+                                         timeout=None if q is None else 0.25)
+                drain()
+                for r in done:
+                    i = index[r]
+                    out[i] = ray.get(r)
+                    if on_result is not None:
+                        on_result(i, out[i])
+            drain()
+        finally:
+            if q is not None:
+                q.shutdown()
         return out
 
     def shutdown(self) -> None:
@@ -168,6 +218,22 @@ def _call(fn: Callable[[], Any]) -> Any:
 
 def _apply(fn: Callable[[Any], Any], item: Any) -> Any:
     return fn(item)
+
+
+class _QueueReport:
+    """``report(value)`` of task ``index``: puts ``(index, value)`` on a process or Ray
+    queue that the driver drains into ``on_progress``."""
+
+    def __init__(self, q: Any, index: int) -> None:
+        self.q, self.index = q, index
+
+    def __call__(self, value: Any) -> None:
+        self.q.put((self.index, value))
+
+
+def _with_report(fn: Callable[[Any, Callable[[Any], None]], Any], item: Any,
+                 report: _QueueReport) -> Any:
+    return fn(item, report)
 
 
 def _forwarded_env() -> dict[str, str]:

@@ -4,7 +4,9 @@
         [--step 1] [--vmax 160 --vmin 50] [--both] [--variant "label:f=v,f=v" ...]
 
 Writes one CSV per ramp (``<case>_<down|up>.csv``) and the four-panel PNG ``bifurcation.png``
-into ``--out``; ramps (down, up, several configs/variants) run in parallel processes.
+into ``--out``; ramps (down, up, several configs/variants) run in parallel on the executor
+(``--executor local``: ``--workers`` processes; ``--executor ray [--ray-address ...]``: Ray
+tasks), the same numbers on either.
 """
 
 from __future__ import annotations
@@ -107,19 +109,16 @@ def run(args: argparse.Namespace) -> int:
     for c in cases:  # validate every config before the long run starts
         load_config(c.config, c.overrides)
     load_yaml(args.track, folder="tracks")
-    out = Path(args.out)
-    executor = None
-    if args.executor != "local" or args.ray_address is not None:
-        from wagon_env.executor import executor_from_args
+    from wagon_env.analysis.cli_validate import ramp_executor
 
-        executor = executor_from_args(args)
+    out = Path(args.out)
+    executor = ramp_executor(args, cases)
     try:
         results = run_cached(cases, out, reuse=args.reuse, workers=args.workers,
                              progress=not args.no_progress, desc="bifurcation",
                              executor=executor)
     finally:
-        if executor is not None:
-            executor.shutdown()
+        executor.shutdown()
     downs = [r.critical_speed for r in results if r.direction == "down"]
     png = out / "bifurcation.png"
     title = ", ".join(sorted({c.config for c in cases}))

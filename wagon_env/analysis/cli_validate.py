@@ -1,8 +1,10 @@
 """``wagon-env validate --out docs/``: run the validation cases and write docs/VALIDATION.md.
 
     wagon-env validate --out docs [--step 2] [--reuse] [--workers 2] [--quick]
+        [--executor local|ray] [--ray-address auto|ADDRESS]
 
-Speed ramps (about 30, in parallel processes, progress bar) are cached per case as CSV in
+Speed ramps (about 30 plus the 17 of the existence scan, on the executor: a local process
+pool or Ray, the same numbers on either; progress bar) are cached per case as CSV in
 ``<out>/validation/cache``; ``--reuse`` reads every cached ramp whose case and model sources
 are unchanged. Curving, the on-track runs, the step-size RMS runs and the linear stability
 sweeps take seconds to minutes and are always recomputed. Figures go to
@@ -33,6 +35,21 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quick", action="store_true",
                         help="smoke run: 20 km/h steps, 0.5 s windows (numbers meaningless)")
     parser.add_argument("--no-progress", action="store_true")
+    from wagon_env.executor import add_executor_arguments
+
+    add_executor_arguments(parser, workers=False)
+
+
+def ramp_executor(args: argparse.Namespace, cases: list) -> object:
+    """The executor of ``--executor`` / ``--ray-address`` / ``--workers`` for ramp
+    ``cases``; on Ray every node first warms the tables and kernels of their configs."""
+    import functools
+
+    from wagon_env.analysis.scan import contact_jobs
+    from wagon_env.executor import executor_from_args
+    from wagon_env.warm import warm_cache
+
+    return executor_from_args(args, warm=functools.partial(warm_cache, contact_jobs(cases)))
 
 
 def run(args: argparse.Namespace) -> int:
@@ -66,13 +83,19 @@ def run(args: argparse.Namespace) -> int:
     crit = (ConvergenceCriterion(window=0.5, t_min=1.0, t_max=2.0) if quick
             else ConvergenceCriterion())
     cases = V.ramp_cases(step, crit)
+    scan_cases = E.existence_cases(crit)
     stats: dict[str, int] = {}
-    ramps_list = run_cached(cases, vdir / "cache", reuse=args.reuse, workers=args.workers,
-                            progress=not args.no_progress, desc="validate ramps", stats=stats)
+    executor = ramp_executor(args, [*cases, *scan_cases])
+    try:
+        ramps_list = run_cached(cases, vdir / "cache", reuse=args.reuse, workers=args.workers,
+                                progress=not args.no_progress, desc="validate ramps",
+                                stats=stats, executor=executor)
+        scan = run_cached(scan_cases, vdir / "cache", reuse=args.reuse,
+                          workers=args.workers, progress=not args.no_progress,
+                          desc="existence scan", stats=stats, executor=executor)
+    finally:
+        executor.shutdown()
     ramps = {r.name: r for r in ramps_list}
-    scan = run_cached(E.existence_cases(crit), vdir / "cache", reuse=args.reuse,
-                      workers=args.workers, progress=not args.no_progress,
-                      desc="existence scan", stats=stats)
     scan_rows = E.rows({r.name: r for r in scan})
     curve_runs = [run_curve(c) for c in tqdm(thesis_cases(), desc="curving", unit="run",
                                              disable=args.no_progress)]

@@ -21,11 +21,8 @@ import hashlib
 import io
 import json
 import math
-import multiprocessing as mp
-import queue as queue_mod
 import time
 from collections.abc import Callable, Mapping, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -446,51 +443,26 @@ def run_ramp(case: RampCase, progress: Callable[[float], None] | None = None) ->
 
 
 # --------------------------------------------------------------------------- parallel
-def _worker(case: RampCase, index: int, q: Any) -> RampResult:
-    def report(v: float) -> None:
-        q.put((index, v))
-
-    return run_ramp(case, report)
-
-
 def run_ramps(cases: Sequence[RampCase], workers: int = 2, progress: bool = True,
               desc: str = "ramps", executor: Any = None) -> list[RampResult]:
-    """Run independent ramps in ``workers`` processes (each loads the numba cache once);
-    one tqdm bar counts speeds over all ramps. Results in the order of ``cases``. An
-    ``executor`` (:mod:`wagon_env.executor`, e.g. Ray) runs them instead, the bar then
-    advancing per finished ramp."""
+    """Run independent ramps on ``executor`` (:mod:`wagon_env.executor`; default a local
+    pool of ``workers`` processes, each loading the numba cache once); one tqdm bar counts
+    speeds over all ramps, on either executor. Results in the order of ``cases``."""
     from tqdm import tqdm
 
+    from wagon_env.executor import LocalExecutor
+
+    if executor is None:
+        executor = LocalExecutor(workers)
     total = sum(len(c.resolved_settings().speed_list()) for c in cases)
     bar = tqdm(total=total, unit="speed", desc=desc, disable=not progress, smoothing=0.05)
+
+    def speed_done(i: int, v: float) -> None:
+        bar.update(1)
+        bar.set_postfix_str(f"{cases[i].name} {v * 3.6:.0f} km/h")
+
     try:
-        if executor is not None:
-            return executor.map(run_ramp, cases, on_result=lambda i, r: (
-                bar.update(len(cases[i].resolved_settings().speed_list())),
-                bar.set_postfix_str(cases[i].name)))
-        if workers <= 1 or len(cases) <= 1:
-            out = []
-            for c in cases:
-                bar.set_postfix_str(c.name)
-                out.append(run_ramp(c, lambda v, c=c: (bar.update(1),
-                                                       bar.set_postfix_str(
-                                                           f"{c.name} {v * 3.6:.0f} km/h"))))
-            return out
-        ctx = mp.get_context("spawn")
-        with ctx.Manager() as manager, ProcessPoolExecutor(
-                max_workers=min(workers, len(cases)), mp_context=ctx) as pool:
-            q = manager.Queue()
-            futures = [pool.submit(_worker, c, i, q) for i, c in enumerate(cases)]
-            while True:
-                try:
-                    i, v = q.get(timeout=0.25)
-                    bar.update(1)
-                    bar.set_postfix_str(f"{cases[i].name} {v * 3.6:.0f} km/h")
-                except queue_mod.Empty:
-                    pass
-                if all(f.done() for f in futures) and q.empty():
-                    break
-            return [f.result() for f in futures]
+        return executor.map(run_ramp, cases, on_progress=speed_done)
     finally:
         bar.close()
 

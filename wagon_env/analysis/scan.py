@@ -335,8 +335,9 @@ def plot_scan(grid: Grid, rows: Mapping[int, Mapping[str, Any]], path: str | os.
     plt.close(fig)
 
 
-def contact_jobs(tasks: Sequence[ScanTask]) -> list[tuple[str, dict[str, Any]]]:
-    """Distinct (config, overrides) pairs whose tables and kernels a scan needs."""
+def contact_jobs(tasks: Sequence[Any]) -> list[tuple[str, dict[str, Any]]]:
+    """Distinct (config, overrides) pairs whose tables and kernels a scan needs (of scan
+    tasks or ramp cases: anything with ``config`` and ``overrides``)."""
     seen: dict[str, tuple[str, dict[str, Any]]] = {}
     for t in tasks:
         k = json.dumps([t.config, dict(t.overrides)], sort_keys=True, default=str)
