@@ -62,6 +62,8 @@ DEFAULT_POLICIES = ("passive", "kbps", "viscous", "viscous-best", "skyhook", "lq
                     "reference")
 #: the committed reference policy, package data of ``agents`` (with its vecnormalize.pkl)
 REFERENCE_MODEL = package_dir("agents") / "reference" / "model.zip"
+#: policy spec prefix of an RLlib checkpoint (``rllib:PATH``, agents.rllib_train)
+RLLIB_PREFIX = "rllib:"
 
 
 def make_policy(spec: str, control_period: float = 0.01, normalize: bool = True) -> Any:
@@ -69,6 +71,10 @@ def make_policy(spec: str, control_period: float = 0.01, normalize: bool = True)
     (with its VecNormalize statistics; ``normalize=False``: on raw observations)."""
     if spec in CONTROLLERS:
         return make_controller(spec, control_period=control_period)
+    if spec.startswith(RLLIB_PREFIX):  # an RLlib checkpoint (agents.rllib_train)
+        from agents.rllib_train import load_policy as load_rllib_policy
+
+        return load_rllib_policy(spec)
     return load_model_policy(spec, normalize)
 
 
@@ -81,6 +87,10 @@ def check_policy_spec(spec: str, normalize: bool = True) -> Path | None:
 
     if spec in CONTROLLERS:
         return None
+    if spec.startswith(RLLIB_PREFIX):
+        from agents.rllib_train import checkpoint_module_dir
+
+        return checkpoint_module_dir(spec)
     path = REFERENCE_MODEL if spec == "reference" else Path(spec)
     if path.is_dir():
         inside = path / "model.zip"
@@ -126,7 +136,11 @@ def load_model_policy(spec: str | Path, normalize: bool = True) -> Any:
 
 
 def policy_name(spec: str) -> str:
-    """Row label: the controller name, ``reference``, or the model file's stem."""
+    """Row label: the controller name, ``reference``, the model file's stem, or
+    ``rllib-<run folder>`` for an RLlib checkpoint."""
+    if spec.startswith(RLLIB_PREFIX):
+        path = Path(spec[len(RLLIB_PREFIX):]).resolve()
+        return f"rllib-{(path.parent if path.name == 'checkpoint' else path).name}"
     if spec.endswith(".zip"):
         return "reference" if Path(spec).resolve() == REFERENCE_MODEL else Path(spec).stem
     return spec
@@ -190,7 +204,8 @@ def evaluate(policies: Sequence[str], scenarios: Sequence[str], *, episodes: int
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Arguments of ``wagon-env evaluate``."""
     parser.add_argument("--policies", nargs="+", default=list(DEFAULT_POLICIES),
-                        help=" | ".join((*CONTROLLERS, "reference", "path/to/model.zip")))
+                        help=" | ".join((*CONTROLLERS, "reference", "path/to/model.zip",
+                                         "rllib:RUN_OR_CHECKPOINT")))
     parser.add_argument("--model", action="append", default=[],
                         help="trained model zip to add to the policies (repeatable)")
     parser.add_argument("--no-normalize", action="store_true",

@@ -2,6 +2,9 @@
 
     wagon-env train --algo ppo --preset train_random --timesteps 200000 --out runs/ppo
     python -m agents.train --algo sac --n-envs 8 --seed 1 --out runs/sac
+    wagon-env train --framework rllib --algo ppo --preset train_laden --out runs/rllib_ppo
+
+``--framework rllib`` trains with RLlib instead (``agents.rllib_train``, the Ray extras).
 
 Hyperparameters: ``configs/agents/<algo>.yml`` in rl-zoo3's format (one top-level key per
 env id, flat hyperparameters; :func:`load_config`), so the same file drives
@@ -142,6 +145,10 @@ def load_config(algo: str, path: str | Path | None = None) -> dict[str, Any]:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Arguments of ``wagon-env train``."""
+    from agents import rllib_train
+
+    parser.add_argument("--framework", choices=("sb3", "rllib"), default="sb3",
+                        help="Stable-Baselines3 (default) or RLlib (PPO; agents.rllib_train)")
     parser.add_argument("--algo", choices=ALGOS, default="ppo")
     parser.add_argument("--config", default=None, help="hyperparameter YAML (default: "
                         "configs/agents/<algo>.yml)")
@@ -168,6 +175,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument("--device", default="cpu")
     parser.add_argument("--verbose", type=int, default=0)
+    rllib_train.add_arguments(parser)
 
 
 def _progress_callback(total: int) -> Any:
@@ -386,6 +394,10 @@ class NormalizedPolicy:
 
 def run(args: argparse.Namespace) -> int:
     """``wagon-env train``."""
+    if args.framework == "rllib":
+        from agents import rllib_train
+
+        return rllib_train.run(args)
     env_kwargs = json.loads(args.env_kwargs) if args.env_kwargs else None
     path = train(args.algo, preset=args.preset, out=args.out, timesteps=args.timesteps,
                  n_envs=args.n_envs, seed=args.seed, config=args.config, env_kwargs=env_kwargs,

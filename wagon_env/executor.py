@@ -139,7 +139,8 @@ class RayExecutor:
         self.warm = warm
         self._started = False
 
-    def _init(self) -> None:
+    def start(self) -> None:
+        """Start the private instance or join the cluster (once; :meth:`map` calls it)."""
         ray = self.ray
         if ray.is_initialized():
             return
@@ -169,7 +170,7 @@ class RayExecutor:
             on_result: OnResult | None = None,
             on_progress: OnProgress | None = None) -> list[Any]:
         items = list(items)
-        self._init()
+        self.start()
         self.warm_nodes()
         ray = self.ray
         q = None

@@ -50,6 +50,12 @@ def warm_cache(configs: Sequence[tuple[str, Mapping[str, Any]]] = (),
         env.reset(seed=0)
         env.step(env.action_space.sample() * 0.0)
         env.close()
+        # the batched vector env (SB3 and RLlib training) has its own step kernel
+        venv = gymnasium.make_vec("wagon_env/WagonDamping-v0", num_envs=1, preset=preset,
+                                  vectorization_mode="vector_entry_point")
+        venv.reset(seed=0)
+        venv.step(venv.action_space.sample() * 0.0)
+        venv.close()
         times[f"preset {preset}"] = time.perf_counter() - t0
     return times
 
@@ -61,7 +67,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
                         help="config override for every --config")
     parser.add_argument("--preset", action="append", default=[],
-                        help="env preset (configs/env) to reset and step once (repeatable)")
+                        help="env preset (configs/env) to reset and step once, single and batched "
+                             "env (repeatable)")
 
 
 def parse_overrides(items: list[str]) -> dict[str, Any]:
