@@ -19,7 +19,9 @@ project's ``predict`` convention (``agents.policies``), so ``wagon-env evaluate 
 rllib:runs/rllib_ppo`` scores it like any other policy.
 
 RLlib trains on the env's scaled observations as they are (no observation filter), so the
-checkpoint's RLModule alone is the policy.
+checkpoint's RLModule alone is the policy. Of ``wagon-env train``'s options, ``--eval-freq``,
+``--eval-episodes``, ``--tensorboard``, ``--device`` and ``--verbose`` are SB3's (RLlib logs
+its own results); ``--resume`` is refused.
 """
 
 from __future__ import annotations

@@ -69,6 +69,9 @@ def test_ramps_on_ray_are_bit_identical_to_the_local_pool(tmp_path):
     speeds: list[tuple[int, float]] = []
     try:
         remote = ex.map(run_ramp, cases, on_progress=lambda i, v: speeds.append((i, v)))
+        # every task of the job (ramps, RLlib env runners, Tune trials) runs numba on one
+        # thread (the lambda travels by value: this test module is not importable there)
+        threads = ex.map(lambda _: __import__("numba").config.NUMBA_NUM_THREADS, [0, 1])
         # the CLI on the same (running) instance: it joins it, writes the same CSVs
         out = tmp_path / "bif"
         assert main(["bifurcation", *TINY, "--out", str(out), "--executor", "ray"]) == 0
@@ -76,6 +79,7 @@ def test_ramps_on_ray_are_bit_identical_to_the_local_pool(tmp_path):
         ex.shutdown()
         ray.shutdown()
     assert not ray.is_initialized()
+    assert threads == [1, 1]
     for a, b in zip(local, remote):
         _same(a, b)
     assert sorted(speeds) == sorted((i, float(v)) for i, c in enumerate(cases)
