@@ -80,9 +80,11 @@ def test_one_ppo_iteration_checkpoint_and_policy_adapter(tmp_path):
     policy = make_policy(spec)
     assert isinstance(policy, RLlibPolicy)
     rng = np.random.default_rng(0)
-    obs = rng.normal(size=(4, 30)).astype(np.float32)
+    n_obs = policy.module.observation_space.shape[0]  # the preset's observation set
+    obs = rng.normal(size=(4, n_obs)).astype(np.float32)
     act, state = policy.predict(obs)
-    assert act.shape == (4, 6) and state is None and np.all(np.abs(act) <= 1.0)
+    assert act.shape == (4, policy.module.action_space.shape[0]) and state is None
+    assert np.all(np.abs(act) <= 1.0)
     one, _ = policy.predict(obs[2])
     np.testing.assert_allclose(one, act[2], rtol=1e-6, atol=1e-7)
     # deterministic: the mean of the Gaussian head, i.e. the first half of the module output
@@ -90,7 +92,7 @@ def test_one_ppo_iteration_checkpoint_and_policy_adapter(tmp_path):
 
     with torch.no_grad():
         raw = policy.module.forward_inference({"obs": torch.from_numpy(obs)})
-    mean = raw["action_dist_inputs"].numpy()[:, :6]
+    mean = raw["action_dist_inputs"].numpy()[:, :act.shape[1]]
     np.testing.assert_allclose(act, np.clip(mean, -1, 1), rtol=1e-6, atol=1e-7)
     sampled, _ = policy.predict(obs, deterministic=False)
     assert not np.allclose(sampled, act)
