@@ -138,6 +138,7 @@ class RayExecutor:
         self.num_cpus = num_cpus
         self.warm = warm
         self._started = False
+        self._warmed = False
 
     def start(self) -> None:
         """Start the private instance or join the cluster (once; :meth:`map` calls it)."""
@@ -154,9 +155,11 @@ class RayExecutor:
             ray.init(address=self.address, runtime_env=runtime_env, log_to_driver=False)
 
     def warm_nodes(self) -> int:
-        """Run ``warm`` once on every alive node (hard node affinity); returns the count."""
-        if self.warm is None:
+        """Run ``warm`` once on every alive node (hard node affinity; once per executor:
+        later maps skip it); returns the count of nodes warmed now."""
+        if self.warm is None or self._warmed:
             return 0
+        self._warmed = True
         ray = self.ray
         from ray.util.scheduling_strategies import NodeAffinitySchedulingStrategy
 
