@@ -297,6 +297,25 @@ def checkpoint_module_dir(spec: str | Path) -> Path:
                      f"{MODULE_DIR} in it or in its checkpoint/)")
 
 
+def training_env_settings(spec: str | Path) -> dict[str, Any]:
+    """The env settings (``agents.evaluate.MODEL_ENV_KEYS``: observation set, control
+    period, damper mode) of the preset the run of checkpoint ``spec`` trained on (its
+    ``config.yml``), so an evaluation feeds the policy what it was trained on; ``{}``
+    without a run config."""
+    from agents.evaluate import MODEL_ENV_KEYS
+    from wagon_env.envs.presets import load_preset
+
+    ckpt = checkpoint_module_dir(spec).parents[len(MODULE_DIR.parts) - 1]
+    cfg = next((d / "config.yml" for d in (ckpt.parent, ckpt.parent.parent)
+                if (d / "config.yml").is_file()), None)
+    if cfg is None:
+        return {}
+    kwargs = dict((yaml.safe_load(cfg.read_text()) or {}).get("env_kwargs") or {})
+    name, dotted = kwargs.pop("preset", "train_laden"), kwargs.pop("overrides", None)
+    preset = load_preset(name, kwargs, dotted)
+    return {k: preset[k] for k in MODEL_ENV_KEYS}
+
+
 class RLlibPolicy:
     """An RLlib checkpoint's RLModule with ``predict(obs) -> (action, state)`` (the
     project's policy convention): the mean action when deterministic, a sample of the

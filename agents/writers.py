@@ -19,6 +19,7 @@ import numpy as np
 
 from agents.episodes import SURVIVAL_AMPLITUDE
 from agents.metrics import EPISODE_METRICS, METRICS
+from agents.scenarios import LADEN_CHANGE, LADEN_TARGET
 from wagon_env.io import atomic_savefig, atomic_write_text
 
 #: metric -> (axis label, display unit, factor from the CSV unit, target line or None)
@@ -35,7 +36,7 @@ DISPLAY: dict[str, tuple[str, str, float, float | None]] = {
     "p99_sumY": ("99th percentile track shift force ΣY", "kN", 1e-3, None),
     "p99_sumY_over_limit": ("p99 ΣY / Prud'homme limit", "-", 1.0, 1.0),
     "max_Y_over_Q": ("max derailment quotient Y/Q", "-", 1.0, 0.8),
-    "min_wheel_load_ratio": ("min wheel load Q/Q0 (0: wheel lift)", "-", 1.0, None),
+    "min_wheel_load_ratio": ("min wheel load Q/Q0 (0: wheel lift)", "-", 1.0, 0.1),
     "rms_actuator_force": ("rms actuator force", "kN", 1e-3, None),
     "mean_actuator_power": ("mean actuator power", "kW", 1e-3, None),
     "critical_speed": ("critical speed with the controller", "km/h", 1.0, None),
@@ -47,7 +48,7 @@ COLUMNS = ("policy", "scenario",
            "critical_speed", "stable_to_top", "terminations")
 
 
-def _fmt(v: Any) -> str:
+def fmt_value(v: Any) -> str:
     if isinstance(v, bool):
         return str(v).lower()
     if isinstance(v, float):
@@ -60,7 +61,7 @@ def _cell(r: Mapping[str, Any], m: str) -> str:
     _, _, f, _ = DISPLAY[m]
     if m == "critical_speed":
         return ("stable to top" if r.get("stable_to_top")
-                else _fmt(float(r[m]) * f) if math.isfinite(r[m]) else "-")
+                else fmt_value(float(r[m]) * f) if math.isfinite(r[m]) else "-")
     lo, hi = r.get(f"{m}_ci_low", math.nan), r.get(f"{m}_ci_high", math.nan)
     return f"{r[m] * f:.3g} [{lo * f:.3g}, {hi * f:.3g}]"
 
@@ -74,7 +75,7 @@ def write_table(rows: Sequence[Mapping[str, Any]], out: Path, stem: str, title: 
     cols = [*keys, *(c for m in metrics for c in ((m, f"{m}_ci_low", f"{m}_ci_high")
                                                    if m != "critical_speed" else (m,))),
             *(c for c in ("stable_to_top", "terminations") if c in rows[0])]
-    csv = "\n".join([",".join(cols)] + [",".join(_fmt(r.get(c, "")) for c in cols)
+    csv = "\n".join([",".join(cols)] + [",".join(fmt_value(r.get(c, "")) for c in cols)
                                         for r in rows]) + "\n"
     paths = [atomic_write_text(out / f"{stem}.csv", csv)]
     head = [f"{DISPLAY[m][0]} [{DISPLAY[m][1]}]" for m in metrics]
@@ -89,18 +90,23 @@ def write_table(rows: Sequence[Mapping[str, Any]], out: Path, stem: str, title: 
 
 
 def bar_chart(rows: Sequence[Mapping[str, Any]], metric: str, path: Path,
-              group: str = "scenario", series: str = "policy", ramp_top_kmh: float = 220.0
+              group: str = "scenario", series: str = "policy", ramp_top_kmh: float = 220.0,
+              group_targets: Mapping[str, tuple[float, str]] | None = None,
+              title: str = "", display: tuple[str, str, float, float | None] | None = None
               ) -> Path:
     """Grouped bars of ``metric`` (display units) with 95 % CI error bars, its EN 14363
-    target line if any; critical speeds of a controller stable to the ramp top drawn as a
-    hatched bar to the top with a marker."""
+    target line if any and per-group targets (``group_targets``: group -> (value in CSV
+    units, label), a dashed segment over that group); critical speeds of a controller stable
+    to the ramp top drawn as a hatched bar to the top with a marker."""
     import matplotlib.pyplot as plt
 
-    label, unit, f, target = DISPLAY[metric]
+    label, unit, f, target = display or DISPLAY[metric]
     groups = list(dict.fromkeys(r[group] for r in rows))
     names = list(dict.fromkeys(r[series] for r in rows))
     width = 0.8 / max(len(names), 1)
-    fig, ax = plt.subplots(figsize=(max(6.4, 1.2 * len(groups) + 2.0), 4.4))
+    many = len(groups) > 10  # e.g. the robustness conditions: narrower groups, slanted names
+    fig, ax = plt.subplots(figsize=(max(6.4, (0.55 if many else 1.2) * len(groups) + 2.0),
+                                    5.2 if many else 4.4))
     stable_drawn = False
     for k, name in enumerate(names):
         sel = [next((r for r in rows if r[series] == name and r[group] == g), None)
@@ -125,13 +131,22 @@ def bar_chart(rows: Sequence[Mapping[str, Any]], metric: str, path: Path,
                         f"no oscillation survives up to {ramp_top_kmh:g} km/h")
                 stable_drawn = True
     if target is not None:
-        ax.axhline(target, color="r", lw=1.0, ls="--", label=f"EN 14363 limit {target:g}")
+        ax.axhline(target, color="r", lw=1.0, ls="--",
+                   label=(f"wheel-lift criterion {target:g}" if metric == "min_wheel_load_ratio"
+                          else f"EN 14363 limit {target:g}"))
+    for g, (value, text) in (group_targets or {}).items():
+        if g in groups and math.isfinite(value):
+            k = groups.index(g)
+            ax.plot([k - width / 2, k + 0.8 - width / 2], [value * f] * 2, color="r", lw=1.4,
+                    ls="--", label=text)
     if metric == "critical_speed":
         ax.axhline(ramp_top_kmh, color="0.5", lw=0.8, ls=":")
     ax.set_xticks(np.arange(len(groups)) + 0.4 - width / 2,
-                  [str(g).replace("_kx", "\nkx") for g in groups], fontsize=8)
+                  [str(g).replace("_kx", "\nkx") for g in groups], fontsize=8,
+                  rotation=40 if many else 0, ha="right" if many else "center")
     ax.set_ylabel(f"{label} [{unit}]", fontsize=9)
-    ax.set_title(f"{label}: mean and 95 % CI over episodes" if metric != "critical_speed"
+    ax.set_title(f"{label}: mean and 95 % CI over episodes"
+                 + (f" ({title})" if title else "") if metric != "critical_speed"
                  else f"{label} (down-ramps from {ramp_top_kmh:g} and 140 km/h)", fontsize=9)
     ax.grid(axis="y", lw=0.3, alpha=0.6)
     ax.legend(fontsize=7, ncol=2)
@@ -139,6 +154,79 @@ def bar_chart(rows: Sequence[Mapping[str, Any]], metric: str, path: Path,
     out = atomic_savefig(fig, path, dpi=90)
     plt.close(fig)
     return out
+
+
+#: the metrics of the seed table (``seeds.md``)
+SEED_METRICS = ("rms_carbody_lat_acc", "max_wheelset_lat_amp_settled", "p99_sumY",
+                "max_Y_over_Q", "min_wheel_load_ratio")
+
+
+def write_episodes(rows: Sequence[Mapping[str, Any]], out: Path) -> Path:
+    """``evaluation_episodes.csv``: every metric of every episode (SI units of
+    ``METRICS``), per (policy, member policy, scenario, episode index)."""
+    cols = ["policy", "member", "scenario", "episode", *EPISODE_METRICS, "return", "steps",
+            "termination_reason"]
+    lines = [",".join(cols)]
+    for r in rows:
+        for e in r.get("episodes", ()):
+            vals = {**e, "policy": r["policy"], "scenario": r["scenario"],
+                    "member": policy_label(e["member"]),
+                    "termination_reason": e["termination_reason"] or "-"}
+            lines.append(",".join(fmt_value(vals.get(c, "")) for c in cols))
+    return atomic_write_text(out / "evaluation_episodes.csv", "\n".join(lines) + "\n")
+
+
+def policy_label(spec: str) -> str:
+    """A member policy's label (``agents.evaluate.policy_name``)."""
+    from agents.evaluate import policy_name
+
+    return policy_name(spec)
+
+
+def write_seeds(rows: Sequence[Mapping[str, Any]], out: Path) -> list[Path]:
+    """``seeds.csv`` / ``seeds.md``: for every seed group (rows with several member
+    policies), each seed's mean and 95 % CI over its episodes, its critical speed, and the
+    group's spread (lowest and highest seed mean) beside the pooled mean over seeds x
+    episodes; nothing without a group."""
+    groups = [r for r in rows if len(r.get("members", ())) > 1]
+    if not groups:
+        return []
+    cols = ["policy", "seed_policy", "scenario", "episodes",
+            *(c for m in SEED_METRICS for c in (m, f"{m}_ci_low", f"{m}_ci_high")),
+            "critical_speed", "stable_to_top"]
+    lines = [",".join(cols)]
+    md = ["# Seed spread", "",
+          "Per seed group and scenario: each training seed's mean over its held-out episodes "
+          "with the 95 % bootstrap CI, its critical speed (ramps from 220 and 140 km/h), "
+          "then the spread of the seed means (lowest - highest) and the pooled mean over "
+          "seeds x episodes with its CI (the group's row in `evaluation.md`).", "",
+          "| policy | seed | scenario | "
+          + " | ".join(f"{DISPLAY[m][0]} [{DISPLAY[m][1]}]" for m in SEED_METRICS)
+          + " | critical speed [km/h] |", "|" + "---|" * (len(SEED_METRICS) + 4)]
+    for r in groups:
+        for mem in r["members"]:
+            s = mem["summary"]
+            n = sum(1 for e in r["episodes"] if e["member"] == mem["spec"])
+            vals = {**s, "policy": r["policy"], "seed_policy": policy_label(mem["spec"]),
+                    "scenario": r["scenario"], "episodes": n,
+                    "critical_speed": mem["critical_speed"],
+                    "stable_to_top": mem["stable_to_top"]}
+            lines.append(",".join(fmt_value(vals[c]) for c in cols))
+            md.append(f"| {r['policy']} | {vals['seed_policy']} | {r['scenario']} | "
+                      + " | ".join(_cell(s, m) for m in SEED_METRICS)
+                      + f" | {_cell(vals, 'critical_speed')} |")
+        spread = []
+        for m in SEED_METRICS:
+            _, _, f, _ = DISPLAY[m]
+            means = [mem["summary"][m] * f for mem in r["members"]]
+            spread.append(f"{min(means):.3g} - {max(means):.3g}; pooled {_cell(r, m)}")
+        crit = [mem["critical_speed"] for mem in r["members"]]
+        crit_txt = ", ".join("top" if mem["stable_to_top"] else fmt_value(c)
+                             for mem, c in zip(r["members"], crit))
+        md.append(f"| {r['policy']} | **spread** | {r['scenario']} | " + " | ".join(spread)
+                  + f" | {crit_txt} |")
+    return [atomic_write_text(out / "seeds.csv", "\n".join(lines) + "\n"),
+            atomic_write_text(out / "seeds.md", "\n".join(md) + "\n")]
 
 
 def write_results(rows: Sequence[Mapping[str, Any]], out: str | Path) -> list[Path]:
@@ -150,14 +238,19 @@ def write_results(rows: Sequence[Mapping[str, Any]], out: str | Path) -> list[Pa
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    n_eps = sorted({len(r.get("episodes", ())) for r in rows})
     note = ("Per (policy, scenario): mean over fixed-seed episodes on held-out irregularity "
-            "seeds and, in brackets, its 95 % bootstrap confidence interval (each metric "
-            "pooled within one episode; `agents/evaluate.py`, `agents/stats.py`). "
+            f"seeds ({'/'.join(map(str, n_eps))} per row; a seed group pools seeds x "
+            "episodes, `seeds.md`) and, in brackets, its 95 % bootstrap confidence interval "
+            "(each metric pooled within one episode; `agents/evaluate.py`, `agents/stats.py`;"
+            " every episode in `evaluation_episodes.csv`). "
             "'after the kick': samples from 5 s after the episode start on. Critical speed: "
             "lowest speed of the down-ramps from 220 and 140 km/h with the controller in the "
             "loop at which an oscillation survives; 'stable to top': none survives up to "
             "220 km/h; '-': no ramp run.")
     paths = write_table(rows, out, "evaluation", "Evaluation", note)
+    paths.append(write_episodes(rows, out))
+    paths += write_seeds(rows, out)
     ramp_lines = ["policy,scenario,ramp_start_kmh,speed_kmh,amplitude_m,stopped"]
     for r in rows:
         res = r.get("ramp")
@@ -172,8 +265,15 @@ def write_results(rows: Sequence[Mapping[str, Any]], out: str | Path) -> list[Pa
                                   f"{a:.6g},{stop or '-'}")
     if len(ramp_lines) > 1:
         paths.append(atomic_write_text(out / "ramps.csv", "\n".join(ramp_lines) + "\n"))
+    passive = {r["scenario"]: r for r in rows if r["policy"] == "passive"}
+    acc_target = ({LADEN_TARGET: (passive[LADEN_TARGET]["rms_carbody_lat_acc"]
+                                  * (1.0 + LADEN_CHANGE),
+                                  f"target {LADEN_CHANGE:+.0%} of passive")}
+                  if LADEN_TARGET in passive else {})
     for metric in DISPLAY:
-        paths.append(bar_chart(rows, metric, out / f"evaluation_{metric}.png"))
+        paths.append(bar_chart(rows, metric, out / f"evaluation_{metric}.png",
+                               group_targets=acc_target if metric == "rms_carbody_lat_acc"
+                               else None))
     for scenario in dict.fromkeys(r["scenario"] for r in rows):
         ramps = [r for r in rows if r["scenario"] == scenario and "ramp" in r]
         if not ramps:
