@@ -75,6 +75,8 @@ DEFAULT_POLICIES = ("passive", "kbps", "viscous", "viscous-best", "skyhook", "lq
                     "reference")
 #: the committed reference policy, package data of ``agents`` (with its vecnormalize.pkl)
 REFERENCE_MODEL = package_dir("agents") / "reference" / "model.zip"
+#: policy spec prefix of an RLlib checkpoint (``rllib:PATH``, agents.rllib_train)
+RLLIB_PREFIX = "rllib:"
 #: a viscous setting by name: c_lateral and c_yaw in kN s/m (``agents.tradeoff``'s grid)
 VISCOUS_GRID = re.compile(r"viscous_cl(?P<cl>\d+(?:\.\d+)?)_cy(?P<cy>\d+(?:\.\d+)?)")
 #: a seed group: NAME=SPEC,SPEC,...
@@ -132,6 +134,10 @@ def check_policy_spec(spec: str, normalize: bool = True) -> Path | None:
 
     if spec in CONTROLLERS or VISCOUS_GRID.fullmatch(spec):
         return None
+    if spec.startswith(RLLIB_PREFIX):
+        from agents.rllib_train import checkpoint_module_dir
+
+        return checkpoint_module_dir(spec)
     if _GROUP.fullmatch(spec):
         for member in policy_members(spec)[1]:
             check_policy_spec(member, normalize)
@@ -167,6 +173,10 @@ def make_policy(spec: str, control_period: float = 0.01, normalize: bool = True)
     grid = VISCOUS_GRID.fullmatch(spec)
     if grid:
         return ViscousPolicy(float(grid["cl"]) * 1e3, float(grid["cy"]) * 1e3)
+    if spec.startswith(RLLIB_PREFIX):  # an RLlib checkpoint (agents.rllib_train)
+        from agents.rllib_train import load_policy as load_rllib_policy
+
+        return load_rllib_policy(spec)
     return load_model_policy(spec, normalize)
 
 
@@ -195,8 +205,12 @@ def load_model_policy(spec: str | Path, normalize: bool = True) -> Any:
 
 
 def policy_name(spec: str) -> str:
-    """Row label: the controller or package-policy name, the seed group's name, or the
-    model's file stem (its folder's name for a ``model.zip``)."""
+    """Row label: the controller or package-policy name, the seed group's name, the
+    model's file stem (its folder's name for a ``model.zip``), or ``rllib-<run folder>``
+    for an RLlib checkpoint."""
+    if spec.startswith(RLLIB_PREFIX):
+        path = Path(spec[len(RLLIB_PREFIX):]).resolve()
+        return f"rllib-{(path.parent if path.name == 'checkpoint' else path).name}"
     if _GROUP.fullmatch(spec):
         return spec.split("=", 1)[0]
     spec = canonical_spec(spec)
@@ -252,6 +266,10 @@ def policy_env_overrides(spec: str) -> dict[str, Any]:
         return controller_env_kwargs(spec)
     if VISCOUS_GRID.fullmatch(spec):
         return controller_env_kwargs("viscous")
+    if spec.startswith(RLLIB_PREFIX):
+        from agents.rllib_train import training_env_settings
+
+        return training_env_settings(spec)
     return model_env_overrides(model_path(spec))
 
 
@@ -350,7 +368,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Arguments of ``wagon-env evaluate``."""
     parser.add_argument("--policies", nargs="+", default=list(DEFAULT_POLICIES),
                         help=" | ".join((*CONTROLLERS, "reference", "path/to/model.zip",
-                                         "NAME=SPEC,SPEC,... (seed group)")))
+                                         "NAME=SPEC,SPEC,... (seed group)",
+                                         "rllib:RUN_OR_CHECKPOINT")))
     parser.add_argument("--model", action="append", default=[],
                         help="trained model zip to add to the policies (repeatable)")
     parser.add_argument("--no-normalize", action="store_true",
