@@ -147,9 +147,10 @@ def bar_chart(rows: Sequence[Mapping[str, Any]], metric: str, path: Path,
     ax.set_ylabel(f"{label} [{unit}]", fontsize=9)
     ax.set_title(f"{label}: mean and 95 % CI over episodes"
                  + (f" ({title})" if title else "") if metric != "critical_speed"
-                 else f"{label} (down-ramps from {ramp_top_kmh:g} and 140 km/h)", fontsize=9)
+                 else f"{label} (down-ramps from {ramp_top_kmh:g} and 140 km/h; a group "
+                      "without bars: no ramp run)", fontsize=9)
     ax.grid(axis="y", lw=0.3, alpha=0.6)
-    ax.legend(fontsize=7, ncol=2)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.005, 1.0), borderaxespad=0.0)
     fig.tight_layout()
     out = atomic_savefig(fig, path, dpi=90)
     plt.close(fig)
