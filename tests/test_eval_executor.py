@@ -158,4 +158,5 @@ def test_a_model_runs_on_its_training_presets_observation_and_period(tmp_path) -
     with pytest.raises(ValueError, match="no_such_preset"):
         policy_env_overrides(str(run / "model.zip"))
     (run / "config.yml").unlink()  # no run config: the statistics' size names the set
-    assert policy_env_overrides(str(run / "model.zip")) == {"observation": "sensors"}
+    shipped = policy_env_overrides("reference")["observation"]  # from its config.yml
+    assert policy_env_overrides(str(run / "model.zip")) == {"observation": shipped}
