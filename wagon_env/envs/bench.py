@@ -6,7 +6,8 @@ Each measurement runs in a fresh worker process (so its resident memory is its o
   core, steps/s by ``gymnasium.utils.performance.benchmark_step`` (random actions, resets
   included), best of ``repeat``;
 - batched: ``WagonDampingVectorEnv`` with 64 envs, once with ``NUMBA_NUM_THREADS=1`` and once
-  on the machine's cores (2 here), env-steps/s by ``benchmark_vector_step``, best of
+  on the machine's cores (2 here), env-steps/s of a wall-clock loop (random actions, every
+  member counted every step), best of
   ``repeat``;
 - per CPU second: the same loops against the worker's process CPU time (all its threads),
   robust to other processes on the machine; the load average is printed beside each figure;
@@ -69,13 +70,21 @@ def _single(repeat: int, duration: float) -> dict[str, Any]:
 def _batched(repeat: int, duration: float) -> dict[str, Any]:
     import numba
     import numpy as np
-    from gymnasium.utils.performance import benchmark_vector_step
 
     from wagon_env.envs.vector import WagonDampingVectorEnv
 
     venv = WagonDampingVectorEnv(N_BATCH, "laden_120")
-    best = max(benchmark_vector_step(venv, target_duration=duration, seed=r)
-               for r in range(repeat))
+    venv.reset(seed=0)
+    venv.step(venv.action_space.sample().astype(np.float32))  # compile / load the kernels
+    best = 0.0
+    for r in range(repeat):  # wall clock (gymnasium's benchmark_vector_step is not in every
+        venv.reset(seed=r)   # version ray[rllib] pins), every member counted every step
+        venv.action_space.seed(r)
+        n, t0 = 0, time.perf_counter()
+        while time.perf_counter() - t0 < duration:
+            venv.step(venv.action_space.sample().astype(np.float32))
+            n += N_BATCH
+        best = max(best, n / (time.perf_counter() - t0))
     venv.reset(seed=0)
     venv.action_space.seed(0)
     n, c0 = 0, time.process_time()

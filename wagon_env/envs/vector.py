@@ -194,4 +194,6 @@ class WagonDampingVectorEnv(VectorEnv):
         return out
 
     def close_extras(self, **kwargs: Any) -> None:
+        if not hasattr(self, "core"):  # the constructor failed before building the core
+            return
         self.core.geo = self.core.creep = self.core.track = None  # type: ignore[assignment]
