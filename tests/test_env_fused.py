@@ -91,3 +91,44 @@ def test_batch_members_equal_single_envs_with_realism_and_the_load_signal() -> N
                 assert infos[key][i] == info[key]
             done[i] = te or tr
     assert obs.shape == (2, 32)
+
+
+def test_work_blocks_are_disjoint_and_padded_to_cache_lines() -> None:
+    """The per-member work row (sim/batch.py): named blocks laid end to end, each large enough
+    for the kernel buffer it holds, the row a whole number of 64-byte lines."""
+    from wagon_env.sim import batch as B
+    from wagon_env.sim import scratch as S
+    from wagon_env.sim.layout import N_STATE
+
+    blocks = sorted(B.WORK_BLOCKS.values())
+    assert blocks[0][0] == 0
+    assert all(a[1] == b[0] for a, b in zip(blocks, blocks[1:]))
+    sizes = {k: stop - start for k, (start, stop) in B.WORK_BLOCKS.items()}
+    assert sizes["stages"] == 5 * N_STATE and sizes["xdot"] == N_STATE
+    for name in ("gbuf", "tbuf", "sbuf"):
+        assert sizes[name] == int(np.prod(S.BUFFER_SHAPES[name])), name
+    assert B.N_WORK % 8 == 0 and B.N_WORK >= blocks[-1][1]
+
+
+def test_reused_work_buffers_give_the_results_of_fresh_ones() -> None:
+    """Members keep their RK stages and scratch buffers from step to step, through an
+    autoreset onto a new track; zeroing them before every step (what fresh buffers were)
+    changes no bit of the trajectory."""
+    from wagon_env.envs.vector import WagonDampingVectorEnv
+
+    runs = []
+    for fresh in (False, True):
+        venv = WagonDampingVectorEnv(2, "train_real", episode={"duration": 0.15})
+        venv.reset(seed=3)
+        rng = np.random.default_rng(8)
+        out = []
+        for _ in range(20):
+            if fresh:
+                venv.core.work[:] = 0.0
+            obs, rew, term, trunc, _ = venv.step(rng.uniform(-1, 1, (2, 6)))
+            core = venv.core
+            out.append(np.concatenate([obs.ravel(), rew, term, trunc, core.info.ravel(),
+                                       core.rows.ravel(), core.x.ravel(), core.mem.ravel()]))
+        runs.append(np.array(out))
+        assert np.abs(venv.core.work).sum() > 0.0  # the buffers were used
+    np.testing.assert_array_equal(runs[0], runs[1])

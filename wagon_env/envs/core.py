@@ -28,6 +28,7 @@ from wagon_env.envs.presets import load_preset
 from wagon_env.envs.rewards import N_CONST, NONE, NUMERICAL, REASONS, TERMS, RewardModel
 from wagon_env.sim import layout as L
 from wagon_env.sim import outputs as O
+from wagon_env.sim.batch import N_WORK
 from wagon_env.vehicle import pindex as p
 from wagon_env.vehicle.parts import memory_size
 
@@ -117,6 +118,8 @@ class DampingCore:
         self._all_step = np.full(n, fused.STEP, dtype=np.int64)
         self._no_rec = np.zeros((n, 0, O.N_OUT))
         self._rec_count = np.zeros((n, 1), dtype=np.int64)
+        #: each member's RK stages and scratch buffers (``sim/batch.py`` WORK_BLOCKS)
+        self.work = np.zeros((n, N_WORK))
         self._kernel = fused.control_step_serial if n == 1 else fused.control_step
 
     # ------------------------------------------------------------------ actions
@@ -175,6 +178,7 @@ class DampingCore:
         self.geo[i] = sim.contact.geo
         self.creep[i] = sim.contact.creep
         self.track[i] = sim.track.array
+        self.work[i] = 0.0  # a new track: no track lookups held
         P = self.P[i:i + 1]
         self.x_static[i] = x_static
         self.inv_scale[i] = obs_mod.inverse_scale(P, self.observation)[0]
@@ -244,7 +248,7 @@ class DampingCore:
                      self.x_static, self.inv_scale, self.low, self.high, self.action,
                      self.v_prev, self.const, self.model.vector, self.model.weights, self.ds,
                      self.yq_count, self.lift_count, self.k, self.max_steps, self.obs,
-                     self.info, self.reward, self.code)
+                     self.info, self.reward, self.code, self.work)
 
     # ------------------------------------------------------------------ access
     def member_info(self, i: int, clipped: bool) -> dict[str, Any]:

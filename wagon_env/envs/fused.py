@@ -18,6 +18,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
+from wagon_env.contact.creep import creep_force_nodes
+from wagon_env.contact.geometry import N_FIELDS, N_POINTS
 from wagon_env.envs.curving_info import CURVING_INFO, wagon_curving_info
 from wagon_env.envs.observations import WS_VY, observe
 from wagon_env.envs.rewards import (
@@ -32,8 +34,20 @@ from wagon_env.envs.rewards import (
     wagon_terms,
 )
 from wagon_env.sim import layout as L
-from wagon_env.sim.batch import measure_one
-from wagon_env.sim.kernel import integrate
+from wagon_env.sim import outputs as O
+from wagon_env.sim import scratch as S
+from wagon_env.sim.batch import (
+    W_BOX_ACC,
+    W_GBUF,
+    W_REC_ROW,
+    W_SBUF,
+    W_STAGES,
+    W_TBUF,
+    W_XDOT,
+    measure_one,
+)
+from wagon_env.sim.kernel import integrate_steps
+from wagon_env.track.track import N_OUT as N_TK
 from wagon_env.vehicle import pindex as p
 
 SKIP, STEP, MEASURE = 0, 1, 2  # per-wagon modes of :func:`control_step`
@@ -49,19 +63,31 @@ I_TERMINATION = TERM_INDEX["termination"]
 _N_WS = L.N_WS
 _WS_VY = (int(WS_VY[0]), int(WS_VY[1]))
 assert len(WS_VY) == _N_WS
+_N_STATE, _N_OUT, _N_SBUF, _N_TB = L.N_STATE, O.N_OUT, S.N_SBUF, S.N_TRACK_ROWS
 
 
 @njit(cache=True, error_model="numpy")
 def _wagon(i, mode, n_sub, dt, period, x, clock, P, mem, geo, creep, track, cmd, rec,
            rec_every, rec_count, status, rows, kind, x_static, inv_scale, low, high, action,
            v_prev, const, settings, weights, ds, yq_count, lift_count, k, max_steps, obs,
-           info, reward, code):
+           info, reward, code, work):
     """Wagon ``i`` of :func:`control_step`."""
-    box_acc = np.zeros(_N_WS)
+    wk = work[i]  # the wagon's buffers (sim/batch.py WORK_BLOCKS)
+    stages = wk[W_STAGES:W_STAGES + 5 * _N_STATE].reshape((5, _N_STATE))
+    rec_row = wk[W_REC_ROW:W_REC_ROW + _N_OUT]
+    xdot = wk[W_XDOT:W_XDOT + _N_STATE]
+    gbuf = wk[W_GBUF:W_GBUF + N_POINTS * N_FIELDS].reshape((N_POINTS, N_FIELDS))
+    tbuf = wk[W_TBUF:W_TBUF + _N_TB * N_TK].reshape((_N_TB, N_TK))
+    sbuf = wk[W_SBUF:W_SBUF + _N_SBUF]
+    box_acc = wk[W_BOX_ACC:W_BOX_ACC + _N_WS]
+    for j in range(_N_WS):
+        box_acc[j] = 0.0
     xi, rowi = x[i], rows[i]
+    ft = creep_force_nodes(creep[i])
     if mode == STEP:
-        st = integrate(xi, clock[i], n_sub, dt, P[i], mem[i], geo[i], creep[i], track[i],
-                       cmd[i], rec[i], rec_every, rec_count[i])
+        st = integrate_steps(xi, clock[i], n_sub, dt, P[i], mem[i], geo[i], creep[i], ft,
+                             track[i], cmd[i], rec[i], rec_every, rec_count[i], stages,
+                             rec_row, gbuf, tbuf, sbuf)
         status[i] = st
         k[i] += 1
         if st != 0:  # numerical failure: no sample; the last observation stays
@@ -71,8 +97,8 @@ def _wagon(i, mode, n_sub, dt, period, x, clock, P, mem, geo, creep, track, cmd,
                 info[i, j] = np.nan if j >= I_DIAG else 0.0
             code[i] = NUMERICAL
         else:
-            measure_one(xi, clock[i, 0], clock[i, 1], P[i], mem[i], geo[i], creep[i],
-                        track[i], cmd[i], rowi)
+            measure_one(xi, clock[i, 0], clock[i, 1], P[i], mem[i], geo[i], creep[i], ft,
+                        track[i], cmd[i], rowi, xdot, gbuf, tbuf, sbuf)
             for w in range(_N_WS):
                 v = xi[_WS_VY[w]]
                 box_acc[w] = (v - v_prev[i, w]) / period
@@ -88,8 +114,8 @@ def _wagon(i, mode, n_sub, dt, period, x, clock, P, mem, geo, creep, track, cmd,
         reward[i] = wagon_reward(weights, info[i, :N_TERMS])
     else:  # MEASURE: the reset sample (command and box accelerations zero)
         status[i] = 0
-        measure_one(xi, clock[i, 0], clock[i, 1], P[i], mem[i], geo[i], creep[i], track[i],
-                    cmd[i], rowi)
+        measure_one(xi, clock[i, 0], clock[i, 1], P[i], mem[i], geo[i], creep[i], ft,
+                    track[i], cmd[i], rowi, xdot, gbuf, tbuf, sbuf)
         observe(kind, rowi, xi, box_acc, x_static[i], inv_scale[i], P[i], action[i], low,
                 high, obs[i])
     info[i, I_TIME] = clock[i, 0]
@@ -101,7 +127,7 @@ def _wagon(i, mode, n_sub, dt, period, x, clock, P, mem, geo, creep, track, cmd,
 def control_step(mode, n_sub, dt, period, x, clock, P, mem, geo, creep, track, cmd, rec,
                  rec_every, rec_count, status, rows, kind, x_static, inv_scale, low, high,
                  action, v_prev, const, settings, weights, ds, yq_count, lift_count, k,
-                 max_steps, obs, info, reward, code):
+                 max_steps, obs, info, reward, code, work):
     """Advance, measure and evaluate every wagon with ``mode[i] != SKIP`` (in parallel).
 
     Physics (N, ...) arrays as ``sim/batch.py``; ``cmd`` the commands the actuators get,
@@ -110,7 +136,9 @@ def control_step(mode, n_sub, dt, period, x, clock, P, mem, geo, creep, track, c
     x_static, inv_scale, bounds low/high, v_prev (N, N_WS) the wheelset lateral velocities
     of the last sample. Reward and checks: const (N, N_CONST), settings, weights (rewards.py),
     ds (N,) distance per control step, yq_count/lift_count (N, N_WHEEL), k (N,) steps taken,
-    max_steps (N,). Written: status, rows, obs (float32), info (N, N_INFO), reward, code.
+    max_steps (N,); work (N, N_WORK) the wagons' buffers (``sim/batch.py``; a new episode
+    starts from a zeroed row). Written: status, rows, obs (float32), info (N, N_INFO),
+    reward, code.
     """
     for ii in prange(x.shape[0]):
         i = np.int64(ii)  # prange indices are unsigned; typed-list getitem wants int64
@@ -118,18 +146,18 @@ def control_step(mode, n_sub, dt, period, x, clock, P, mem, geo, creep, track, c
             _wagon(i, mode[i], n_sub, dt, period, x, clock, P, mem, geo, creep, track, cmd,
                    rec, rec_every, rec_count, status, rows, kind, x_static, inv_scale, low,
                    high, action, v_prev, const, settings, weights, ds, yq_count, lift_count,
-                   k, max_steps, obs, info, reward, code)
+                   k, max_steps, obs, info, reward, code, work)
 
 
 @njit(cache=True, error_model="numpy")
 def control_step_serial(mode, n_sub, dt, period, x, clock, P, mem, geo, creep, track, cmd,
                         rec, rec_every, rec_count, status, rows, kind, x_static, inv_scale,
                         low, high, action, v_prev, const, settings, weights, ds, yq_count,
-                        lift_count, k, max_steps, obs, info, reward, code):
+                        lift_count, k, max_steps, obs, info, reward, code, work):
     """:func:`control_step` on the calling thread (the single env: no thread pool)."""
     for i in range(x.shape[0]):
         if mode[i] != SKIP:
             _wagon(i, mode[i], n_sub, dt, period, x, clock, P, mem, geo, creep, track, cmd,
                    rec, rec_every, rec_count, status, rows, kind, x_static, inv_scale, low,
                    high, action, v_prev, const, settings, weights, ds, yq_count, lift_count,
-                   k, max_steps, obs, info, reward, code)
+                   k, max_steps, obs, info, reward, code, work)
