@@ -26,11 +26,14 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from wagon_env.envs import fused
-from wagon_env.envs.core import INFO_DIAGNOSTICS, INFO_HEAD, DampingCore
+from wagon_env.envs.core import INFO_DIAGNOSTICS, INFO_HEAD, INFO_TEXT, DampingCore
 from wagon_env.envs.inputs import check_options
 from wagon_env.envs.rewards import REASONS
 
 _REASONS = np.array(REASONS, dtype=object)
+#: the keys of a step's ``infos`` in order, and their mask keys
+_INFO_KEYS = (*INFO_HEAD, *INFO_TEXT, *INFO_DIAGNOSTICS)
+_MASK_KEYS = tuple("_" + k for k in _INFO_KEYS)
 _FROM_CORE = ("preset", "factory", "model", "reward_weights", "control_period", "n_substeps",
               "observation", "dt", "full", "observation_names", "observation_structure",
               "action_names", "realism_spec")
@@ -164,33 +167,29 @@ class WagonDampingVectorEnv(VectorEnv):
         return obs, rewards, terminated, truncated, infos
 
     def _step_info(self, ids: np.ndarray, clipped: np.ndarray) -> dict[str, Any]:
-        """The step ``infos`` of the members ``ids`` (Gymnasium's per-key arrays + masks)."""
+        """The step ``infos`` of the members ``ids`` (Gymnasium's per-key arrays + masks;
+        each key's values and mask are rows of one array, so they are independent)."""
         core, n = self.core, self.num_envs
-        mask = np.zeros(n, dtype=bool)
-        mask[ids] = True
-        cols = np.zeros((fused.N_INFO, n))
-        cols[:, ids] = core.info[ids].T
-        out: dict[str, Any] = {}
-
-        def put(key: str, values: np.ndarray) -> None:
-            out[key] = values
-            out["_" + key] = mask.copy()
-
-        for j, key in enumerate(INFO_HEAD):
-            put(key, cols[j])
-        reasons = np.full(n, None, object)
-        reasons[ids] = _REASONS[core.code[ids]]
-        put("termination_reason", reasons)
-        fail = np.full(n, None, object)
-        fail[ids] = ""
-        for i, text in core.failures.items():
-            fail[i] = text
-        put("failure", fail)
+        all_ids = ids.size == n
+        masks = np.zeros((len(_INFO_KEYS), n), dtype=bool)
+        masks[:, ids] = True
+        if all_ids:
+            cols = core.info.T.copy()
+        else:
+            cols = np.zeros((fused.N_INFO, n))
+            cols[:, ids] = core.info[ids].T
+        text = np.full((2, n), None, object)
+        text[0, ids] = _REASONS[core.code[ids]]
+        text[1, ids] = ""
+        for i, message in core.failures.items():
+            text[1, i] = message
         flags = np.zeros(n, dtype=bool)
         flags[ids] = clipped
-        put("action_clipped", flags)
-        for j, key in enumerate(INFO_DIAGNOSTICS, start=fused.I_DIAG):
-            put(key, cols[j])
+        values = [*cols[:fused.I_DIAG], text[0], text[1], flags, *cols[fused.I_DIAG:]]
+        out: dict[str, Any] = {}
+        for key, mask_key, value, mask in zip(_INFO_KEYS, _MASK_KEYS, values, masks):
+            out[key] = value
+            out[mask_key] = mask
         return out
 
     def close_extras(self, **kwargs: Any) -> None:
