@@ -165,3 +165,59 @@ def test_uic519_e1_from_profiles(data_dir):
             break
         lam = equivalent_conicity(y_ref, dr, amp * 1e-3)
         assert lower <= lam <= upper, (amp, lam)
+
+
+def _lookup_reference(geo, side, dy, droll):
+    """The bilinear lookup written out plainly (the formula before the per-field form)."""
+    if side < 0:
+        dy, droll, off = -dy, -droll, int(geo[g.H_OFF_RIGHT])
+    else:
+        off = int(geo[g.H_OFF_LEFT])
+    ndy, nro = int(geo[g.H_NDY]), int(geo[g.H_NROLL])
+    u = min(max((dy - geo[g.H_DY0]) / geo[g.H_DDY], 0.0), ndy - 1.0)
+    v = min(max((droll - geo[g.H_ROLL0]) / geo[g.H_DROLL], 0.0), nro - 1.0)
+    i, j = min(int(u), ndy - 2), min(int(v), nro - 2)
+    tu, tv = u - i, v - j
+    w = ((1.0 - tu) * (1.0 - tv), (1.0 - tu) * tv, tu * (1.0 - tv), tu * tv)
+    si, sj = nro * N_POINTS * N_FIELDS, N_POINTS * N_FIELDS
+    b00 = off + i * si + j * sj
+    out = np.zeros((N_POINTS, N_FIELDS))
+    for k in range(N_POINTS):
+        wsum = 0.0
+        for n, b in enumerate((b00, b00 + sj, b00 + si, b00 + si + sj)):
+            b += k * N_FIELDS
+            if w[n] == 0.0 or geo[b + G_VALID] < 0.5:
+                continue
+            wsum += w[n]
+            for f in range(N_FIELDS):
+                out[k, f] += w[n] * geo[b + f]
+        out[k] = 0.0 if wsum <= 0.999999 else out[k]
+        out[k, G_VALID] = 1.0 if wsum > 0.999999 else 0.0
+    return out
+
+
+def test_lookup_and_per_field_reads_equal_the_plain_formula_bit_for_bit(ref_model):
+    """wheel_contact_geometry and the kernel's per-field reads (contact_cell, point_weights,
+    point_field) give exactly the floats of the plain bilinear formula, also on node lines,
+    at the edges of the flange region and outside the table."""
+    geo = ref_model.geo
+    rng = np.random.default_rng(7)
+    dys = np.concatenate([rng.uniform(-0.03, 0.03, 300), geo[g.H_DY0] + geo[g.H_DDY]
+                          * rng.integers(0, int(geo[g.H_NDY]), 40)])
+    rolls = np.concatenate([rng.uniform(-0.02, 0.02, 300), geo[g.H_ROLL0] + geo[g.H_DROLL]
+                            * rng.integers(0, int(geo[g.H_NROLL]), 40)])
+    n_flange = 0
+    for dy, droll in zip(dys, rolls):
+        for side in (1, -1):
+            ref = _lookup_reference(geo, side, dy, droll)
+            _, out = _lookup(ref_model, side, dy, droll)
+            np.testing.assert_array_equal(out, ref)
+            base, w, _ = g.contact_cell(geo, float(side), dy, droll)
+            for k in range(N_POINTS):
+                wk, valid = g.point_weights(geo, base, w, k)
+                assert valid == (ref[k, G_VALID] == 1.0)
+                n_flange += k == 1 and valid
+                if valid:
+                    assert [g.point_field(geo, base, wk, k, f) for f in range(G_VALID)] == \
+                        list(ref[k, :G_VALID])
+    assert 0 < n_flange < 2 * dys.size  # both valid and invalid flange points were covered

@@ -256,13 +256,17 @@ def _rigid_roll(ys_grid, wyl, wzl, rnl, bl, wyr, wzr, rnr, br, h0, ryl0, rdyl, r
 
 
 # --- run-time lookup -------------------------------------------------------------------------
-@njit(cache=True, error_model="numpy", inline="always")
-def wheel_contact_geometry(geo, side, dy, droll, out):
-    """Contact geometry of one wheel, bilinear in (dy, droll); fills ``out[N_POINTS, N_FIELDS]``.
+N_CORNERS = 4  # bilinear cell: (i, j), (i, j+1), (i+1, j), (i+1, j+1)
+VALID_WEIGHT = 0.999999  # a point is valid where its valid corners carry (almost) all weight
 
-    ``dy = y_wheelset - y_rail(side)`` [m], ``droll = phi_wheelset - phi_rail`` [rad],
-    ``side`` = +1 left, -1 right (mirrored lookup). Returns STATUS_OK (0) or STATUS_CLAMPED (1)
-    when (dy, droll) lies outside the table (values then belong to the clamped edge).
+
+@njit(cache=True, error_model="numpy", inline="always")
+def contact_cell(geo, side, dy, droll):
+    """Table cell of one wheel at (dy, droll): (corner offsets, corner weights, status).
+
+    ``side`` = +1 left, -1 right (mirrored lookup). Offsets are those of point 0 (point ``k``
+    adds ``k N_FIELDS``); status STATUS_OK, or STATUS_CLAMPED outside the table (the cell is
+    then the clamped edge). Tuples: no heap allocation in the time loop.
     """
     if side < 0:
         dy = -dy
@@ -272,7 +276,6 @@ def wheel_contact_geometry(geo, side, dy, droll, out):
         off = int(geo[H_OFF_LEFT])
     ndy = int(geo[H_NDY])
     nro = int(geo[H_NROLL])
-    nf = N_FIELDS
     status = STATUS_OK
     u = (dy - geo[H_DY0]) / geo[H_DDY]
     if u < 0.0:
@@ -296,29 +299,59 @@ def wheel_contact_geometry(geo, side, dy, droll, out):
         j = nro - 2
     tu = u - i
     tv = v - j
-    # corner weights and offsets as tuples: no heap allocation in the time loop
     w = ((1.0 - tu) * (1.0 - tv), (1.0 - tu) * tv, tu * (1.0 - tv), tu * tv)
-    stride_i = nro * N_POINTS * nf
-    stride_j = N_POINTS * nf
+    stride_i = nro * N_POINTS * N_FIELDS
+    stride_j = N_POINTS * N_FIELDS
     b00 = off + i * stride_i + j * stride_j
-    base = (b00, b00 + stride_j, b00 + stride_i, b00 + stride_i + stride_j)
-    for f in range(nf):
-        out[0, f] = 0.0
-        out[1, f] = 0.0
+    return (b00, b00 + stride_j, b00 + stride_i, b00 + stride_i + stride_j), w, status
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def point_weights(geo, base, w, k):
+    """Corner weights of point ``k`` of a :func:`contact_cell` (0 where a node lacks the
+    point) and whether the point is valid (its region faces the rail at every corner that
+    carries weight)."""
+    o = k * N_FIELDS + G_VALID
+    w0 = w[0] if w[0] != 0.0 and not geo[base[0] + o] < 0.5 else 0.0
+    w1 = w[1] if w[1] != 0.0 and not geo[base[1] + o] < 0.5 else 0.0
+    w2 = w[2] if w[2] != 0.0 and not geo[base[2] + o] < 0.5 else 0.0
+    w3 = w[3] if w[3] != 0.0 and not geo[base[3] + o] < 0.5 else 0.0
+    wk = (w0, w1, w2, w3)
+    wsum = 0.0
+    for n in range(N_CORNERS):
+        if wk[n] != 0.0:
+            wsum += wk[n]
+    return wk, wsum > VALID_WEIGHT
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def point_field(geo, base, wk, k, f):
+    """Field ``f`` (G_*) of point ``k``, bilinear with the weights of :func:`point_weights`."""
+    o = k * N_FIELDS + f
+    acc = 0.0
+    for n in range(N_CORNERS):
+        if wk[n] != 0.0:
+            acc += wk[n] * geo[base[n] + o]
+    return acc
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def wheel_contact_geometry(geo, side, dy, droll, out):
+    """Contact geometry of one wheel, bilinear in (dy, droll); fills ``out[N_POINTS, N_FIELDS]``.
+
+    ``dy = y_wheelset - y_rail(side)`` [m], ``droll = phi_wheelset - phi_rail`` [rad],
+    ``side`` = +1 left, -1 right (mirrored lookup). Returns STATUS_OK (0) or STATUS_CLAMPED (1)
+    when (dy, droll) lies outside the table (values then belong to the clamped edge). A point
+    whose region does not face the rail at every weighted corner is all zeros (no contact).
+    The kernel reads single fields with :func:`point_field` instead (same floats).
+    """
+    base, w, status = contact_cell(geo, side, dy, droll)
     for k in range(N_POINTS):
-        wsum = 0.0
-        for n in range(4):
-            b = base[n] + k * nf
-            if w[n] == 0.0 or geo[b + G_VALID] < 0.5:
-                continue
-            wsum += w[n]
-            for f in range(nf):
-                out[k, f] += w[n] * geo[b + f]
-        if wsum > 0.999999:
+        wk, valid = point_weights(geo, base, w, k)
+        for f in range(N_FIELDS):
+            out[k, f] = point_field(geo, base, wk, k, f) if valid else 0.0
+        if valid:
             out[k, G_VALID] = 1.0
-        else:  # the region does not face the rail at every corner: no contact there
-            for f in range(nf):
-                out[k, f] = 0.0
     return status
 
 

@@ -36,12 +36,13 @@ from wagon_env.contact.geometry import (
     G_GAP,
     G_KHERTZ,
     G_RADIUS,
-    G_VALID,
     G_YW,
     N_FIELDS,
     N_POINTS,
     STATUS_OK,
-    wheel_contact_geometry,
+    contact_cell,
+    point_field,
+    point_weights,
 )
 from wagon_env.sim import outputs as O
 from wagon_env.sim import scratch as S
@@ -154,6 +155,8 @@ HO0 = S.HO0
 
 # status codes of the integrator
 OK, NONFINITE, RUNAWAY = 0, 1, 2
+# rad: |contact angle| below this has cos > 0.07 (a point with dv <= 0 is not in contact)
+ANGLE_COS_POSITIVE = 1.5
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -229,7 +232,8 @@ def apparent_forces_wheelset(w, P, tbuf, xdot):
 def wheel_rail_contact(w, side, x, P, tbuf, geo, creep, ft, xdot, gbuf, rec, record):
     """Normal and creep forces of wheel ``2 w + side`` (all its contact points) on the
     wheelset and the rail (thesis sec. 3.4); ``ft`` = ``creep_force_nodes(creep)``. Returns
-    RUNAWAY if the wheel left the lateral limit or the geometry table, else OK."""
+    RUNAWAY if the wheel left the lateral limit or the geometry table, else OK. The geometry
+    is read field by field from the table (``gbuf`` is not used; kept for the signature)."""
     V = P[p.SPEED]
     static = P[p.STATIC] > 0.5
     rigid_track = P[p.TR_RIGID] > 0.5
@@ -259,27 +263,37 @@ def wheel_rail_contact(w, side, x, P, tbuf, geo, creep, ft, xdot, gbuf, rec, rec
     dy = yw - y_r
     if abs(dy) > P[p.MAX_LAT]:
         status = RUNAWAY
-    if wheel_contact_geometry(geo, sg, dy, phw, gbuf) != STATUS_OK:
+    base, wgt, cell_status = contact_cell(geo, sg, dy, phw)
+    if cell_status != STATUS_OK:
         status = RUNAWAY
     y_sum = 0.0
     q_sum = 0.0
     e_sum = 0.0
     for k in range(N_POINTS):
-        if gbuf[k, G_VALID] < 0.5:
+        # fields are interpolated as they are needed: a point out of contact costs its gap
+        # and angle only (same floats as wheel_contact_geometry)
+        wk, valid = point_weights(geo, base, wgt, k)
+        if not valid:
             continue
-        gam = gbuf[k, G_ANGLE]
+        gam = point_field(geo, base, wk, k, G_ANGLE)
+        dv = z_r - zw - point_field(geo, base, wk, k, G_GAP)
+        # cos(gam) > 0 here, so dn = dv cos(gam) <= 0: no contact, no sine and cosine
+        if dv <= 0.0 and abs(gam) < ANGLE_COS_POSITIVE:
+            if record and k == 0:
+                rec[O.O_CREEPX + wheel] = 0.0
+                rec[O.O_CREEPY + wheel] = 0.0
+            continue
         cg = math.cos(gam)
         sgam = math.sin(gam)
-        dv = z_r - zw - gbuf[k, G_GAP]
         dn = dv * cg
         if dn <= 0.0:
             if record and k == 0:
                 rec[O.O_CREEPX + wheel] = 0.0
                 rec[O.O_CREEPY + wheel] = 0.0
             continue
-        nf = gbuf[k, G_KHERTZ] * dn * math.sqrt(dn)
-        r = gbuf[k, G_RADIUS]
-        yc_w = gbuf[k, G_YW]
+        nf = point_field(geo, base, wk, k, G_KHERTZ) * dn * math.sqrt(dn)
+        r = point_field(geo, base, wk, k, G_RADIUS)
+        yc_w = point_field(geo, base, wk, k, G_YW)
         fx = 0.0
         fy = 0.0
         mz = 0.0
@@ -294,8 +308,8 @@ def wheel_rail_contact(w, side, x, P, tbuf, geo, creep, ft, xdot, gbuf, rec, rec
             eta = (vy * cg + sg * vz * sgam) / V
             spin = (-sg * omega * sgam + (vpsw + V * kap) * cg) / V
             n13 = nf ** (1.0 / 3.0)
-            ca = gbuf[k, G_ACOEF] * n13
-            cb = gbuf[k, G_BCOEF] * n13
+            ca = point_field(geo, base, wk, k, G_ACOEF) * n13
+            cb = point_field(geo, base, wk, k, G_BCOEF) * n13
             fx, fy, mz = creep_forces_at(creep, ft, ca, cb, nf, xi, eta, spin, P[p.MU],
                                          P[p.G_SHEAR], P[p.KALKER_RED])
         # force on the wheel in track axes
