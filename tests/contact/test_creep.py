@@ -1,6 +1,7 @@
 """Kalker coefficients, FASTSIM and the normalised creep-force table."""
 
 import itertools
+import math
 
 import numpy as np
 import pytest
@@ -110,3 +111,66 @@ def test_table_forces_si_and_saturation_outside(creep_table):
         assert out[0] * xi <= 1e-9 and out[1] * eta <= 1e-9
     creep_forces(creep_table, a, b, 0.0, 0.01, 0.0, 0.0, mu, G, out)
     assert np.all(out == 0.0)
+
+
+def _grid_pos_reference(x, c, umax, n, half):
+    """Cell and weight on a mapped axis, written out plainly (no precomputed nodes)."""
+    u0, du = (0.0, umax / (n - 1)) if half else (-umax, 2.0 * umax / (n - 1))
+    v = min(max((x / (c + abs(x)) - u0) / du, 0.0), n - 1.000001)
+    i = int(v)
+    ua = u0 + i * du
+    ub = ua + du
+    xa, xb = c * ua / (1.0 - abs(ua)), c * ub / (1.0 - abs(ub))
+    return i, min(max((x - xa) / (xb - xa), 0.0), 1.0)
+
+
+def _lookup_reference(creep, ab, xi_n, eta_n, phi_n):
+    """The 4-D multilinear table lookup with its symmetries and saturation, in plain Python
+    (the formula the numba lookup must reproduce float for float)."""
+    from wagon_env.contact import creep as C
+
+    ft = creep[int(creep[C.C_OFF_F]):].view(np.float32)
+    n, nph, nab = int(creep[C.C_NXI]), int(creep[C.C_NPHI]), int(creep[C.C_NAB])
+    sx, sy = (-1.0 if xi_n < 0.0 else 1.0), (-1.0 if eta_n < 0.0 else 1.0)
+    xi_n, eta_n, phi_n = abs(xi_n), abs(eta_n), (-phi_n if eta_n < 0.0 else phi_n)
+    m, w = max(xi_n, eta_n), 1.0
+    if m > creep[C_RXI]:
+        w = creep[C_RXI] / m
+        xi_n, eta_n = xi_n * w, eta_n * w
+    i, ti = _grid_pos_reference(xi_n, creep[C.C_CXI], creep[C.C_UXI], n, True)
+    j, tj = _grid_pos_reference(eta_n, creep[C.C_CXI], creep[C.C_UXI], n, True)
+    phi_t = min(max(phi_n * np.sqrt(1.0 + 1.0 / (ab * ab)), -creep[C_RPHI]), creep[C_RPHI])
+    k, tk = _grid_pos_reference(phi_t, creep[C.C_CPHI], creep[C.C_UPHI], nph, False)
+    v = min(max((math.log(ab) - creep[C.C_LAB0]) / creep[C.C_DLAB], 0.0), nab - 1.000001)
+    la = int(v)
+    tl = v - la
+    s_ab, f = 3 * nab, [0.0, 0.0, 0.0]
+    s_ph = nph * s_ab
+    s_eta = n * s_ph
+    for di, dj, dk, dl in itertools.product((0, 1), repeat=4):
+        wl = (ti if di else 1.0 - ti) * (tj if dj else 1.0 - tj)
+        wl = wl * (tk if dk else 1.0 - tk) * (tl if dl else 1.0 - tl)
+        o = (i + di) * s_eta + (j + dj) * s_ph + (k + dk) * s_ab + (la + dl) * 3
+        for c in range(3):
+            f[c] += wl * float(ft[o + c])
+    if w < 1.0:
+        h = np.sqrt(xi_n * xi_n + eta_n * eta_n)
+        f = [w * f[0] - (1.0 - w) * xi_n / h, w * f[1] - (1.0 - w) * eta_n / h, w * f[2]]
+    return sx * f[0], sy * f[1], sy * f[2]
+
+
+def test_table_lookup_equals_the_plain_formula_bit_for_bit(creep_table):
+    """The numba lookup (unsigned offsets, node coordinates however obtained) returns exactly
+    the floats of the plain formula: inside, on node lines, saturated, both signs."""
+    from wagon_env.contact.creep import table_axes
+
+    axes = table_axes(creep_table)
+    rng = np.random.default_rng(11)
+    pts = [(np.exp(rng.uniform(-2.6, 2.6)), *(rng.standard_cauchy(3) * rng.choice(
+        [1e-3, 0.1, 1.0, 10.0], 3))) for _ in range(400)]
+    pts += [(axes["a_over_b"][rng.integers(23)], rng.choice(axes["xi_n"]),
+             -rng.choice(axes["eta_n"]), rng.choice(axes["phi_n"])) for _ in range(40)]
+    out3 = np.zeros(3)
+    for ab, xi_n, eta_n, phi_n in pts:
+        creep_table_normalised(creep_table, ab, xi_n, eta_n, phi_n, out3)
+        assert tuple(out3) == _lookup_reference(creep_table, ab, xi_n, eta_n, phi_n)

@@ -55,6 +55,10 @@ C_RPHI = 18
 C_SIZE = 24
 CREEP_VERSION = 2.0  # 2: forces stored as float32 pairs packed in the float64 array
 
+# unsigned offsets: numba indexes an array with an unsigned integer without the code that
+# wraps negative indices around (about a tenth of the table lookup); all offsets are >= 0
+_U1, _U2, _U3, _U4, _U5 = (np.uint64(k) for k in range(1, 6))
+
 DEFAULT_NX = 20  # FASTSIM elements per strip
 DEFAULT_NY = 20  # FASTSIM strips
 
@@ -232,10 +236,10 @@ def kalker_from_log(creep, lab):
         u = n - 1.000001
     i = int(u)
     t = u - i
-    o = int(creep[C_OFF_KC]) + 3 * i
-    return ((1.0 - t) * creep[o] + t * creep[o + 3],
-            (1.0 - t) * creep[o + 1] + t * creep[o + 4],
-            (1.0 - t) * creep[o + 2] + t * creep[o + 5])
+    o = np.uint64(int(creep[C_OFF_KC]) + 3 * i)  # unsigned: no negative-index wraparound
+    return ((1.0 - t) * creep[o] + t * creep[o + _U3],
+            (1.0 - t) * creep[o + _U1] + t * creep[o + _U4],
+            (1.0 - t) * creep[o + _U2] + t * creep[o + _U5])
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -331,10 +335,10 @@ def creep_table_lookup(creep, ft, ab, lab, xi_n, eta_n, phi_n):
                 wk = wj * (tk if dk else 1.0 - tk)
                 for dl in range(2):
                     wl = wk * (tl if dl else 1.0 - tl)
-                    o = base + di * s_eta + dj * s_ph + dk * s_ab + dl * s3
+                    o = np.uint64(base + di * s_eta + dj * s_ph + dk * s_ab + dl * s3)
                     f0 += wl * ft[o]
-                    f1 += wl * ft[o + 1]
-                    f2 += wl * ft[o + 2]
+                    f1 += wl * ft[o + _U1]
+                    f2 += wl * ft[o + _U2]
     if w < 1.0:
         h = np.sqrt(xi_n * xi_n + eta_n * eta_n)  # scaled creepage, direction unchanged
         f0 = w * f0 - (1.0 - w) * xi_n / h

@@ -312,10 +312,10 @@ def point_weights(geo, base, w, k):
     point) and whether the point is valid (its region faces the rail at every corner that
     carries weight)."""
     o = k * N_FIELDS + G_VALID
-    w0 = w[0] if w[0] != 0.0 and not geo[base[0] + o] < 0.5 else 0.0
-    w1 = w[1] if w[1] != 0.0 and not geo[base[1] + o] < 0.5 else 0.0
-    w2 = w[2] if w[2] != 0.0 and not geo[base[2] + o] < 0.5 else 0.0
-    w3 = w[3] if w[3] != 0.0 and not geo[base[3] + o] < 0.5 else 0.0
+    w0 = w[0] if w[0] != 0.0 and not geo[np.uint64(base[0] + o)] < 0.5 else 0.0
+    w1 = w[1] if w[1] != 0.0 and not geo[np.uint64(base[1] + o)] < 0.5 else 0.0
+    w2 = w[2] if w[2] != 0.0 and not geo[np.uint64(base[2] + o)] < 0.5 else 0.0
+    w3 = w[3] if w[3] != 0.0 and not geo[np.uint64(base[3] + o)] < 0.5 else 0.0
     wk = (w0, w1, w2, w3)
     wsum = 0.0
     for n in range(N_CORNERS):
@@ -330,8 +330,8 @@ def point_field(geo, base, wk, k, f):
     o = k * N_FIELDS + f
     acc = 0.0
     for n in range(N_CORNERS):
-        if wk[n] != 0.0:
-            acc += wk[n] * geo[base[n] + o]
+        if wk[n] != 0.0:  # unsigned offset: no negative-index wraparound code
+            acc += wk[n] * geo[np.uint64(base[n] + o)]
     return acc
 
 
