@@ -159,18 +159,53 @@ def _lookup_reference(creep, ab, xi_n, eta_n, phi_n):
     return sx * f[0], sy * f[1], sy * f[2]
 
 
-def test_table_lookup_equals_the_plain_formula_bit_for_bit(creep_table):
-    """The numba lookup (unsigned offsets, node coordinates however obtained) returns exactly
-    the floats of the plain formula: inside, on node lines, saturated, both signs."""
+@pytest.fixture(scope="module")
+def small_grid_table():
+    from wagon_env.contact.creep import build_creep_table, table_grid
+
+    return build_creep_table(grid=table_grid(n_xi=6, n_phi=9, n_ab=3), nx=4, ny=4)
+
+
+@pytest.mark.parametrize("which", ["default grid", "other grid"])
+def test_table_lookup_equals_the_plain_formula_bit_for_bit(which, creep_table,
+                                                           small_grid_table):
+    """The numba lookup (unsigned offsets; node coordinates tabulated for the default grid,
+    computed for any other) returns exactly the floats of the plain formula: inside, on node
+    lines, saturated, both signs."""
     from wagon_env.contact.creep import table_axes
 
-    axes = table_axes(creep_table)
+    tab = creep_table if which == "default grid" else small_grid_table
+    axes = table_axes(tab)
     rng = np.random.default_rng(11)
     pts = [(np.exp(rng.uniform(-2.6, 2.6)), *(rng.standard_cauchy(3) * rng.choice(
         [1e-3, 0.1, 1.0, 10.0], 3))) for _ in range(400)]
-    pts += [(axes["a_over_b"][rng.integers(23)], rng.choice(axes["xi_n"]),
+    pts += [(rng.choice(axes["a_over_b"]), rng.choice(axes["xi_n"]),
              -rng.choice(axes["eta_n"]), rng.choice(axes["phi_n"])) for _ in range(40)]
     out3 = np.zeros(3)
     for ab, xi_n, eta_n, phi_n in pts:
-        creep_table_normalised(creep_table, ab, xi_n, eta_n, phi_n, out3)
-        assert tuple(out3) == _lookup_reference(creep_table, ab, xi_n, eta_n, phi_n)
+        creep_table_normalised(tab, ab, xi_n, eta_n, phi_n, out3)
+        assert tuple(out3) == _lookup_reference(tab, ab, xi_n, eta_n, phi_n)
+
+
+def test_tabulated_axis_nodes_are_the_computed_ones(creep_table):
+    """The compile-time node tables belong to the default grid's header and hold the floats
+    the lookup would compute (cell node x_a and width x_b - x_a)."""
+    from wagon_env.contact import creep as C
+
+    for n_slot, c_slot, u_slot, half, want in (
+            (C.C_NXI, C.C_CXI, C.C_UXI, True, (C.XI_AXIS_N, C.XI_AXIS_C, C.XI_AXIS_UMAX)),
+            (C.C_NPHI, C.C_CPHI, C.C_UPHI, False,
+             (C.PHI_AXIS_N, C.PHI_AXIS_C, C.PHI_AXIS_UMAX))):
+        n, c, umax = int(creep_table[n_slot]), creep_table[c_slot], creep_table[u_slot]
+        assert (n, c, umax) == want
+        xa, width = C.axis_nodes(n, c, umax, half)
+        nodes_a, nodes_d = (C.XI_NODES_A, C.XI_NODES_D) if half else (C.PHI_NODES_A,
+                                                                       C.PHI_NODES_D)
+        np.testing.assert_array_equal(xa, nodes_a)
+        np.testing.assert_array_equal(width, nodes_d)
+        u0, du = (0.0, umax / (n - 1)) if half else (-umax, 2.0 * umax / (n - 1))
+        for i in range(n - 1):
+            ua = u0 + i * du
+            ub = ua + du
+            x_a = c * ua / (1.0 - abs(ua))
+            assert (xa[i], width[i]) == (x_a, c * ub / (1.0 - abs(ub)) - x_a)

@@ -242,9 +242,36 @@ def kalker_from_log(creep, lab):
             (1.0 - t) * creep[o + _U2] + t * creep[o + _U5])
 
 
+def axis_nodes(n: int, c: float, umax: float, half: bool) -> tuple[np.ndarray, np.ndarray]:
+    """Lower node ``x_a`` and width ``x_b - x_a`` of every cell of a mapped table axis, with
+    the floats :func:`_grid_pos` computes them from (``u_a = u0 + i du``, ``u_b = u_a + du``)."""
+    u0, du = (0.0, umax / (n - 1)) if half else (-umax, 2.0 * umax / (n - 1))
+    ua = u0 + np.arange(n - 1) * du
+    ub = ua + du
+    xa = c * ua / (1.0 - np.abs(ua))
+    return xa, c * ub / (1.0 - np.abs(ub)) - xa
+
+
+def _default_axes() -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """(n, c, u_max) of the xi_n/eta_n and the spin axis of the default grid."""
+    g = table_grid()
+    xi = (g["n_xi"], g["c_xi"], _axis(g["n_xi"], g["r_xi"], g["c_xi"], half=True)[2])
+    phi = (g["n_phi"], g["c_phi"], _axis(g["n_phi"], g["r_phi"], g["c_phi"])[2])
+    return xi, phi
+
+
+# node coordinates of the default grid (every shipped contact model uses it) as compile-time
+# constants: two divisions less per axis and lookup; a table with another grid computes them
+(XI_AXIS_N, XI_AXIS_C, XI_AXIS_UMAX), (PHI_AXIS_N, PHI_AXIS_C, PHI_AXIS_UMAX) = _default_axes()
+XI_NODES_A, XI_NODES_D = axis_nodes(XI_AXIS_N, XI_AXIS_C, XI_AXIS_UMAX, True)
+PHI_NODES_A, PHI_NODES_D = axis_nodes(PHI_AXIS_N, PHI_AXIS_C, PHI_AXIS_UMAX, False)
+
+
 @njit(cache=True, error_model="numpy", inline="always")
-def _grid_pos(x, c, umax, n, half):
-    """Cell index from the mapped coordinate u = x/(c+|x|); weight linear in x itself."""
+def _grid_pos(x, c, umax, n, half, nodes_a, nodes_d, tabulated):
+    """Cell index from the mapped coordinate u = x/(c+|x|); weight linear in x itself.
+    ``tabulated``: the cell's node and width from ``nodes_a``, ``nodes_d`` (:func:`axis_nodes`
+    of this axis), else computed (same floats)."""
     u = x / (c + abs(x))
     if half:
         u0 = 0.0
@@ -258,11 +285,15 @@ def _grid_pos(x, c, umax, n, half):
     if v > n - 1.000001:
         v = n - 1.000001
     i = int(v)
-    ua = u0 + i * du
-    ub = ua + du
-    xa = c * ua / (1.0 - abs(ua))
-    xb = c * ub / (1.0 - abs(ub))
-    t = (x - xa) / (xb - xa)
+    if tabulated:
+        xa = nodes_a[np.uint64(i)]
+        width = nodes_d[np.uint64(i)]
+    else:
+        ua = u0 + i * du
+        ub = ua + du
+        xa = c * ua / (1.0 - abs(ua))
+        width = c * ub / (1.0 - abs(ub)) - xa
+    t = (x - xa) / width
     if t < 0.0:
         t = 0.0
     if t > 1.0:
@@ -303,15 +334,21 @@ def creep_table_lookup(creep, ft, ab, lab, xi_n, eta_n, phi_n):
         w = r / m
         xi_n *= w
         eta_n *= w
-    i, ti = _grid_pos(xi_n, creep[C_CXI], creep[C_UXI], n, True)
-    j, tj = _grid_pos(eta_n, creep[C_CXI], creep[C_UXI], n, True)
+    cx = creep[C_CXI]
+    ux = creep[C_UXI]
+    tab = n == XI_AXIS_N and cx == XI_AXIS_C and ux == XI_AXIS_UMAX
+    i, ti = _grid_pos(xi_n, cx, ux, n, True, XI_NODES_A, XI_NODES_D, tab)
+    j, tj = _grid_pos(eta_n, cx, ux, n, True, XI_NODES_A, XI_NODES_D, tab)
     phi_t = phi_n * spin_scale(ab)
     rp = creep[C_RPHI]
     if phi_t > rp:
         phi_t = rp
     elif phi_t < -rp:
         phi_t = -rp
-    k, tk = _grid_pos(phi_t, creep[C_CPHI], creep[C_UPHI], nph, False)
+    cp = creep[C_CPHI]
+    up = creep[C_UPHI]
+    tab = nph == PHI_AXIS_N and cp == PHI_AXIS_C and up == PHI_AXIS_UMAX
+    k, tk = _grid_pos(phi_t, cp, up, nph, False, PHI_NODES_A, PHI_NODES_D, tab)
     v = (lab - creep[C_LAB0]) / creep[C_DLAB]
     if v < 0.0:
         v = 0.0
