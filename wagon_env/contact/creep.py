@@ -310,30 +310,12 @@ def creep_force_nodes(creep):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def creep_table_lookup(creep, ft, ab, lab, xi_n, eta_n, phi_n):
-    """Normalised (Fx/muN, Fy/muN, Mz/(muN sqrt(ab))) from the table, 4-D multilinear;
-    ``ft`` = :func:`creep_force_nodes`, ``lab`` = ln(a/b)."""
+def _table_interp(creep, ft, ab, lab, xi_n, eta_n, phi_n):
+    """4-D multilinear interpolation of the table at xi_n, eta_n in [0, R] (see
+    :func:`creep_table_lookup`)."""
     n = int(creep[C_NXI])
     nph = int(creep[C_NPHI])
     nab = int(creep[C_NAB])
-    r = creep[C_RXI]
-    # symmetries of FASTSIM (exact, also discretised): (-xi, eta, phi) -> (-Fx, Fy, Mz) and
-    # (xi, -eta, -phi) -> (Fx, -Fy, -Mz); the table holds xi_n >= 0, eta_n >= 0 only
-    sx = 1.0
-    if xi_n < 0.0:
-        sx = -1.0
-        xi_n = -xi_n
-    sy = 1.0
-    if eta_n < 0.0:
-        sy = -1.0
-        eta_n = -eta_n
-        phi_n = -phi_n
-    m = max(xi_n, eta_n)
-    w = 1.0
-    if m > r:
-        w = r / m
-        xi_n *= w
-        eta_n *= w
     cx = creep[C_CXI]
     ux = creep[C_UXI]
     tab = n == XI_AXIS_N and cx == XI_AXIS_C and ux == XI_AXIS_UMAX
@@ -376,11 +358,38 @@ def creep_table_lookup(creep, ft, ab, lab, xi_n, eta_n, phi_n):
                     f0 += wl * ft[o]
                     f1 += wl * ft[o + _U1]
                     f2 += wl * ft[o + _U2]
-    if w < 1.0:
-        h = np.sqrt(xi_n * xi_n + eta_n * eta_n)  # scaled creepage, direction unchanged
-        f0 = w * f0 - (1.0 - w) * xi_n / h
-        f1 = w * f1 - (1.0 - w) * eta_n / h
-        f2 = w * f2
+    return f0, f1, f2
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def creep_table_lookup(creep, ft, ab, lab, xi_n, eta_n, phi_n):
+    """Normalised (Fx/muN, Fy/muN, Mz/(muN sqrt(ab))) from the table, 4-D multilinear;
+    ``ft`` = :func:`creep_force_nodes`, ``lab`` = ln(a/b)."""
+    # symmetries of FASTSIM (exact, also discretised): (-xi, eta, phi) -> (-Fx, Fy, Mz) and
+    # (xi, -eta, -phi) -> (Fx, -Fy, -Mz); the table holds xi_n >= 0, eta_n >= 0 only
+    sx = 1.0
+    if xi_n < 0.0:
+        sx = -1.0
+        xi_n = -xi_n
+    sy = 1.0
+    if eta_n < 0.0:
+        sy = -1.0
+        eta_n = -eta_n
+        phi_n = -phi_n
+    r = creep[C_RXI]
+    m = max(xi_n, eta_n)
+    if m > r:  # its own path: the division r/m stays off the common one
+        w = r / m
+        xi_n *= w
+        eta_n *= w
+        f0, f1, f2 = _table_interp(creep, ft, ab, lab, xi_n, eta_n, phi_n)
+        if w < 1.0:
+            h = np.sqrt(xi_n * xi_n + eta_n * eta_n)  # scaled creepage, direction unchanged
+            f0 = w * f0 - (1.0 - w) * xi_n / h
+            f1 = w * f1 - (1.0 - w) * eta_n / h
+            f2 = w * f2
+    else:
+        f0, f1, f2 = _table_interp(creep, ft, ab, lab, xi_n, eta_n, phi_n)
     return sx * f0, sy * f1, sy * f2
 
 
