@@ -349,9 +349,15 @@ def wheel_contact_geometry(geo, side, dy, droll, out):
     for k in range(N_POINTS):
         wk, valid = point_weights(geo, base, w, k)
         for f in range(N_FIELDS):
-            out[k, f] = point_field(geo, base, wk, k, f) if valid else 0.0
-        if valid:
-            out[k, G_VALID] = 1.0
+            out[k, f] = 0.0
+        if not valid:
+            continue
+        for n in range(N_CORNERS):  # corner by corner: the sums of point_field, same order
+            if wk[n] != 0.0:
+                b = base[n] + k * N_FIELDS
+                for f in range(N_FIELDS):
+                    out[k, f] += wk[n] * geo[np.uint64(b + f)]
+        out[k, G_VALID] = 1.0
     return status
 
 
