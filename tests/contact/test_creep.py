@@ -1,6 +1,7 @@
 """Kalker coefficients, FASTSIM and the normalised creep-force table."""
 
 import itertools
+import math
 
 import numpy as np
 import pytest
@@ -110,3 +111,101 @@ def test_table_forces_si_and_saturation_outside(creep_table):
         assert out[0] * xi <= 1e-9 and out[1] * eta <= 1e-9
     creep_forces(creep_table, a, b, 0.0, 0.01, 0.0, 0.0, mu, G, out)
     assert np.all(out == 0.0)
+
+
+def _grid_pos_reference(x, c, umax, n, half):
+    """Cell and weight on a mapped axis, written out plainly (no precomputed nodes)."""
+    u0, du = (0.0, umax / (n - 1)) if half else (-umax, 2.0 * umax / (n - 1))
+    v = min(max((x / (c + abs(x)) - u0) / du, 0.0), n - 1.000001)
+    i = int(v)
+    ua = u0 + i * du
+    ub = ua + du
+    xa, xb = c * ua / (1.0 - abs(ua)), c * ub / (1.0 - abs(ub))
+    return i, min(max((x - xa) / (xb - xa), 0.0), 1.0)
+
+
+def _lookup_reference(creep, ab, xi_n, eta_n, phi_n):
+    """The 4-D multilinear table lookup with its symmetries and saturation, in plain Python
+    (the formula the numba lookup must reproduce float for float)."""
+    from wagon_env.contact import creep as C
+
+    ft = creep[int(creep[C.C_OFF_F]):].view(np.float32)
+    n, nph, nab = int(creep[C.C_NXI]), int(creep[C.C_NPHI]), int(creep[C.C_NAB])
+    sx, sy = (-1.0 if xi_n < 0.0 else 1.0), (-1.0 if eta_n < 0.0 else 1.0)
+    xi_n, eta_n, phi_n = abs(xi_n), abs(eta_n), (-phi_n if eta_n < 0.0 else phi_n)
+    m, w = max(xi_n, eta_n), 1.0
+    if m > creep[C_RXI]:
+        w = creep[C_RXI] / m
+        xi_n, eta_n = xi_n * w, eta_n * w
+    i, ti = _grid_pos_reference(xi_n, creep[C.C_CXI], creep[C.C_UXI], n, True)
+    j, tj = _grid_pos_reference(eta_n, creep[C.C_CXI], creep[C.C_UXI], n, True)
+    phi_t = min(max(phi_n * np.sqrt(1.0 + 1.0 / (ab * ab)), -creep[C_RPHI]), creep[C_RPHI])
+    k, tk = _grid_pos_reference(phi_t, creep[C.C_CPHI], creep[C.C_UPHI], nph, False)
+    v = min(max((math.log(ab) - creep[C.C_LAB0]) / creep[C.C_DLAB], 0.0), nab - 1.000001)
+    la = int(v)
+    tl = v - la
+    s_ab, f = 3 * nab, [0.0, 0.0, 0.0]
+    s_ph = nph * s_ab
+    s_eta = n * s_ph
+    for di, dj, dk, dl in itertools.product((0, 1), repeat=4):
+        wl = (ti if di else 1.0 - ti) * (tj if dj else 1.0 - tj)
+        wl = wl * (tk if dk else 1.0 - tk) * (tl if dl else 1.0 - tl)
+        o = (i + di) * s_eta + (j + dj) * s_ph + (k + dk) * s_ab + (la + dl) * 3
+        for c in range(3):
+            f[c] += wl * float(ft[o + c])
+    if w < 1.0:
+        h = np.sqrt(xi_n * xi_n + eta_n * eta_n)
+        f = [w * f[0] - (1.0 - w) * xi_n / h, w * f[1] - (1.0 - w) * eta_n / h, w * f[2]]
+    return sx * f[0], sy * f[1], sy * f[2]
+
+
+@pytest.fixture(scope="module")
+def small_grid_table():
+    from wagon_env.contact.creep import build_creep_table, table_grid
+
+    return build_creep_table(grid=table_grid(n_xi=6, n_phi=9, n_ab=3), nx=4, ny=4)
+
+
+@pytest.mark.parametrize("which", ["default grid", "other grid"])
+def test_table_lookup_equals_the_plain_formula_bit_for_bit(which, creep_table,
+                                                           small_grid_table):
+    """The numba lookup (unsigned offsets; node coordinates tabulated for the default grid,
+    computed for any other) returns exactly the floats of the plain formula: inside, on node
+    lines, saturated, both signs."""
+    from wagon_env.contact.creep import table_axes
+
+    tab = creep_table if which == "default grid" else small_grid_table
+    axes = table_axes(tab)
+    rng = np.random.default_rng(11)
+    pts = [(np.exp(rng.uniform(-2.6, 2.6)), *(rng.standard_cauchy(3) * rng.choice(
+        [1e-3, 0.1, 1.0, 10.0], 3))) for _ in range(400)]
+    pts += [(rng.choice(axes["a_over_b"]), rng.choice(axes["xi_n"]),
+             -rng.choice(axes["eta_n"]), rng.choice(axes["phi_n"])) for _ in range(40)]
+    out3 = np.zeros(3)
+    for ab, xi_n, eta_n, phi_n in pts:
+        creep_table_normalised(tab, ab, xi_n, eta_n, phi_n, out3)
+        assert tuple(out3) == _lookup_reference(tab, ab, xi_n, eta_n, phi_n)
+
+
+def test_tabulated_axis_nodes_are_the_computed_ones(creep_table):
+    """The compile-time node tables belong to the default grid's header and hold the floats
+    the lookup would compute (cell node x_a and width x_b - x_a)."""
+    from wagon_env.contact import creep as C
+
+    for n_slot, c_slot, u_slot, half, want in (
+            (C.C_NXI, C.C_CXI, C.C_UXI, True, (C.XI_AXIS_N, C.XI_AXIS_C, C.XI_AXIS_UMAX)),
+            (C.C_NPHI, C.C_CPHI, C.C_UPHI, False,
+             (C.PHI_AXIS_N, C.PHI_AXIS_C, C.PHI_AXIS_UMAX))):
+        n, c, umax = int(creep_table[n_slot]), creep_table[c_slot], creep_table[u_slot]
+        assert (n, c, umax) == want
+        xa, width = C.axis_nodes(n, c, umax, half)
+        nodes_a, nodes_d = (C.XI_NODES_A, C.XI_NODES_D) if half else (C.PHI_NODES_A,
+                                                                       C.PHI_NODES_D)
+        np.testing.assert_array_equal(xa, nodes_a)
+        np.testing.assert_array_equal(width, nodes_d)
+        u0, du = (0.0, umax / (n - 1)) if half else (-umax, 2.0 * umax / (n - 1))
+        for i in range(n - 1):
+            ua = u0 + i * du
+            ub = ua + du
+            x_a = c * ua / (1.0 - abs(ua))
+            assert (xa[i], width[i]) == (x_a, c * ub / (1.0 - abs(ub)) - x_a)
