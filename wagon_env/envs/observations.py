@@ -178,7 +178,7 @@ def _put(obs, j, value, low, high):
     obs[j] = np.float32(value)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", _nrt=False)  # no allocation: no refcounts
 def observe(kind, row, x, box_acc, x_static, inv_scale, P, action, low, high, obs):
     """One wagon's observation of set ``kind`` (``OBS_*``, ``observations.py``) into ``obs``
     (float32): sensors from the output row, the state, the axlebox accelerations ``box_acc``

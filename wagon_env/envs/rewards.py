@@ -223,7 +223,7 @@ COMPUTED = tuple(k for k, t in enumerate(REWARD_TERMS) if t.compute is not None)
 _N_TERMS = len(TERMS)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", _nrt=False)  # no allocation: no refcounts
 def wagon_terms(row, x, c, s, out):
     """Every term of one wagon into ``out`` (len(TERMS)): the computed ones clipped at
     ``term_clip``, the env's (termination) 0."""
@@ -245,7 +245,7 @@ def wagon_reward(weights, terms):
     return -total
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", _nrt=False)  # no allocation: no refcounts
 def wagon_check(row, ds, c, s, yq_count, lift_count):
     """Termination code (``REASONS`` index) of one wagon's sample; ``yq_count`` and
     ``lift_count`` (N_WHEEL,) count the consecutive samples above the criteria (in place).
