@@ -30,7 +30,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from .hertz import hertz_coefficients
 from .profiles import Profile
@@ -189,10 +189,12 @@ def _contact_points(dy, phi, wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w, h0,
     return count
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
+# serial: compiling the parallel (parfor) version costs ~3 s more on a cold start than the
+# 1-2 s this loop runs once per contact combination
+@njit(cache=True, error_model="numpy")
 def _side_table(dys, rolls, wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w, h0,
                 ry0, rdy, rz, rang, rcurv, ryl, htab, e_star, k_split, table):
-    for i in prange(dys.shape[0]):
+    for i in range(dys.shape[0]):
         gaps = np.empty(wy.shape[0])
         ys = np.empty(wy.shape[0])
         out = np.zeros((N_POINTS, N_FIELDS))
@@ -479,10 +481,13 @@ def split_index(side: SideSetup, h0: float) -> int:
 
 
 def side_table(side: SideSetup, h0: float, dys: np.ndarray, rolls: np.ndarray,
-               htab: np.ndarray, e_star: float, progress=None) -> np.ndarray:
-    """Table (n_dy, n_roll, N_POINTS, N_FIELDS) for one side (chunked for a progress bar)."""
+               htab: np.ndarray, e_star: float, progress=None,
+               k_split: int | None = None) -> np.ndarray:
+    """Table (n_dy, n_roll, N_POINTS, N_FIELDS) for one side (chunked for a progress bar);
+    ``k_split`` as :func:`split_index` (computed when omitted)."""
     wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w, ry0, rdy, rz, rang, rcurv, ryl = _side_args(side)
-    k_split = split_index(side, h0)
+    if k_split is None:
+        k_split = split_index(side, h0)
     table = np.zeros((dys.size, rolls.size, N_POINTS, N_FIELDS))
     chunk = max(1, dys.size // 20)
     for i0 in range(0, dys.size, chunk):
@@ -513,11 +518,13 @@ def _global_first(points: np.ndarray) -> np.ndarray:
 
 
 def rigid_pair(left: SideSetup, right: SideSetup, h0: float, ys: np.ndarray,
-               htab: np.ndarray, e_star: float, phi_max: float = 0.05) -> np.ndarray:
+               htab: np.ndarray, e_star: float, phi_max: float = 0.05,
+               k_left: int | None = None, k_right: int | None = None) -> np.ndarray:
     """Rigid wheelset on fixed rails: roll phi0(y), lift z0(y) and both contacts, (n, N_RIGID).
 
     Point 0 (global minimum) of each wheel at the roll where both wheels touch. Lift z0 is the
-    height of the wheelset centre above H0.
+    height of the wheelset centre above H0. ``k_left``, ``k_right``: the sides'
+    :func:`split_index` (computed when omitted).
     """
     L = _side_args(left)
     R = _side_args(right)
@@ -526,8 +533,10 @@ def rigid_pair(left: SideSetup, right: SideSetup, h0: float, ys: np.ndarray,
     res = np.full((ys.size, N_RIGID), np.nan)
     res[:, R_Y] = ys
     res[:, R_ROLL] = phis
-    k_left = split_index(left, h0)
-    k_right = split_index(right, h0)
+    if k_left is None:
+        k_left = split_index(left, h0)
+    if k_right is None:
+        k_right = split_index(right, h0)
     for i, (y, phi) in enumerate(zip(ys, phis)):
         if not np.isfinite(phi):
             continue

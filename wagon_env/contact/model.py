@@ -240,10 +240,14 @@ def build_geometry(setup: ContactSetup, progress: bool = True) -> dict[str, np.n
     es = e_star_of(setup.E, setup.nu)
     dys, rolls = _grids(setup.grid)
     n_sides = 1 if setup.symmetric else 2
+    # the tread/flange split costs ~5000 gap profiles per side: once per side, not per table
+    k_left = geo_mod.split_index(left, h0)
+    k_right = k_left if setup.symmetric else geo_mod.split_index(right, h0)
     with tqdm(total=dys.size * n_sides, desc=f"contact geometry {setup.name}", unit="dy",
               disable=not progress, leave=False) as bar:
-        tl = geo_mod.side_table(left, h0, dys, rolls, htab, es, bar)
-        tr = tl if setup.symmetric else geo_mod.side_table(right, h0, dys, rolls, htab, es, bar)
+        tl = geo_mod.side_table(left, h0, dys, rolls, htab, es, bar, k_left)
+        tr = tl if setup.symmetric else geo_mod.side_table(right, h0, dys, rolls, htab, es, bar,
+                                                           k_right)
     head = np.zeros(geo_mod.H_SIZE)
     head[geo_mod.H_VERSION] = geo_mod.GEO_VERSION
     head[geo_mod.H_NDY] = dys.size
@@ -257,7 +261,7 @@ def build_geometry(setup: ContactSetup, progress: bool = True) -> dict[str, np.n
     head[geo_mod.H_NFIELDS] = geo_mod.N_FIELDS
     parts = [head, tl.ravel()] + ([] if setup.symmetric else [tr.ravel()])
     geo = np.concatenate(parts)
-    rigid = geo_mod.rigid_pair(left, right, h0, dys, htab, es)
+    rigid = geo_mod.rigid_pair(left, right, h0, dys, htab, es, k_left=k_left, k_right=k_right)
     meta = {"h0": h0, "b_w_left": left.b_w, "b_w_right": right.b_w,
             "gauge_point_left": left.gauge_point, "gauge_point_right": right.gauge_point}
     return {"geo": geo, "rigid": rigid, "meta": np.array(json.dumps(meta))}
