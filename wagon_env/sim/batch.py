@@ -28,6 +28,9 @@ def measure_one(x, t, s, P, mem, geo, creep, track, cmd, row):
     xdot = np.zeros(n)
     for k in range(row.shape[0]):
         row[k] = 0.0
-    rhs(x, t, s, P, mem, geo, creep, track, cmd, xdot, row, True, False,
+    # run-time flags (record on, update off): literal True/False would compile a second
+    # specialisation of rhs and its kernel, ~40 s of cold start
+    on = n > 0
+    rhs(x, t, s, P, mem, geo, creep, track, cmd, xdot, row, on, not on,
         np.zeros((N_POINTS, N_FIELDS)), np.zeros((N_TRACK_ROWS, N_TK)), np.zeros(N_CREEP),
         np.zeros(N_SBUF))
