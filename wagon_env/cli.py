@@ -25,7 +25,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "validate": ("wagon_env.analysis.cli_validate", "write docs/VALIDATION.md against the thesis"),
     "contact": ("wagon_env.contact.report", "PNGs of delta-r, contact angle, conicity, EN 15302"),
     "suspension": ("wagon_env.suspension.report", "PNGs of the suspension hysteresis loops"),
-    "bench": ("wagon_env.bench", "benchmarks: contact | sim | env"),
+    "bench": ("wagon_env.bench", "benchmarks: contact | sim | env | cold"),
     "train": ("agents.train", "train an SB3 (or --framework rllib) agent on the damping env"),
     "tune": ("agents.tune", "SB3 trainings as Ray Tune trials: seeds x hyperparameter grid"),
     "evaluate": ("agents.evaluate", "passive vs active evaluation"),
