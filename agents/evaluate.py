@@ -415,13 +415,11 @@ def run(args: argparse.Namespace) -> int:
     executor = executor_from_args(args)
     kw = {} if args.duration is None else {"episode": {"duration": args.duration}}
     ramp = None if args.no_ramp else {"step_kmh": args.ramp_step, "hold": args.ramp_hold}
-    try:
+    with executor:
         rows = evaluate([*args.policies, *args.model], args.scenarios, episodes=args.episodes,
                         seed=args.seed, env_kwargs=kw, ramp=ramp,
                         progress=not args.no_progress, normalize=not args.no_normalize,
                         executor=executor, ramp_scenarios=args.ramp_scenarios)
-    finally:
-        executor.shutdown()
     for p in write_results(rows, args.out)[:2]:
         print(f"wrote {p}")
     return 0

@@ -133,12 +133,9 @@ def run(args: argparse.Namespace) -> int:
     """``wagon-env passive-sweep``."""
     if args.episodes < 1:
         raise SystemExit(f"--episodes = {args.episodes}: must be >= 1")
-    executor = executor_from_args(args)
-    try:
+    with executor_from_args(args) as executor:
         rows = sweep(scenario=args.scenario, episodes=args.episodes, duration=args.duration,
                      progress=not args.no_progress, executor=executor)
-    finally:
-        executor.shutdown()
     for p in write(rows, args.out, args.best, args.scenario):
         print(f"wrote {p}")
     best = min(rows, key=lambda r: r["score"])

@@ -162,53 +162,53 @@ def run(args: argparse.Namespace) -> int:
     t_start = time.perf_counter()
     cpu_start = cpu_seconds()
     done: dict[str, Any] = {}
-    try:
-        if "sweep" in args.stages:
-            rows = sweep(episodes=args.sweep_episodes, duration=args.duration,
-                         progress=progress, executor=executor, store=store, log=log)
-            write_sweep(rows, out, out / "viscous_best.yml", "laden_120_kx3ky3_low")
-            best = min(rows, key=lambda r: r["score"])
-            committed = best_viscous_setting()
-            if (best["c_lateral"], best["c_yaw"]) != (committed["c_lateral"],
-                                                      committed["c_yaw"]):
-                log(f"note: the sweep's best ({best['c_lateral']:g}, {best['c_yaw']:g} N s/m) "
-                    f"differs from configs/agents/viscous_best.yml ({committed['c_lateral']:g}"
-                    f", {committed['c_yaw']:g}); viscous-best used the committed one")
-        if "evaluation" in args.stages:
-            rows = evaluate(p["policies"], args.scenarios, episodes=args.episodes,
-                            env_kwargs=kw, ramp=ramp, progress=progress, executor=executor,
-                            store=store, log=log, ramp_scenarios=args.ramp_scenarios)
-            write_results(rows, out)
-            tg.write(tg.targets(rows, [policy_members(s)[0] for s in p["policies"]
-                                       if _is_trained(s)]), out)
-            done["evaluation"] = rows
-        if "robustness" in args.stages:
-            rows = rb.robustness(args.robustness_policy, rb.DEFAULT_SCENARIOS,
-                                 p["conditions"], episodes=args.robustness_episodes,
-                                 env_kwargs=kw, progress=progress, executor=executor,
-                                 store=store, log=log)
-            rb.write(rows, out)
-            done["robustness"] = rows
-        if "zones" in args.stages:
-            rows = zn.evaluate_zones(p["zone"], episodes=args.zone_episodes,
-                                     progress=progress, executor=executor, store=store,
-                                     log=log)
-            zn.write_zones(rows, out / "zones.csv")
-            done["zones"] = rows
-        if "tradeoff" in args.stages:
-            tramp = {**ramp, "v_start_kmh": 220.0, "v_stop_kmh": 50.0}
-            rows = to.tradeoff(args.coarse, p["active"], episodes=args.tradeoff_episodes,
-                               ramp=tramp, progress=progress, executor=executor,
-                               store=store, log=log)
-            to.write(rows, out, to.describe(args.coarse, args.tradeoff_episodes, tramp))
-            done["tradeoff"] = rows
-    finally:
-        executor.shutdown()
-        wall = time.perf_counter() - t_start
-        cpu = cpu_seconds() - cpu_start
-        log(f"total: {wall:.0f} s wall, {cpu:.0f} CPU s (this process and its finished "
-            f"workers), {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}")
-        atomic_write_text(out / "RUN.md", run_md(args, log_lines))
+    with executor:
+        try:
+            if "sweep" in args.stages:
+                rows = sweep(episodes=args.sweep_episodes, duration=args.duration,
+                             progress=progress, executor=executor, store=store, log=log)
+                write_sweep(rows, out, out / "viscous_best.yml", "laden_120_kx3ky3_low")
+                best = min(rows, key=lambda r: r["score"])
+                committed = best_viscous_setting()
+                if (best["c_lateral"], best["c_yaw"]) != (committed["c_lateral"],
+                                                          committed["c_yaw"]):
+                    log(f"note: the sweep's best ({best['c_lateral']:g}, {best['c_yaw']:g} N s/m) "
+                        f"differs from configs/agents/viscous_best.yml ({committed['c_lateral']:g}"
+                        f", {committed['c_yaw']:g}); viscous-best used the committed one")
+            if "evaluation" in args.stages:
+                rows = evaluate(p["policies"], args.scenarios, episodes=args.episodes,
+                                env_kwargs=kw, ramp=ramp, progress=progress, executor=executor,
+                                store=store, log=log, ramp_scenarios=args.ramp_scenarios)
+                write_results(rows, out)
+                tg.write(tg.targets(rows, [policy_members(s)[0] for s in p["policies"]
+                                           if _is_trained(s)]), out)
+                done["evaluation"] = rows
+            if "robustness" in args.stages:
+                rows = rb.robustness(args.robustness_policy, rb.DEFAULT_SCENARIOS,
+                                     p["conditions"], episodes=args.robustness_episodes,
+                                     env_kwargs=kw, progress=progress, executor=executor,
+                                     store=store, log=log)
+                rb.write(rows, out)
+                done["robustness"] = rows
+            if "zones" in args.stages:
+                rows = zn.evaluate_zones(p["zone"], episodes=args.zone_episodes,
+                                         progress=progress, executor=executor, store=store,
+                                         log=log)
+                zn.write_zones(rows, out / "zones.csv")
+                done["zones"] = rows
+            if "tradeoff" in args.stages:
+                tramp = {**ramp, "v_start_kmh": 220.0, "v_stop_kmh": 50.0}
+                rows = to.tradeoff(args.coarse, p["active"], episodes=args.tradeoff_episodes,
+                                   ramp=tramp, progress=progress, executor=executor,
+                                   store=store, log=log)
+                to.write(rows, out, to.describe(args.coarse, args.tradeoff_episodes, tramp))
+                done["tradeoff"] = rows
+        finally:
+            wall = time.perf_counter() - t_start
+            cpu = cpu_seconds() - cpu_start
+            log(f"total: {wall:.0f} s wall, {cpu:.0f} CPU s (this process and its finished "
+                f"workers), {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}")
+            atomic_write_text(out / "RUN.md", run_md(args, log_lines))
     atomic_write_text(out / "summary.md", summary_md(done))
     print(f"wrote {out}/summary.md and {out}/RUN.md")
     return 0

@@ -207,42 +207,42 @@ def train_rllib(algo: str = "ppo", *, out: str | Path = "runs/rllib", seed: int 
                            warm=functools.partial(warm_env, cfg["env_kwargs"]["preset"]))
     rows: list[dict[str, Any]] = []
     algorithm = None
-    try:
-        executor.start()
-        nodes = executor.warm_nodes()
-        from ray.tune.registry import register_env
+    with executor:
+        try:
+            executor.start()
+            nodes = executor.warm_nodes()
+            from ray.tune.registry import register_env
 
-        register_env(RLLIB_ENV, make_env)
-        algorithm = algo_config(cfg, seed).build_algo()
-        resolved = {"framework": "rllib", "algo": algo, "seed": seed, "ray_nodes": nodes,
-                    "warm_and_build_s": round(time.perf_counter() - t0, 3), **cfg}
-        atomic_write_text(out / "config.yml", yaml.safe_dump(resolved, sort_keys=False))
-        bar = tqdm(total=cfg["timesteps"], unit="step", disable=not progress)
-        steps, next_ckpt = 0, checkpoint_freq
-        while steps < cfg["timesteps"]:
-            result = algorithm.train()
-            steps = int(result.get("num_env_steps_sampled_lifetime", steps))
-            runners = result.get("env_runners", {})
-            rows.append({"iteration": len(rows) + 1, "env_steps": steps,
-                         "episode_return_mean": float(runners.get("episode_return_mean",
-                                                                  np.nan)),
-                         "episodes": int(runners.get("num_episodes_lifetime", 0)),
-                         "wall_time_s": round(time.perf_counter() - t0, 3)})
-            write_progress(out, rows)
-            bar.update(steps - bar.n)
-            bar.set_postfix_str(f"return {rows[-1]['episode_return_mean']:.3g}")
-            if checkpoint_freq > 0 and steps >= next_ckpt:
-                algorithm.save_to_path(str((out / "checkpoints" / f"step_{steps}").resolve()))
-                next_ckpt = steps + checkpoint_freq
-        bar.close()
-        final = Path(algorithm.save_to_path(str((out / "checkpoint").resolve())))
-    finally:
-        if algorithm is not None:
-            algorithm.stop()
-        executor.shutdown()
-        if rows:
-            write_progress(out, rows)
-            training_curve(out)
+            register_env(RLLIB_ENV, make_env)
+            algorithm = algo_config(cfg, seed).build_algo()
+            resolved = {"framework": "rllib", "algo": algo, "seed": seed, "ray_nodes": nodes,
+                        "warm_and_build_s": round(time.perf_counter() - t0, 3), **cfg}
+            atomic_write_text(out / "config.yml", yaml.safe_dump(resolved, sort_keys=False))
+            bar = tqdm(total=cfg["timesteps"], unit="step", disable=not progress)
+            steps, next_ckpt = 0, checkpoint_freq
+            while steps < cfg["timesteps"]:
+                result = algorithm.train()
+                steps = int(result.get("num_env_steps_sampled_lifetime", steps))
+                runners = result.get("env_runners", {})
+                rows.append({"iteration": len(rows) + 1, "env_steps": steps,
+                             "episode_return_mean": float(runners.get("episode_return_mean",
+                                                                      np.nan)),
+                             "episodes": int(runners.get("num_episodes_lifetime", 0)),
+                             "wall_time_s": round(time.perf_counter() - t0, 3)})
+                write_progress(out, rows)
+                bar.update(steps - bar.n)
+                bar.set_postfix_str(f"return {rows[-1]['episode_return_mean']:.3g}")
+                if checkpoint_freq > 0 and steps >= next_ckpt:
+                    algorithm.save_to_path(str((out / "checkpoints" / f"step_{steps}").resolve()))
+                    next_ckpt = steps + checkpoint_freq
+            bar.close()
+            final = Path(algorithm.save_to_path(str((out / "checkpoint").resolve())))
+        finally:
+            if algorithm is not None:
+                algorithm.stop()
+            if rows:
+                write_progress(out, rows)
+                training_curve(out)
     return final
 
 

@@ -168,13 +168,10 @@ def run(args: argparse.Namespace) -> int:
     if args.episodes < 1:
         raise SystemExit(f"--episodes = {args.episodes}: must be >= 1")
     kw = {} if args.duration is None else {"episode": {"duration": args.duration}}
-    executor = executor_from_args(args)
-    try:
+    with executor_from_args(args) as executor:
         rows = robustness(args.policy, args.scenarios, names, episodes=args.episodes,
                           seed=args.seed, env_kwargs=kw, progress=not args.no_progress,
                           executor=executor)
-    finally:
-        executor.shutdown()
     for p in write(rows, args.out):
         print(f"wrote {p}")
     worst = worst_row(rows)

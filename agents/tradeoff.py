@@ -274,12 +274,9 @@ def run(args: argparse.Namespace) -> int:
     for spec in args.active:
         check_policy_spec(spec)
     ramp = ramp_arguments(args)
-    executor = executor_from_args(args)
-    try:
+    with executor_from_args(args) as executor:
         rows = tradeoff(args.coarse, args.active, episodes=args.episodes, ramp=ramp,
                         progress=not args.no_progress, executor=executor)
-    finally:
-        executor.shutdown()
     for p in write(rows, args.out, describe(args.coarse, args.episodes, ramp)):
         print(f"wrote {p}")
     return 0

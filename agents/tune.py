@@ -227,29 +227,29 @@ def tune_sb3(algo: str = "ppo", *, seeds: Sequence[int] = (0,), grid: Sequence[s
                 "eval_episodes": int(eval_episodes), "out": str(out)}
     executor = RayExecutor(address, num_cpus=num_cpus, warm=functools.partial(warm_env, preset))
     results: dict[str, dict[str, Any]] = {}
-    try:
-        executor.start()
-        executor.warm_nodes()
-        trainable = tune.with_resources(
-            tune.with_parameters(_trainable, settings=settings), {"cpu": 1})
-        tuner = tune.Tuner(
-            trainable, param_space={"trial": tune.grid_search(configs)},
-            tune_config=tune.TuneConfig(num_samples=1, trial_dirname_creator=_dirname),
-            run_config=tune.RunConfig(name="tune", storage_path=str(out / "ray_results"),
-                                      verbose=1))
-        for result in tuner.fit():
-            name = result.config["trial"]["name"]
-            results[name] = dict(result.metrics or {})
-            if result.error is not None:
-                lines = str(result.error).strip().splitlines() or [""]
-                results[name]["error"] = lines[-1]  # the exception, without the traceback
-    finally:
-        executor.shutdown()
-        rows = results_rows(configs, results)
-        write_results(out / "tune_results.csv", rows)
-        plot_curves(rows, out / "tune_curves.png",
-                    title=f"{algo.upper()} on {preset}, {len(seeds)} seed(s), "
-                          f">= {timesteps} env steps per trial (whole rollouts)")
+    with executor:
+        try:
+            executor.start()
+            executor.warm_nodes()
+            trainable = tune.with_resources(
+                tune.with_parameters(_trainable, settings=settings), {"cpu": 1})
+            tuner = tune.Tuner(
+                trainable, param_space={"trial": tune.grid_search(configs)},
+                tune_config=tune.TuneConfig(num_samples=1, trial_dirname_creator=_dirname),
+                run_config=tune.RunConfig(name="tune", storage_path=str(out / "ray_results"),
+                                          verbose=1))
+            for result in tuner.fit():
+                name = result.config["trial"]["name"]
+                results[name] = dict(result.metrics or {})
+                if result.error is not None:
+                    lines = str(result.error).strip().splitlines() or [""]
+                    results[name]["error"] = lines[-1]  # the exception, without the traceback
+        finally:
+            rows = results_rows(configs, results)
+            write_results(out / "tune_results.csv", rows)
+            plot_curves(rows, out / "tune_curves.png",
+                        title=f"{algo.upper()} on {preset}, {len(seeds)} seed(s), "
+                              f">= {timesteps} env steps per trial (whole rollouts)")
     return rows
 
 

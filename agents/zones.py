@@ -236,12 +236,9 @@ def run(args: argparse.Namespace) -> int:
         raise SystemExit(f"--episodes = {args.episodes}: must be >= 1")
     for spec in args.policies:
         check_policy_spec(spec)
-    executor = executor_from_args(args)
-    try:
+    with executor_from_args(args) as executor:
         rows = evaluate_zones(args.policies, episodes=args.episodes, seed=args.seed,
                               progress=not args.no_progress, executor=executor)
-    finally:
-        executor.shutdown()
     for path in write_zones(rows, Path(args.out) / "zones.csv"):
         print(f"wrote {path}")
     return 0

@@ -18,7 +18,7 @@ import argparse
 import functools
 import os
 from collections.abc import Callable, Sequence
-from typing import Any, Protocol
+from typing import Any, Self
 
 #: environment every worker runs with (set before numba is imported there)
 WORKER_ENV = {"NUMBA_NUM_THREADS": "1"}
@@ -30,33 +30,74 @@ OnResult = Callable[[int, Any], None]
 OnProgress = Callable[[int, Any], None]
 
 
-class Executor(Protocol):
-    """Maps ``fn`` over ``items``; results in item order."""
+class Executor:
+    """Maps ``fn`` over ``items``; results in item order. A context manager:
+    ``with executor_from_args(args) as executor:`` shuts it down on leaving the block."""
 
     name: str
 
     def map(self, fn: Callable[..., Any], items: Sequence[Any],
             on_result: OnResult | None = None,
-            on_progress: OnProgress | None = None) -> list[Any]: ...
+            on_progress: OnProgress | None = None) -> list[Any]:
+        raise NotImplementedError
 
-    def shutdown(self) -> None: ...
+    def shutdown(self) -> None:
+        """Release what the executor holds (nothing by default)."""
+
+    def __enter__(self) -> Self:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.shutdown()
+
+
+def _collect(pending: Any, index: dict[Any, int], wait_some: Callable[[Any], tuple[Any, Any]],
+             get: Callable[[Any], Any], drain: Callable[[], None], out: list[Any],
+             on_result: OnResult | None) -> None:
+    """Store each finished task's result at its item index (ascending within a batch of
+    finished ones) and call ``on_result``; ``wait_some(pending)`` -> (done, still pending)
+    blocks until at least one is done (or a progress poll times out), ``drain`` passes the
+    progress reports on after every wait and at the end."""
+    while pending:
+        done, pending = wait_some(pending)
+        drain()
+        for ref in sorted(done, key=index.__getitem__):
+            i = index[ref]
+            out[i] = get(ref)
+            if on_result is not None:
+                on_result(i, out[i])
+    drain()
 
 
 def _init_worker() -> None:
     os.environ.update(WORKER_ENV)
 
 
-class LocalExecutor:
+class LocalExecutor(Executor):
     """A spawn-context process pool of ``workers`` processes (default: every core); with one
-    worker or one item the tasks run in this process."""
+    worker or one item the tasks run in this process. ``warm`` (e.g.
+    :func:`wagon_env.warm.warm_cache` for the job) runs once in this process before the first
+    pool starts, so that the workers load the tables and kernels from the caches instead of
+    each building and compiling them at once (what the Ray executor does once per node)."""
 
     name = "local"
 
-    def __init__(self, workers: int | None = None) -> None:
+    def __init__(self, workers: int | None = None,
+                 warm: Callable[[], Any] | None = None) -> None:
         n = (os.cpu_count() or 1) if workers is None else int(workers)
         if n < 1:
             raise ValueError(f"workers = {workers}: must be >= 1")
         self.workers = n
+        self.warm = warm
+        self._warmed = False
+
+    def warm_up(self) -> bool:
+        """Run ``warm`` here (once per executor); True if it ran now."""
+        if self.warm is None or self._warmed:
+            return False
+        self._warmed = True
+        self.warm()
+        return True
 
     def map(self, fn: Callable[..., Any], items: Sequence[Any],
             on_result: OnResult | None = None,
@@ -88,23 +129,17 @@ class LocalExecutor:
                     return
                 on_progress(i, value)
 
+        self.warm_up()
         try:
             with ProcessPoolExecutor(max_workers=min(self.workers, len(items)),
                                      mp_context=ctx, initializer=_init_worker) as pool:
                 futures = {(pool.submit(fn, item) if q is None else
                             pool.submit(_with_report, fn, item, _QueueReport(q, i))): i
                            for i, item in enumerate(items)}
-                pending = set(futures)
-                while pending:
-                    done, pending = wait(pending, timeout=0.25 if q is not None else None,
-                                         return_when=FIRST_COMPLETED)
-                    drain()
-                    for f in sorted(done, key=futures.__getitem__):
-                        i = futures[f]
-                        out[i] = f.result()
-                        if on_result is not None:
-                            on_result(i, out[i])
-                drain()
+                timeout = 0.25 if q is not None else None
+                _collect(set(futures), futures,
+                         lambda p: wait(p, timeout=timeout, return_when=FIRST_COMPLETED),
+                         lambda f: f.result(), drain, out, on_result)
         finally:
             if manager is not None:
                 manager.shutdown()
@@ -123,7 +158,7 @@ def import_ray() -> Any:
     return ray
 
 
-class RayExecutor:
+class RayExecutor(Executor):
     """Ray core tasks (one CPU each). ``address``: None starts a private local instance on the
     loopback (``num_cpus`` CPUs, no dashboard); ``"auto"`` or ``"host:port"`` / ``"ray://..."``
     joins a running cluster. ``warm`` (a module-level function) runs once on every node before
@@ -186,24 +221,17 @@ class RayExecutor:
                 task.remote(fn, item, _QueueReport(q, i)) for i, item in enumerate(items)]
         index = {r: i for i, r in enumerate(refs)}
         out: list[Any] = [None] * len(items)
-        pending = list(refs)
 
         def drain() -> None:
             if q is not None:
                 for i, value in q.get_nowait_batch(q.qsize()):
                     on_progress(i, value)
 
+        timeout = None if q is None else 0.25
         try:
-            while pending:
-                done, pending = ray.wait(pending, num_returns=1,
-                                         timeout=None if q is None else 0.25)
-                drain()
-                for r in done:
-                    i = index[r]
-                    out[i] = ray.get(r)
-                    if on_result is not None:
-                        on_result(i, out[i])
-            drain()
+            _collect(list(refs), index,
+                     lambda p: ray.wait(p, num_returns=1, timeout=timeout), ray.get, drain,
+                     out, on_result)
         finally:
             if q is not None:
                 q.shutdown()
@@ -250,9 +278,10 @@ def make_executor(kind: str = "local", *, workers: int | None = None,
                   address: str | None = None, warm: Callable[[], Any] | None = None
                   ) -> LocalExecutor | RayExecutor:
     """Executor by name (``--executor``): ``local`` (``workers`` processes, default every
-    core) or ``ray`` (``address`` None: a private local instance of ``workers`` CPUs)."""
+    core) or ``ray`` (``address`` None: a private local instance of ``workers`` CPUs);
+    ``warm`` runs before the tasks: once here (local pool) or once per node (Ray)."""
     if kind == "local":
-        return LocalExecutor(workers)
+        return LocalExecutor(workers, warm=warm)
     if kind == "ray":
         return RayExecutor(address, num_cpus=workers, warm=warm)
     raise ValueError(f"--executor = {kind!r}: choose one of {list(EXECUTORS)}")

@@ -112,13 +112,10 @@ def run(args: argparse.Namespace) -> int:
     from wagon_env.analysis.cli_validate import ramp_executor
 
     out = Path(args.out)
-    executor = ramp_executor(args, cases)
-    try:
+    with ramp_executor(args, cases) as executor:
         results = run_cached(cases, out, reuse=args.reuse, workers=args.workers,
                              progress=not args.no_progress, desc="bifurcation",
                              executor=executor)
-    finally:
-        executor.shutdown()
     downs = [r.critical_speed for r in results if r.direction == "down"]
     png = out / "bifurcation.png"
     title = ", ".join(sorted({c.config for c in cases}))

@@ -109,14 +109,14 @@ def run(args: argparse.Namespace) -> int:
                                                    else "stable"))
         bar.update(1)
 
-    try:
-        executor.map(run_point, todo, on_result=finished)
-    finally:
-        bar.close()
-        executor.shutdown()
-        write_csv(csv_path, grid, rows)
-        if rows:
-            plot_scan(grid, rows, png, title=title, vmax_kmh=args.vmax)
+    with executor:
+        try:
+            executor.map(run_point, todo, on_result=finished)
+        finally:
+            bar.close()
+            write_csv(csv_path, grid, rows)
+            if rows:
+                plot_scan(grid, rows, png, title=title, vmax_kmh=args.vmax)
     wall = sum(r["wall_time"] for r in rows.values())
     print(f"{len(rows)} points ({len(tasks) - len(todo)} kept from an earlier run), "
           f"{wall:.0f} s of ramp wall time; wrote {csv_path} and {png}")

@@ -85,16 +85,13 @@ def run(args: argparse.Namespace) -> int:
     cases = V.ramp_cases(step, crit)
     scan_cases = E.existence_cases(crit)
     stats: dict[str, int] = {}
-    executor = ramp_executor(args, [*cases, *scan_cases])
-    try:
+    with ramp_executor(args, [*cases, *scan_cases]) as executor:
         ramps_list = run_cached(cases, vdir / "cache", reuse=args.reuse, workers=args.workers,
                                 progress=not args.no_progress, desc="validate ramps",
                                 stats=stats, executor=executor)
         scan = run_cached(scan_cases, vdir / "cache", reuse=args.reuse,
                           workers=args.workers, progress=not args.no_progress,
                           desc="existence scan", stats=stats, executor=executor)
-    finally:
-        executor.shutdown()
     ramps = {r.name: r for r in ramps_list}
     scan_rows = E.rows({r.name: r for r in scan})
     curve_runs = [run_curve(c) for c in tqdm(thesis_cases(), desc="curving", unit="run",
