@@ -281,20 +281,20 @@ def _fill_table_rows(xrows, xs, ps, abs_, nx, ny, out):
                     out[i, j, k, m, 2] = res[k, 2]
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def spin_scale(ab):
     """Table spin axis is phi_t = phi_n sqrt(1 + (b/a)^2): for slender a/b << 1 the spin term
     of the longitudinal traction grows like (b/a) phi_n; this keeps the axis O(1)-scaled."""
     return np.sqrt(1.0 + 1.0 / (ab * ab))
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def kalker_from_table(creep, ab):
     """(C11, C22, C23) at a/b from the table's Kalker grid (reduction NOT applied)."""
     return kalker_from_log(creep, np.log(ab))
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def kalker_from_log(creep, lab):
     """(C11, C22, C23) at ln(a/b) = ``lab`` from the table's Kalker grid."""
     n = int(creep[C_NKC])
@@ -311,7 +311,7 @@ def kalker_from_log(creep, lab):
             (1.0 - t) * creep[o + 2] + t * creep[o + 5])
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def _grid_pos(x, c, umax, n, half):
     """Cell index from the mapped coordinate u = x/(c+|x|); weight linear in x itself."""
     u = x / (c + abs(x))
@@ -347,7 +347,7 @@ def creep_force_nodes(creep):
     return creep[int(creep[C_OFF_F]):].view(np.float32)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def creep_table_lookup(creep, ft, ab, lab, xi_n, eta_n, phi_n):
     """Normalised (Fx/muN, Fy/muN, Mz/(muN sqrt(ab))) from the table, 4-D multilinear;
     ``ft`` = :func:`creep_force_nodes`, ``lab`` = ln(a/b)."""
@@ -433,7 +433,7 @@ def creep_forces(creep, a, b, normal_force, xi, eta, phi, mu, G, out3):
     creep_forces_k(creep, a, b, normal_force, xi, eta, phi, mu, G, creep[C_REDUCTION], out3)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def creep_forces_at(creep, ft, a, b, normal_force, xi, eta, phi, mu, G, reduction):
     """Creep forces ON THE WHEEL (Fx, Fy, Mz) [N, N, Nm] from the table with the Kalker
     reduction factor ``reduction``; ``ft`` = :func:`creep_force_nodes` (the time-loop form

@@ -258,7 +258,7 @@ def _rigid_roll(ys_grid, wyl, wzl, rnl, bl, wyr, wzr, rnr, br, h0, ryl0, rdyl, r
 
 
 # --- run-time lookup -------------------------------------------------------------------------
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def wheel_contact_geometry(geo, side, dy, droll, out):
     """Contact geometry of one wheel, bilinear in (dy, droll); fills ``out[N_POINTS, N_FIELDS]``.
 

@@ -156,7 +156,7 @@ HO0 = S.HO0
 OK, NONFINITE, RUNAWAY = 0, 1, 2
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def _freeze_horizontal(sbuf, P, mem, mo):
     """Static solve: friction parts zero at the current deflections (horizontal block of
     ``sbuf``), sliders unloaded; memory of the wheelset at ``mem[mo:]``."""
@@ -168,7 +168,7 @@ def _freeze_horizontal(sbuf, P, mem, mo):
     mem[mo + HM_THETA_R] = sbuf[hd + 7]
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def _apparent(g, V, kappa, cant):
     """Lateral and vertical apparent acceleration in the curving, banked track frame.
 
@@ -181,14 +181,14 @@ def _apparent(g, V, kappa, cant):
     return g * sn - V * V * kappa * c, -g * c - V * V * kappa * sn
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def _x_of(w, P):
     """Longitudinal position of wheelset ``w`` from the carbody centre (+a leading)."""
     return P[p.A] if w == 0 else -P[p.A]
 
 
 # ------------------------------------------------------------------ track and apparent forces
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def track_lookups(track, s, P, tbuf, sbuf):
     """Track at both wheelsets and at the carbody centre into ``tbuf``; skipped when the rows
     already hold distance ``s`` (RK stages 2 and 3, and stage 4 = next step's stage 1, share
@@ -205,7 +205,7 @@ def track_lookups(track, s, P, tbuf, sbuf):
     sbuf[key + S.TK_KEY_VALID] = 1.0
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def apparent_forces_wheelset(w, P, tbuf, xdot):
     """Apparent (curving, cant) forces on wheelset ``w``, its leaf springs and its track."""
     row = S.TB_WS + w
@@ -225,7 +225,7 @@ def apparent_forces_wheelset(w, P, tbuf, xdot):
 
 
 # ------------------------------------------------------------------ wheel-rail contact
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def wheel_rail_contact(w, side, x, P, tbuf, geo, creep, ft, xdot, gbuf, rec, record):
     """Normal and creep forces of wheel ``2 w + side`` (all its contact points) on the
     wheelset and the rail (thesis sec. 3.4); ``ft`` = ``creep_force_nodes(creep)``. Returns
@@ -328,7 +328,7 @@ def wheel_rail_contact(w, side, x, P, tbuf, geo, creep, ft, xdot, gbuf, rec, rec
 
 
 # ------------------------------------------------------------------ moving track
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def track_masses(w, x, P, xdot):
     """Rails on their vertical and lateral pads, sleeper on the ballast, under wheelset ``w``
     (thesis sec. 3.3); nothing on rigid track."""
@@ -347,7 +347,7 @@ def track_masses(w, x, P, xdot):
 
 
 # ------------------------------------------------------------------ carbody at a wheelset
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def carbody_at_wheelset(w, x, P, tbuf, sbuf):
     """Carbody seen from the local track at wheelset ``w`` into the ``kin`` block of ``sbuf``.
 
@@ -374,7 +374,7 @@ def carbody_at_wheelset(w, x, P, tbuf, sbuf):
 
 
 # ------------------------------------------------------------------ vertical leaf springs
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def vertical_leaf_springs(w, x, P, mem, sbuf, xdot, rec, record, update):
     """Both leaf springs of wheelset ``w`` as vertical friction coupling elements (Eq. 25-28):
     compression from the unloaded spring; their forces are the dynamic axlebox loads
@@ -421,7 +421,7 @@ def vertical_leaf_springs(w, x, P, mem, sbuf, xdot, rec, record, update):
 
 
 # ------------------------------------------------------------------ horizontal suspension
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def horizontal_suspension(w, x, P, mem, sbuf, xdot, rec, record, update):
     """Links, yaw coupling, stops and bearing play of wheelset ``w`` (Eq. 29-55, 65)."""
     static = P[p.STATIC] > 0.5
@@ -485,7 +485,7 @@ def horizontal_suspension(w, x, P, mem, sbuf, xdot, rec, record, update):
 
 
 # ------------------------------------------------------------------ dampers / actuators
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def _damper(x, xdot, P, cmd, j, stroke, srate, pp, pa):
     """Force of supplementary damper ``j`` (on carbody +, on wheelset -) and its state rate.
 
@@ -513,7 +513,7 @@ def _damper(x, xdot, P, cmd, j, stroke, srate, pp, pa):
     return semi_active_force(srate, z, P, pa)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def _record_damper(rec, j, fd, stroke, srate):
     rec[O.O_DAMP_F + j] = fd
     rec[O.O_DAMP_S + j] = stroke
@@ -521,7 +521,7 @@ def _record_damper(rec, j, fd, stroke, srate):
     rec[O.O_DAMP_P + j] = fd * srate
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def supplementary_dampers(w, x, xdot, P, cmd, sbuf, rec, record):
     """Lateral axlebox dampers of the Kbps test (sec. 4.1, axlebox - carbody) and the yaw
     damper (linkage joining the two axleboxes, stroke = lever b_l (psi_ws - psi_c)) of
@@ -566,7 +566,7 @@ def supplementary_dampers(w, x, xdot, P, cmd, sbuf, rec, record):
 
 
 # ------------------------------------------------------------------ wheelset inertia
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def gyroscopic(w, x, P, xdot):
     """Gyroscopic coupling of the spinning wheelset ``w`` (J_y Omega)."""
     iw = WS0 + N_WS_POS * w
@@ -575,7 +575,7 @@ def gyroscopic(w, x, P, xdot):
     xdot[V0 + iw + WS_YAW] -= P[p.J_WY] * omega * x[V0 + iw + WS_ROLL]
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def carbody_modes(x, P, xdot):
     """Modal stiffness and damping of the first torsion and bending modes (sec. 3.2)."""
     if P[p.FLEXIBLE] > 0.5:
@@ -584,7 +584,7 @@ def carbody_modes(x, P, xdot):
 
 
 # ------------------------------------------------------------------ accelerations
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def accelerations(x, P, xdot, ay_c):
     """Generalised forces (velocity block of ``xdot``) divided by the masses, in place; the
     position block set to the velocities (zero for a rigid track)."""
@@ -637,7 +637,7 @@ def accelerations(x, P, xdot, ay_c):
 
 
 # ------------------------------------------------------------------ output recording
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def record_bodies(x, xdot, t, s, P, rec):
     """Clock, wheelset and carbody displacements, and the carbody floor accelerations above
     both wheelsets (lateral includes the gravity component of the roll)."""
@@ -681,6 +681,13 @@ def rhs(x, t, s, P, mem, geo, creep, track, cmd, xdot, rec, record, update, gbuf
                      rec, record, update, gbuf, tbuf, sbuf)
 
 
+# Compile time: the subsystems and their helpers (here, suspension/*.py, contact lookups) are
+# compiled once each and inlined by LLVM (``forceinline=True``: alwaysinline), not by numba
+# (``inline="always"`` re-runs the callee's front end and retypes the grown caller at every call
+# site: 41 of the 44 CPU s of a cold reset). Same machine code structure, bit-identical
+# results; ``track.track_at`` stays a call (``forceinline=False``: inlined three times it
+# costs instructions). Callers pass run-time record/update flags: a literal True/False
+# compiles another specialisation of the whole kernel.
 @njit(cache=True, error_model="numpy", _nrt=False)
 def rhs_nodes(x, t, s, P, mem, geo, creep, ft, track, cmd, xdot, rec, record, update, gbuf,
               tbuf, sbuf):

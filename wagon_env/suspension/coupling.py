@@ -56,7 +56,7 @@ NO_KNEE = 1.0e30
 MIN_SCALE = 1.0e-9
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def friction_branch(delta: float, d1: float, u1: float, dirn: float, g: float,
                     ua: float) -> float:
     """Normalised friction force on the branch through (d1, u1), Eq. 11-12.
@@ -78,14 +78,14 @@ def friction_branch(delta: float, d1: float, u1: float, dirn: float, g: float,
     return target - w1 * math.exp(-arg)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def _norm_gradient(params: np.ndarray, scale: float, po: int = 0) -> float:
     if params[po + CP_KF_SCALED] != 0.0:
         return params[po + CP_KF]
     return params[po + CP_KF] / scale
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def elastic_force(delta: float, params: np.ndarray, scale: float, po: int = 0) -> float:
     """Elastic part Fe = F0 + Ke delta (Eq. 10), two-stage beyond the knee [N]."""
     ke = params[po + CP_KE]
@@ -100,7 +100,7 @@ def elastic_force(delta: float, params: np.ndarray, scale: float, po: int = 0) -
     return f
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def friction_force(delta: float, params: np.ndarray, mem: np.ndarray, scale: float,
                    po: int = 0, mo: int = 0) -> float:
     """Friction part Ff (Eq. 11-12) for the stored memory [N]; pure in delta."""
@@ -110,7 +110,7 @@ def friction_force(delta: float, params: np.ndarray, mem: np.ndarray, scale: flo
     return s * u
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def coupling_force(delta: float, params: np.ndarray, mem: np.ndarray, scale: float,
                    po: int = 0, mo: int = 0) -> float:
     """Total coupling force F = Fe + Ff (Eq. 9) [N]; pure function of delta given mem.
@@ -121,7 +121,7 @@ def coupling_force(delta: float, params: np.ndarray, mem: np.ndarray, scale: flo
             + friction_force(delta, params, mem, scale, po, mo))
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def coupling_update(delta_new: float, params: np.ndarray, mem: np.ndarray,
                     scale: float, po: int = 0, mo: int = 0) -> None:
     """Move the memory after an accepted step (reversal detection, Eq. 11-12 switching)."""
@@ -137,7 +137,7 @@ def coupling_update(delta_new: float, params: np.ndarray, mem: np.ndarray,
     mem[mo + CM_DPREV] = delta_new
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def coupling_init(mem: np.ndarray, delta0: float, u0: float, mo: int = 0) -> None:
     """Start at rest at delta0 with normalised friction force u0 (usually 0, 0)."""
     mem[mo + CM_D1] = delta0

@@ -39,13 +39,13 @@ DA_CMAX = 3  # semi-active maximum coefficient [Ns/m]
 DA_SIZE = 4
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def passive_force(x: float, x_d: float, p: np.ndarray, o: int = 0) -> float:
     """Force of the passive damper with series stiffness, F = k_s (x - x_d) [N]."""
     return p[o + DP_KS] * (x - x_d)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def damper_velocity(f: float, p: np.ndarray, o: int = 0) -> float:
     """Piston velocity for a damper force f (inverse of the bilinear blow-off law) [m/s]."""
     c = p[o + DP_C]
@@ -58,13 +58,13 @@ def damper_velocity(f: float, p: np.ndarray, o: int = 0) -> float:
     return v if f > 0.0 else -v
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def passive_rate(x: float, x_d: float, p: np.ndarray, o: int = 0) -> float:
     """Rate of the internal state x_d: c x_d' = k_s (x - x_d) (with blow-off) [m/s]."""
     return damper_velocity(p[o + DP_KS] * (x - x_d), p, o)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def passive_force_rigid(v: float, p: np.ndarray, o: int = 0) -> float:
     """Force of the passive damper without series stiffness (k_s -> inf), c(v) v [N]."""
     c = p[o + DP_C]
@@ -76,7 +76,7 @@ def passive_force_rigid(v: float, p: np.ndarray, o: int = 0) -> float:
     return f2 if v > 0.0 else -f2
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def active_rate(f_state: float, f_cmd: float, p: np.ndarray, o: int = 0) -> float:
     """Rate of the actuator force state: (clip(F_cmd, +-F_max) - F)/tau [N/s]."""
     fmax = p[o + DA_FMAX]
@@ -84,26 +84,26 @@ def active_rate(f_state: float, f_cmd: float, p: np.ndarray, o: int = 0) -> floa
     return (target - f_state) / p[o + DA_TAU]
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def active_force(f_state: float, p: np.ndarray, o: int = 0) -> float:
     """Actuator force (the lagged state, within the force limit) [N]."""
     fmax = p[o + DA_FMAX]
     return min(max(f_state, -fmax), fmax)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def semi_active_coefficient(c_cmd: float, p: np.ndarray, o: int = 0) -> float:
     """Commanded coefficient clipped to [c_min, c_max] [Ns/m]."""
     return min(max(c_cmd, p[o + DA_CMIN]), p[o + DA_CMAX])
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def semi_active_force(v: float, c_cmd: float, p: np.ndarray, o: int = 0) -> float:
     """Semi-active damper force c v with c in [c_min, c_max]: always dissipative [N]."""
     return semi_active_coefficient(c_cmd, p, o) * v
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def action_to_coefficient(a: float, p: np.ndarray, o: int = 0) -> float:
     """Map an action in [-1, 1] linearly onto [c_min, c_max]."""
     a = min(max(a, -1.0), 1.0)

@@ -12,13 +12,13 @@ from numba import njit
 
 
 # --- yaw coupling leaf spring - axlebox (sec. 3.1.6, Eq. 65) -----------------------------------
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def yaw_breakout_moment(mu_lsa: float, r: float, fz: float) -> float:
     """Break-out friction moment M_frz = mu_lsa r Fz (Eq. 65) [Nm]."""
     return mu_lsa * r * max(fz, 0.0)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def yaw_coupling_moment(dpsi: float, theta_s: float, k_psi: float, m_fr: float) -> float:
     """Moment of a rotational spring k_psi in series with a friction slider (Eq. 65).
 
@@ -34,7 +34,7 @@ def yaw_coupling_moment(dpsi: float, theta_s: float, k_psi: float, m_fr: float) 
     return m
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def yaw_coupling_update(dpsi: float, theta_s: float, k_psi: float, m_fr: float) -> float:
     """New slider angle after an accepted step (elastic-plastic return mapping)."""
     if k_psi <= 0.0:
@@ -65,7 +65,7 @@ def contact_mean_radius(a: float = 0.100, b: float = 0.120, d_pin: float = 0.050
 
 
 # --- bump stops (sec. 3.1.7, Fig. 17b) ---------------------------------------------------------
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def bumpstop_force(delta: float, play: float, k: float, w_onset: float) -> float:
     """Stop force for relative displacement ``delta`` [N] (positive with delta).
 
@@ -95,7 +95,7 @@ def bumpstop_stiffness(delta: float, play: float, k: float, w_onset: float) -> f
 
 
 # --- lateral bearing play leaf spring - axlebox (sec. 3.1.8, 5.9) -------------------------------
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def bearing_play_force(delta: float, play: float, k: float, w_onset: float) -> float:
     """Dead-band spring between leaf spring and axlebox [N].
 

@@ -120,7 +120,7 @@ HX_SC = HX_D + 8  # 8 load scales
 HX_SIZE = HX_SC + 8
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def link_deflections(q: np.ndarray, p: np.ndarray, d: np.ndarray, qo: int = 0, po: int = 0,
                      do: int = 0) -> None:
     """Element deflections (body minus carbody), Eq. 36-47, into d[do:do + 8]; q and p at
@@ -141,7 +141,7 @@ def link_deflections(q: np.ndarray, p: np.ndarray, d: np.ndarray, qo: int = 0, p
     d[do + 7] = pr - psiw
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def _scales(b: np.ndarray, bo: int, p: np.ndarray, po: int, mem: np.ndarray, mo: int) -> None:
     """Load scales of the six coupling elements and the yaw-coupling loads into the HX_SC
     part of the block ``b[bo:]``, from its loads and deflections."""
@@ -168,7 +168,7 @@ def _scales(b: np.ndarray, bo: int, p: np.ndarray, po: int, mem: np.ndarray, mo:
         b[sc + 6 + side] = fzy
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def horizontal_forces_at(b: np.ndarray, bo: int, p: np.ndarray, po: int, mem: np.ndarray,
                          mo: int) -> None:
     """Generalised suspension forces of one wheelset (pure in q for given mem), see module
@@ -231,7 +231,7 @@ def horizontal_forces_at(b: np.ndarray, bo: int, p: np.ndarray, po: int, mem: np
     b[out + HO_MYAW_R] = mr
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def horizontal_update_at(b: np.ndarray, bo: int, p: np.ndarray, po: int, mem: np.ndarray,
                          mo: int) -> None:
     """Move all element memories after an accepted step (reversals, slider angles); block,

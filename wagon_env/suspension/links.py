@@ -31,7 +31,7 @@ LG_COS_A0 = 3  # cos(alpha0) [-]
 LG_SIZE = 4
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def link_forces(fz: float, fx: float, x: float, geo: np.ndarray,
                 go: int = 0) -> tuple[float, float]:
     """Forces F1, F2 along the front/rear double links, Eq. 56-64 [N] (fz clipped at 0);
@@ -47,7 +47,7 @@ def link_forces(fz: float, fx: float, x: float, geo: np.ndarray,
     return math.sqrt(fx1 * fx1 + fz1 * fz1), math.sqrt(fx2 * fx2 + fz2 * fz2)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def lateral_scales(fz: float, fx: float, x: float, geo: np.ndarray,
                    go: int = 0) -> tuple[float, float]:
     """Load scales of the front/rear lateral elements: F_i cos(alpha0); sum = Fz at Fx = 0."""
@@ -56,7 +56,7 @@ def lateral_scales(fz: float, fx: float, x: float, geo: np.ndarray,
     return f1 * c, f2 * c
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def longitudinal_scale(fz: float, fz0: float, variable: float) -> float:
     """Load scale of the longitudinal element, Eq. 55: Fx = Fz Fx0(delta)/Fz0.
 

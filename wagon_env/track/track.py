@@ -64,7 +64,8 @@ OUT_NAMES = ("y_L", "y_R", "z_L", "z_R", "dy_L", "dy_R", "dz_L", "dz_R",
              "kappa", "phi", "dphi", "dkappa")
 
 
-@njit(cache=True, error_model="numpy")
+# forceinline=False: not inherited from the forceinline kernel subsystems that call it
+@njit(cache=True, error_model="numpy", forceinline=False)
 def track_at(arr: np.ndarray, s: float, out: np.ndarray) -> None:
     """Interpolate the packed track at distance ``s`` [m]; write N_OUT values into ``out``."""
     s0 = arr[1]
