@@ -28,7 +28,7 @@ to the table (the Kalker coefficients are not: they follow the asymptotes).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import get_num_threads, njit, prange
 
 from .kalker import kalker_coefficients
 
@@ -158,7 +158,10 @@ def build_creep_table(nu: float = 0.28, kalker_reduction: float = 1.0, grid: dic
     lkc = np.linspace(np.log(0.01), np.log(100.0), 801)
     kc = np.array([kalker_coefficients(np.exp(v), nu) for v in lkc])
     forces = np.zeros((xs.size, xs.size, ps.size, lab.size, 3))
-    chunk = max(1, xs.size // 10)
+    # rows per parallel call: a multiple of the thread count (3 rows on 2 threads idle one
+    # a third of the time), about 10 calls for the progress bar
+    threads = get_num_threads()
+    chunk = threads * max(1, xs.size // (10 * threads))
     for i0 in range(0, xs.size, chunk):
         sl = slice(i0, min(i0 + chunk, xs.size))
         sub = np.zeros((sl.stop - sl.start, xs.size, ps.size, lab.size, 3))
