@@ -50,6 +50,7 @@ from __future__ import annotations
 
 import argparse
 import difflib
+import functools
 import json
 import math
 import re
@@ -409,10 +410,20 @@ def check_arguments(args: argparse.Namespace) -> None:
                          f"{args.ramp_hold} s must be > 0")
 
 
+def warm_scenarios(scenarios: Sequence[str]) -> dict[str, float]:
+    """The warm-up before the tasks (once in this process before a local pool starts, once
+    per Ray node): the env kernels and tables of the scenarios' presets, so that the workers
+    load them from the caches instead of each compiling them at once."""
+    from wagon_env.warm import warm_cache
+
+    return warm_cache(presets=sorted({parse_scenario(s)[0] for s in scenarios}))
+
+
 def run(args: argparse.Namespace) -> int:
     """``wagon-env evaluate``."""
     check_arguments(args)
-    executor = executor_from_args(args)
+    executor = executor_from_args(args, warm=functools.partial(warm_scenarios,
+                                                               tuple(args.scenarios)))
     kw = {} if args.duration is None else {"episode": {"duration": args.duration}}
     ramp = None if args.no_ramp else {"step_kmh": args.ramp_step, "hold": args.ramp_hold}
     with executor:

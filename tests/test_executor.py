@@ -80,3 +80,13 @@ def test_collect_stores_by_index_in_order_and_drains_after_every_wait():
              out, lambda i, r: events.append((i, r)))
     assert out == ["A", "B", "C"]
     assert events == ["drain", (0, "A"), (2, "C"), "drain", (1, "B"), "drain"]
+
+
+def test_evaluate_warms_the_presets_of_its_scenarios(monkeypatch):
+    import wagon_env.warm
+    from agents.evaluate import warm_scenarios
+
+    seen: list[object] = []
+    monkeypatch.setattr(wagon_env.warm, "warm_cache", lambda presets: seen.append(presets))
+    warm_scenarios(("laden_160_kx3ky3_low", "empty_100_kx3ky3_high", "laden_80_kx1ky5_low"))
+    assert seen == [["empty_100", "laden_120"]]
