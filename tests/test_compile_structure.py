@@ -12,18 +12,24 @@ from numba.core.registry import CPUDispatcher
 
 import wagon_env
 
-KERNEL_MODULES = ("wagon_env.sim.kernel", "wagon_env.suspension.coupling",
-                  "wagon_env.suspension.dampers", "wagon_env.suspension.elements",
-                  "wagon_env.suspension.horizontal", "wagon_env.suspension.links",
-                  "wagon_env.contact.creep", "wagon_env.contact.geometry")
+#: the packages of the simulator's kernels (every module of them is checked)
+KERNEL_PACKAGES = ("sim", "suspension", "contact", "track")
 #: return arrays (views): numba-inlined, an _nrt=False callee must not hand out arrays
 NUMBA_INLINED = {"creep_force_nodes", "_block"}
 FLAG_CALLS = {"rhs": (11, 12), "rhs_nodes": (12, 13)}  # positions of record, update
 
 
+def _kernel_modules() -> list[str]:
+    root = Path(wagon_env.__file__).parent
+    return sorted(f"wagon_env.{pkg}.{path.stem}" for pkg in KERNEL_PACKAGES
+                  for path in (root / pkg).glob("*.py") if path.stem != "__init__")
+
+
 def test_kernel_helpers_are_llvm_inlined_not_numba_inlined():
+    """Helpers of the kernels are ``@njit(..., _nrt=False, forceinline=True)`` (or plain
+    calls), never ``inline="always"`` (except those handing out array views)."""
     forced = 0
-    for name in KERNEL_MODULES:
+    for name in _kernel_modules():
         for fname, f in vars(importlib.import_module(name)).items():
             if not isinstance(f, CPUDispatcher) or f.py_func.__module__ != name:
                 continue
