@@ -35,7 +35,7 @@ def _loop_geometry(geo, n, out):
     return acc
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def _creep_at(creep, ft, u, v):
     a = 4e-3 + 4e-3 * u
     b = 3e-3 + 5e-3 * v

@@ -54,8 +54,8 @@ def measure_one(x, t, s, P, mem, geo, creep, ft, track, cmd, row, xdot, gbuf, tb
     """
     for k in range(row.shape[0]):
         row[k] = 0.0
-    # run-time flags, as in kernel.integrate_steps: a literal True/False would compile
-    # another specialisation of the large rhs_nodes
+    # run-time flags (record on, update off), as in kernel.integrate_steps: a literal
+    # True/False would compile a second specialisation of rhs_nodes, ~40 s of cold start
     record = row.shape[0] > 0
     update = row.shape[0] < 0
     rhs_nodes(x, t, s, P, mem, geo, creep, ft, track, cmd, xdot, row, record, update, gbuf,
