@@ -108,7 +108,7 @@ def _time_loop(which, n, x, xs, P, mem, geo, creep, ft, track, cmd, s, xdot, rec
             sbuf[S.TK_KEY0 + S.TK_KEY_VALID] = 0.0
             K.track_lookups(track, s + 1e-6 * i, P, tbuf, sbuf)
         elif which == 1:
-            K.apparent_forces_wheelset(0, P, tbuf, xdot)
+            K.apparent_forces_wheelset(0, P, sbuf, xdot)
         elif which == 2:
             K.wheel_rail_contact(0, i & 1, x, P, tbuf, geo, creep, ft, xdot, gbuf, rec, False)
         elif which == 3:

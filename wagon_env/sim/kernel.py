@@ -142,7 +142,7 @@ from wagon_env.track.track import OUT_YL as TK_YL
 from wagon_env.track.track import OUT_YR as TK_YR
 from wagon_env.track.track import OUT_ZL as TK_ZL
 from wagon_env.track.track import OUT_ZR as TK_ZR
-from wagon_env.track.track import track_at as track_lookup
+from wagon_env.track.track import track_values_at
 from wagon_env.vehicle import pindex as p
 from wagon_env.vehicle.pindex import MEM_WS
 
@@ -190,26 +190,54 @@ def _x_of(w, P):
 # ------------------------------------------------------------------ track and apparent forces
 @njit(cache=True, error_model="numpy", inline="always")
 def track_lookups(track, s, P, tbuf, sbuf):
-    """Track at both wheelsets and at the carbody centre into ``tbuf``; skipped when the rows
-    already hold distance ``s`` (RK stages 2 and 3, and stage 4 = next step's stage 1, share
-    their distance). The key lives in ``sbuf`` (zeroed buffers hold no key), so a set of
-    buffers must serve one track only."""
+    """Track at both wheelsets and at the carbody centre into ``tbuf`` (the values the kernel
+    reads: design channels everywhere, rail irregularities at the wheelsets), and the
+    quantities that depend on them only (block ``track_derived`` of ``sbuf``: apparent
+    accelerations, track parts of the carbody kinematics). Skipped when the rows already hold
+    distance ``s`` for the same speed, gravity and semi-wheelbase (RK stages 2 and 3, and
+    stage 4 = next step's stage 1, share their distance). The key lives in ``sbuf`` (zeroed
+    buffers hold no key), so a set of buffers must serve one track only."""
     key = S.TK_KEY0
-    if sbuf[key + S.TK_KEY_VALID] > 0.5 and sbuf[key + S.TK_KEY_S] == s:
-        return
+    V = P[p.SPEED]
+    g = P[p.G]
     a = P[p.A]
-    track_lookup(track, s, tbuf[S.TB_CB])
-    track_lookup(track, s + a, tbuf[S.TB_WS])
-    track_lookup(track, s - a, tbuf[S.TB_WS + 1])
+    if (sbuf[key + S.TK_KEY_VALID] > 0.5 and sbuf[key + S.TK_KEY_S] == s
+            and sbuf[key + S.TK_KEY_V] == V and sbuf[key + S.TK_KEY_G] == g
+            and sbuf[key + S.TK_KEY_A] == a):
+        return
+    track_values_at(track, s, tbuf[S.TB_CB], False)
+    track_values_at(track, s + a, tbuf[S.TB_WS], True)
+    track_values_at(track, s - a, tbuf[S.TB_WS + 1], True)
+    for row in range(S.N_TRACK_ROWS):
+        ay, az = _apparent(g, V, tbuf[row, TK_CURV], tbuf[row, TK_CANT])
+        sbuf[S.TD_APP0 + S.N_APP * row + S.APP_Y] = ay
+        sbuf[S.TD_APP0 + S.N_APP * row + S.APP_Z] = az
+    kap_c = tbuf[S.TB_CB, TK_CURV]
+    dk_c = tbuf[S.TB_CB, TK_DKAPPA]
+    for w in range(2):
+        kt = S.TD_KT0 + S.N_KT * w
+        xw_pos = _x_of(w, P)
+        kap = tbuf[S.TB_WS + w, TK_CURV]
+        dk_w = tbuf[S.TB_WS + w, TK_DKAPPA]
+        sbuf[kt + S.KT_PSI] = xw_pos * 0.5 * (kap_c + kap)
+        sbuf[kt + S.KT_PSI_RATE] = xw_pos * 0.5 * V * (dk_c + dk_w)
+        sbuf[kt + S.KT_VERSINE] = xw_pos * xw_pos * (2.0 * kap_c + kap) / 6.0
+        sbuf[kt + S.KT_VERSINE_RATE] = xw_pos * xw_pos * V * (2.0 * dk_c + dk_w) / 6.0
+        sbuf[kt + S.KT_ROLL_RATE] = V * (tbuf[S.TB_WS + w, TK_DCANT] - tbuf[S.TB_CB, TK_DCANT])
     sbuf[key + S.TK_KEY_S] = s
+    sbuf[key + S.TK_KEY_V] = V
+    sbuf[key + S.TK_KEY_G] = g
+    sbuf[key + S.TK_KEY_A] = a
     sbuf[key + S.TK_KEY_VALID] = 1.0
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def apparent_forces_wheelset(w, P, tbuf, xdot):
-    """Apparent (curving, cant) forces on wheelset ``w``, its leaf springs and its track."""
-    row = S.TB_WS + w
-    ay_app, az_app = _apparent(P[p.G], P[p.SPEED], tbuf[row, TK_CURV], tbuf[row, TK_CANT])
+def apparent_forces_wheelset(w, P, sbuf, xdot):
+    """Apparent (curving, cant) forces on wheelset ``w``, its leaf springs and its track
+    (accelerations from :func:`track_lookups`)."""
+    app = S.TD_APP0 + S.N_APP * (S.TB_WS + w)
+    ay_app = sbuf[app + S.APP_Y]
+    az_app = sbuf[app + S.APP_Z]
     iw = WS0 + N_WS_POS * w
     it = TR0 + N_TR_POS * w
     m_wz = P[p.M_W] + 2.0 * P[p.M_LS]  # wheelset + leaf springs move together vertically
@@ -354,23 +382,19 @@ def carbody_at_wheelset(w, x, P, tbuf, sbuf):
     In curves the track turns by the heading difference x (kappa_c + kappa_w) / 2 and
     deviates laterally by the versine x^2 (2 kappa_c + kappa_w) / 6 (linear curvature between
     the two points); in transitions it twists by the cant difference; the flexible carbody
-    adds its torsion at the end."""
-    V = P[p.SPEED]
+    adds its torsion at the end. The track parts come from :func:`track_lookups`."""
     a = P[p.A]
     flex = P[p.FLEXIBLE]
     xw_pos = _x_of(w, P)
-    kap = tbuf[S.TB_WS + w, TK_CURV]
-    kap_c = tbuf[S.TB_CB, TK_CURV]
-    dk_c = tbuf[S.TB_CB, TK_DKAPPA]
-    dk_w = tbuf[S.TB_WS + w, TK_DKAPPA]
-    sbuf[KIN0 + S.KIN_PSI] = x[CB_YAW] - xw_pos * 0.5 * (kap_c + kap)
-    sbuf[KIN0 + S.KIN_PSI_RATE] = x[V0 + CB_YAW] - xw_pos * 0.5 * V * (dk_c + dk_w)
-    sbuf[KIN0 + S.KIN_VERSINE] = xw_pos * xw_pos * (2.0 * kap_c + kap) / 6.0
-    sbuf[KIN0 + S.KIN_VERSINE_RATE] = xw_pos * xw_pos * V * (2.0 * dk_c + dk_w) / 6.0
+    kt = S.TD_KT0 + S.N_KT * w
+    sbuf[KIN0 + S.KIN_PSI] = x[CB_YAW] - sbuf[kt + S.KT_PSI]
+    sbuf[KIN0 + S.KIN_PSI_RATE] = x[V0 + CB_YAW] - sbuf[kt + S.KT_PSI_RATE]
+    sbuf[KIN0 + S.KIN_VERSINE] = sbuf[kt + S.KT_VERSINE]
+    sbuf[KIN0 + S.KIN_VERSINE_RATE] = sbuf[kt + S.KT_VERSINE_RATE]
     sbuf[KIN0 + S.KIN_ROLL] = (x[CB_ROLL] + flex * x[CB_TWIST] * xw_pos / (2.0 * a)
                                + tbuf[S.TB_WS + w, TK_CANT] - tbuf[S.TB_CB, TK_CANT])
     sbuf[KIN0 + S.KIN_ROLL_RATE] = (x[V0 + CB_ROLL] + flex * x[V0 + CB_TWIST] * xw_pos / (2.0 * a)
-                            + V * (tbuf[S.TB_WS + w, TK_DCANT] - tbuf[S.TB_CB, TK_DCANT]))
+                                    + sbuf[kt + S.KT_ROLL_RATE])
 
 
 # ------------------------------------------------------------------ vertical leaf springs
@@ -699,11 +723,12 @@ def rhs_nodes(x, t, s, P, mem, geo, creep, ft, track, cmd, xdot, rec, record, up
     sbuf[LOADS0 + HL_FZ0_R] = P[p.FZ0]
     track_lookups(track, s, P, tbuf, sbuf)
     # carbody apparent accelerations from the curve at the carbody centre
-    ay_c, az_c = _apparent(P[p.G], P[p.SPEED], tbuf[S.TB_CB, TK_CURV], tbuf[S.TB_CB, TK_CANT])
+    ay_c = sbuf[S.TD_APP0 + S.N_APP * S.TB_CB + S.APP_Y]
+    az_c = sbuf[S.TD_APP0 + S.N_APP * S.TB_CB + S.APP_Z]
     xdot[V0 + CB_Y] += P[p.M_C] * ay_c
     xdot[V0 + CB_Z] += P[p.M_C] * az_c
     for w in range(2):
-        apparent_forces_wheelset(w, P, tbuf, xdot)
+        apparent_forces_wheelset(w, P, sbuf, xdot)
         for side in range(2):
             if wheel_rail_contact(w, side, x, P, tbuf, geo, creep, ft, xdot, gbuf, rec,
                                   record) != OK:

@@ -18,6 +18,7 @@ slice them: a numba slice costs two atomic reference-count operations.
 from __future__ import annotations
 
 from wagon_env.contact.geometry import N_FIELDS, N_POINTS
+from wagon_env.sim.layout import N_WS
 from wagon_env.suspension.horizontal import HX_D, HX_LOADS, HX_OUT, HX_Q, HX_SIZE
 from wagon_env.track.track import N_OUT as N_TK
 
@@ -47,18 +48,37 @@ KIN_VERSINE, KIN_VERSINE_RATE = 2, 3  # lateral versine of the curve at the whee
 KIN_ROLL, KIN_ROLL_RATE = 4, 5   # carbody roll at the end (twist, cant difference included)
 N_KIN = 6
 
-# --- track-lookup cache (block "track_key"): the distance the rows of tbuf hold -----------
-TK_KEY_S, TK_KEY_VALID = 0, 1
-N_TK_KEY = 2
+# --- track-lookup cache (block "track_key"): what the rows of tbuf and block "track_derived"
+# were computed from: the distance and the parameters they use (speed, gravity, semi-wheelbase)
+TK_KEY_S, TK_KEY_V, TK_KEY_G, TK_KEY_A, TK_KEY_VALID = 0, 1, 2, 3, 4
+N_TK_KEY = 5
+
+# --- quantities that depend on the track lookups only (block "track_derived"), computed with
+# them once per distinct distance: the apparent accelerations of each tbuf row (APP_*, N_APP
+# per row, row r at TD_APP0 + N_APP * r) and per wheelset w the track parts of the carbody
+# kinematics (KT_*, N_KT per wheelset at TD_KT0 + N_KT * w)
+APP_Y, APP_Z = 0, 1   # lateral and vertical apparent acceleration [m/s^2]
+N_APP = 2
+KT_PSI, KT_PSI_RATE = 0, 1  # heading difference carbody centre - wheelset, and its rate
+KT_VERSINE, KT_VERSINE_RATE = 2, 3  # lateral versine, and its rate
+KT_ROLL_RATE = 4      # cant-difference rate
+N_KT = 5
+
+# --- rows of tbuf --------------------------------------------------------------------------
+TB_WS = 0        # rows 0, 1: at wheelset 0 (x = +a) and 1 (x = -a)
+TB_CB = 2        # row 2: at the carbody centre
+N_TRACK_ROWS = 3
 
 SBUF: dict[str, Block] = consecutive_blocks(
     ("horizontal", HX_SIZE),  # horizontal suspension block: q, loads, out, deflections, scales
     ("kin", N_KIN),           # carbody kinematics at the wheelset (KIN_*)
     ("track_key", N_TK_KEY),  # track-lookup cache key (TK_KEY_*)
+    ("track_derived", N_TRACK_ROWS * N_APP + N_WS * N_KT),  # APP_*, KT_* per row/wheelset
 )
 SB_H = SBUF["horizontal"]
 SB_KIN = SBUF["kin"]
 SB_TRACK_KEY = SBUF["track_key"]
+SB_TRACK_DERIVED = SBUF["track_derived"]
 N_SBUF = block_size(SBUF)
 # start indices in sbuf (the kernels index the whole buffer: no slices in the time loop)
 H0 = SB_H[0]                 # the horizontal block (HX_* of suspension.horizontal)
@@ -68,11 +88,8 @@ HO0 = H0 + HX_OUT            # its generalised forces (HO_*)
 HD0 = H0 + HX_D              # element deflections (the static freeze reads them)
 KIN0 = SB_KIN[0]
 TK_KEY0 = SB_TRACK_KEY[0]
-
-# --- rows of tbuf --------------------------------------------------------------------------
-TB_WS = 0        # rows 0, 1: at wheelset 0 (x = +a) and 1 (x = -a)
-TB_CB = 2        # row 2: at the carbody centre
-N_TRACK_ROWS = 3
+TD_APP0 = SB_TRACK_DERIVED[0]                 # APP_* of tbuf row r at TD_APP0 + N_APP * r
+TD_KT0 = TD_APP0 + N_TRACK_ROWS * N_APP       # KT_* of wheelset w at TD_KT0 + N_KT * w
 
 N_CREEP = 3      # fbuf: Fx, Fy, Mz of one contact point
 

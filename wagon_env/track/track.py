@@ -64,55 +64,96 @@ OUT_NAMES = ("y_L", "y_R", "z_L", "z_R", "dy_L", "dy_R", "dz_L", "dz_R",
              "kappa", "phi", "dphi", "dkappa")
 
 
-@njit(cache=True, error_model="numpy")
-def track_at(arr: np.ndarray, s: float, out: np.ndarray) -> None:
-    """Interpolate the packed track at distance ``s`` [m]; write N_OUT values into ``out``."""
-    s0 = arr[1]
-    ds = arr[2]
-    n = int(arr[3])
-    nch = int(arr[4])
-    x = (s - s0) / ds
+@njit(cache=True, error_model="numpy", inline="always")
+def _cell(arr: np.ndarray, s: float) -> tuple[int, float]:
+    """Node-major offset of the cell holding ``s`` and the position ``t`` in it (0..1); for
+    ``s`` outside [s0, s_end] the offset of the nearest end node and ``t = -1``."""
+    n = int(arr[HDR_N])
+    nch = int(arr[HDR_NCH])
+    x = (s - arr[HDR_S0]) / arr[HDR_DS]
     if x < 0.0 or x > n - 1.0:
         j = 0 if x < 0.0 else n - 1
-        base = HEADER_LEN + j * nch
-        for k in range(8):
-            out[k] = 0.0
-        out[8] = arr[base + 8]
-        out[9] = arr[base + 9]
-        out[10] = 0.0
-        out[11] = 0.0
-        return
+        return HEADER_LEN + j * nch, -1.0
     i = int(math.floor(x))
     if i > n - 2:
         i = n - 2
-    t = x - i
-    b0 = HEADER_LEN + i * nch
-    b1 = b0 + nch
+    return HEADER_LEN + i * nch, x - i
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _design_at(arr: np.ndarray, b0: int, t: float, out: np.ndarray) -> None:
+    """Design channels (kappa, phi and their cell slopes) into ``out`` (``OUT_*`` order)."""
+    if t < 0.0:  # outside the grid: held end values, no slope
+        out[OUT_KAPPA] = arr[b0 + CH_KAPPA]
+        out[OUT_PHI] = arr[b0 + CH_PHI]
+        out[OUT_DPHI] = 0.0
+        out[OUT_DKAPPA] = 0.0
+        return
+    ds = arr[HDR_DS]
+    b1 = b0 + int(arr[HDR_NCH])
+    k0 = arr[b0 + CH_KAPPA]
+    k1 = arr[b1 + CH_KAPPA]
+    f0 = arr[b0 + CH_PHI]
+    f1 = arr[b1 + CH_PHI]
+    out[OUT_KAPPA] = k0 + t * (k1 - k0)
+    out[OUT_PHI] = f0 + t * (f1 - f0)
+    out[OUT_DPHI] = (f1 - f0) / ds
+    out[OUT_DKAPPA] = (k1 - k0) / ds
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _rails_at(arr: np.ndarray, b0: int, t: float, out: np.ndarray, slopes: bool) -> None:
+    """Rail irregularities (cubic Hermite) into ``out[OUT_YL..OUT_ZR]`` and, if ``slopes``,
+    their exact derivatives into ``out[OUT_DYL..OUT_DZR]``."""
+    if t < 0.0:  # outside the grid: no irregularities
+        for k in range(OUT_DZR + 1 if slopes else OUT_ZR + 1):
+            out[k] = 0.0
+        return
+    ds = arr[HDR_DS]
+    b1 = b0 + int(arr[HDR_NCH])
     t2 = t * t
     t3 = t2 * t
     h00 = 2.0 * t3 - 3.0 * t2 + 1.0
     h10 = t3 - 2.0 * t2 + t
     h01 = -2.0 * t3 + 3.0 * t2
     h11 = t3 - t2
+    for k in range(4):
+        p0 = arr[b0 + CH_YL + k]
+        p1 = arr[b1 + CH_YL + k]
+        m0 = arr[b0 + CH_DYL + k]
+        m1 = arr[b1 + CH_DYL + k]
+        out[OUT_YL + k] = h00 * p0 + h10 * ds * m0 + h01 * p1 + h11 * ds * m1
+    if not slopes:
+        return
     g00 = (6.0 * t2 - 6.0 * t) / ds
     g10 = 3.0 * t2 - 4.0 * t + 1.0
     g01 = (-6.0 * t2 + 6.0 * t) / ds
     g11 = 3.0 * t2 - 2.0 * t
     for k in range(4):
-        p0 = arr[b0 + k]
-        p1 = arr[b1 + k]
-        m0 = arr[b0 + 4 + k]
-        m1 = arr[b1 + 4 + k]
-        out[k] = h00 * p0 + h10 * ds * m0 + h01 * p1 + h11 * ds * m1
-        out[4 + k] = g00 * p0 + g10 * m0 + g01 * p1 + g11 * m1
-    k0 = arr[b0 + 8]
-    k1 = arr[b1 + 8]
-    f0 = arr[b0 + 9]
-    f1 = arr[b1 + 9]
-    out[8] = k0 + t * (k1 - k0)
-    out[9] = f0 + t * (f1 - f0)
-    out[10] = (f1 - f0) / ds
-    out[11] = (k1 - k0) / ds
+        p0 = arr[b0 + CH_YL + k]
+        p1 = arr[b1 + CH_YL + k]
+        m0 = arr[b0 + CH_DYL + k]
+        m1 = arr[b1 + CH_DYL + k]
+        out[OUT_DYL + k] = g00 * p0 + g10 * m0 + g01 * p1 + g11 * m1
+
+
+@njit(cache=True)
+def track_at(arr: np.ndarray, s: float, out: np.ndarray) -> None:
+    """Interpolate the packed track at distance ``s`` [m]; write N_OUT values into ``out``."""
+    b0, t = _cell(arr, s)
+    _rails_at(arr, b0, t, out, True)
+    _design_at(arr, b0, t, out)
+
+
+@njit(cache=True, error_model="numpy")
+def track_values_at(arr: np.ndarray, s: float, out: np.ndarray, rails: bool) -> None:
+    """The values of :func:`track_at` that the kernel reads, bit for bit: the design channels
+    (kappa, phi, dphi/ds, dkappa/ds) and, if ``rails``, the rail irregularities y/z (not their
+    slopes). The other entries of ``out`` are left as they are."""
+    b0, t = _cell(arr, s)
+    if rails:
+        _rails_at(arr, b0, t, out, False)
+    _design_at(arr, b0, t, out)
 
 
 def pack_track(s0: float, ds: float, rails: np.ndarray, kappa: np.ndarray, phi: np.ndarray,
