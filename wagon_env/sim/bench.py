@@ -94,7 +94,7 @@ def _time_subsystem(which, n, x, P, mem, geo, creep, track, cmd, s):
     clock = np.array([0.0, s, 0.0])
     rows = np.zeros((1, 256))
     count = np.zeros(1, dtype=np.int64)
-    work = np.empty((K.N_RK_WORK, x.shape[0]))
+    work = np.empty((5, x.shape[0]))
     return _time_loop(which, n, x, x.copy(), P, mem, geo, creep, ft, track, cmd, s, xdot, rec,
                       gbuf, tbuf, sbuf, clock, rows, count, work)
 

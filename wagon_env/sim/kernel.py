@@ -154,8 +154,6 @@ HO0 = S.HO0
 
 # status codes of the integrator
 OK, NONFINITE, RUNAWAY = 0, 1, 2
-# rows of the integrator's work array: running stage sum, current stage, stage state
-N_RK_WORK = 3
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -717,7 +715,7 @@ def rhs_nodes(x, t, s, P, mem, geo, creep, ft, track, cmd, xdot, rec, record, up
     would otherwise place atomic reference counts on every array argument of every inlined
     subsystem call (they cost about 40 % of the run time)."""
     status = OK
-    for i in range(V0, N_STATE):  # the position block is set by accelerations()
+    for i in range(N_STATE):
         xdot[i] = 0.0
     # generalised forces: the velocity block of xdot, divided by the masses at the end;
     # the subsystems index the whole arrays (slices cost atomic reference counts)
@@ -766,7 +764,7 @@ def integrate(x, clock, n_steps, dt, P, mem, geo, creep, track, cmd, rec, rec_ev
     """
     n = x.shape[0]
     return integrate_steps(x, clock, n_steps, dt, P, mem, geo, creep, creep_force_nodes(creep),
-                           track, cmd, rec, rec_every, rec_count, np.empty((N_RK_WORK, n)),
+                           track, cmd, rec, rec_every, rec_count, np.empty((5, n)),
                            np.zeros(rec.shape[1]), np.zeros((N_POINTS, N_FIELDS)),
                            np.zeros((S.N_TRACK_ROWS, N_TK)), np.zeros(S.N_SBUF))
 
@@ -775,18 +773,19 @@ def integrate(x, clock, n_steps, dt, P, mem, geo, creep, track, cmd, rec, rec_ev
 def integrate_steps(x, clock, n_steps, dt, P, mem, geo, creep, ft, track, cmd, rec, rec_every,
                     rec_count, work, row, gbuf, tbuf, sbuf):
     """The time loop of :func:`integrate` on caller-provided arrays: ``ft`` =
-    ``creep_force_nodes(creep)``, ``work`` (N_RK_WORK or more rows of N_STATE) for the RK
-    stages, ``row`` (N_OUT), ``gbuf``, ``tbuf``, ``sbuf`` as :func:`rhs_buffers` (a fresh
-    ``tbuf``/``sbuf`` per track).
+    ``creep_force_nodes(creep)``, ``work`` (5, N_STATE) for the RK stages, ``row`` (N_OUT),
+    ``gbuf``, ``tbuf``, ``sbuf`` as :func:`rhs_buffers` (a fresh ``tbuf``/``sbuf`` per track).
 
     Compiled without reference counting (``_nrt=False``, as :func:`rhs_nodes`): it allocates
     nothing, and the atomic reference counts numba otherwise places on every array argument
     of every call cost about 40 % of the run time.
     """
     n = x.shape[0]
-    ksum = work[0]  # k1, then the running sum k1 + 2 k2 + 2 k3
-    kst = work[1]   # k2, k3, k4 in turn
-    xt = work[2]
+    k1 = work[0]
+    k2 = work[1]
+    k3 = work[2]
+    k4 = work[3]
+    xt = work[4]
     V = P[p.SPEED]
     # run-time flags (a literal True/False would compile another specialisation of the large
     # rhs_nodes: ~25 s of cold start each); all stages share the one compiled for rhs()
@@ -799,7 +798,7 @@ def integrate_steps(x, clock, n_steps, dt, P, mem, geo, creep, ft, track, cmd, r
         if do_rec:
             for i in range(row.shape[0]):
                 row[i] = 0.0
-        st = rhs_nodes(x, t, s, P, mem, geo, creep, ft, track, cmd, ksum, row, do_rec, update,
+        st = rhs_nodes(x, t, s, P, mem, geo, creep, ft, track, cmd, k1, row, do_rec, update,
                        gbuf, tbuf, sbuf)
         if do_rec:
             for i in range(row.shape[0]):
@@ -809,26 +808,22 @@ def integrate_steps(x, clock, n_steps, dt, P, mem, geo, creep, ft, track, cmd, r
             return st
         h2 = 0.5 * dt
         for i in range(n):
-            xt[i] = x[i] + h2 * ksum[i]
-        rhs_nodes(xt, t + h2, s + V * h2, P, mem, geo, creep, ft, track, cmd, kst, row, off,
-                  off, gbuf, tbuf, sbuf)
-        # the sums are those of x + dt / 6 (k1 + 2 k2 + 2 k3 + k4), in its order
-        for i in range(n):
-            xt[i] = x[i] + h2 * kst[i]
-            ksum[i] = ksum[i] + 2.0 * kst[i]
-        rhs_nodes(xt, t + h2, s + V * h2, P, mem, geo, creep, ft, track, cmd, kst, row, off,
+            xt[i] = x[i] + h2 * k1[i]
+        rhs_nodes(xt, t + h2, s + V * h2, P, mem, geo, creep, ft, track, cmd, k2, row, off,
                   off, gbuf, tbuf, sbuf)
         for i in range(n):
-            xt[i] = x[i] + dt * kst[i]
-            ksum[i] = ksum[i] + 2.0 * kst[i]
-        rhs_nodes(xt, t + dt, s + V * dt, P, mem, geo, creep, ft, track, cmd, kst, row, off,
+            xt[i] = x[i] + h2 * k2[i]
+        rhs_nodes(xt, t + h2, s + V * h2, P, mem, geo, creep, ft, track, cmd, k3, row, off,
                   off, gbuf, tbuf, sbuf)
-        h6 = dt / 6.0
         for i in range(n):
-            x[i] += h6 * (ksum[i] + kst[i])
+            xt[i] = x[i] + dt * k3[i]
+        rhs_nodes(xt, t + dt, s + V * dt, P, mem, geo, creep, ft, track, cmd, k4, row, off,
+                  off, gbuf, tbuf, sbuf)
         bad = False
         for i in range(n):
-            bad |= not math.isfinite(x[i])
+            x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            if not math.isfinite(x[i]):
+                bad = True
         clock[0] = t + dt
         clock[1] = s + V * dt
         clock[2] += 1.0
