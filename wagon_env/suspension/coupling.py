@@ -34,6 +34,8 @@ import math
 import numpy as np
 from numba import njit
 
+from .libm_exp import exp as libm_exp
+
 # --- parameter array layout (float64[CP_SIZE]) -------------------------------------------------
 CP_F0 = 0  # static preload F0 [N] (never scaled)
 CP_KE = 1  # elastic stiffness Ke [N/m] or [1/m] if CP_KE_SCALED
@@ -75,7 +77,7 @@ def friction_branch(delta: float, d1: float, u1: float, dirn: float, g: float,
     arg = (g * s) / w1
     if arg > 40.0:  # saturated: exp(-40) < 5e-18, skip the (slow, denormal-prone) exp
         return target
-    return target - w1 * math.exp(-arg)
+    return target - w1 * libm_exp(-arg)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
