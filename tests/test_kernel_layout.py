@@ -69,6 +69,26 @@ def test_track_lookup_cache_gives_the_fresh_result() -> None:
     assert not np.array_equal(_rhs(sim, x, 40.0, bufs)[1], _rhs(sim, x, 55.5, bufs)[1])
 
 
+def test_track_cache_is_keyed_on_the_parameters_it_uses() -> None:
+    """The cached track-derived terms (apparent accelerations, kinematics rates) depend on
+    the speed: a speed change at the same distance recomputes them."""
+    from wagon_env.sim.simulator import Simulator
+    from wagon_env.vehicle import pindex as p
+
+    sim = Simulator("kbps_laden", speed=100 / 3.6, track="r400_curve")
+    sim.reset()
+    sim.step(200)
+    x = sim.state
+    bufs = K.rhs_buffers()
+    s = 120.0  # in the curve
+    before = _rhs(sim, x, s, bufs)[1]
+    sim.P[p.SPEED] = 80 / 3.6
+    reused = _rhs(sim, x, s, bufs)[1]
+    fresh = _rhs(sim, x, s, K.rhs_buffers())[1]
+    np.testing.assert_array_equal(reused, fresh)
+    assert not np.array_equal(reused, before)
+
+
 _BATCH_SCRIPT = """
 import json, numpy as np
 from wagon_env.envs.vector import WagonDampingVectorEnv
@@ -122,7 +142,7 @@ def test_horizontal_block_layout_is_disjoint() -> None:
     for (a, na), (b, _) in zip(spans, spans[1:]):
         assert a + na == b, spans
     assert spans[-1][0] + spans[-1][1] == H.HX_SIZE
-    assert S.N_SBUF == S.SB_TRACK_KEY[1] and S.H0 + H.HX_SIZE <= S.KIN0
+    assert S.N_SBUF == max(stop for _, stop in S.SBUF.values()) and S.H0 + H.HX_SIZE <= S.KIN0
 
 
 def test_offset_forms_equal_the_array_forms_bit_for_bit() -> None:

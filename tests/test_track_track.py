@@ -164,3 +164,27 @@ def test_plot_track_writes_png(tmp_path, qn1):
 
     path = plot_track(qn1, tmp_path / "qn1.png")
     assert path.exists() and path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize("name", ["qn1", "r400_curve_qn1"])
+def test_track_values_at_equals_track_at_bit_for_bit(name):
+    """The kernel's lookup writes exactly track_at's values (design everywhere, rails when
+    asked) and leaves the slopes it does not compute untouched."""
+    from wagon_env.track.track import OUT_DZR, OUT_YL, track_values_at
+
+    tr = build_track(name)
+    arr = tr.array
+    s_end = arr[HDR_S0] + (arr[HDR_N] - 1) * arr[HDR_DS]
+    inside = np.random.default_rng(3).uniform(arr[HDR_S0], s_end, 200)
+    for s in (-3.0, 0.0, 0.1, tr.s[1000], s_end - 0.01, s_end, s_end + 5.0, *inside):
+        ref = _at(arr, s)
+        for rails in (True, False):
+            out = np.full(N_OUT, 7.0)
+            track_values_at(arr, s, out, rails)
+            written = [OUT_KAPPA, OUT_PHI, OUT_DPHI, OUT_DKAPPA]
+            if rails:
+                written += list(range(OUT_YL, OUT_ZR + 1))
+            np.testing.assert_array_equal(out[written], ref[written])
+            untouched = [k for k in range(N_OUT) if k not in written]
+            assert np.all(out[untouched] == 7.0)
+    assert OUT_DZR == OUT_DYL + 3

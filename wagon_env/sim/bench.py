@@ -54,7 +54,7 @@ def measure_rtf(duration: float = 5.0, repeat: int = 3) -> dict[str, float]:
 
 # --- per-subsystem timing ----------------------------------------------------------------
 SUBSYSTEMS = (
-    ("track lookups (3 points, cache off)", "wagon"),
+    ("track lookups + derived (3 points, cache off)", "wagon"),
     ("apparent forces", "wheelset"),
     ("wheel-rail contact", "wheel"),
     ("moving track", "wheelset"),

@@ -176,8 +176,12 @@ def _apparent(g, V, kappa, cant):
     kappa > 0): lateral = g sin(cant) - V^2 kappa cos(cant) (negative = outward for a left
     curve with cant deficiency), vertical = -g cos(cant) - V^2 kappa sin(cant).
     """
-    c = math.cos(cant)
-    sn = math.sin(cant)
+    if cant == 0.0:  # level track: cos(+-0) = 1 and sin(+-0) = +-0 exactly, no libm calls
+        c = 1.0
+        sn = cant
+    else:
+        c = math.cos(cant)
+        sn = math.sin(cant)
     return g * sn - V * V * kappa * c, -g * c - V * V * kappa * sn
 
 
