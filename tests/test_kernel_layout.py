@@ -60,7 +60,9 @@ def test_track_lookup_cache_gives_the_fresh_result() -> None:
     sim.step(200)
     x = sim.state
     bufs = K.rhs_buffers()
-    for s in (40.0, 40.0, 55.5, 40.0):  # hit, miss, miss back: each equals a fresh buffer set
+    # hit, miss, miss back, then the canted curve (the cached cos/sin of the last cant: new,
+    # reused, and a different cant): each equals a fresh buffer set
+    for s in (40.0, 40.0, 55.5, 40.0, 250.0, 251.0, 120.0, 250.0):
         _, xd_reused, row_reused = _rhs(sim, x, s, bufs)
         _, xd_fresh, row_fresh = _rhs(sim, x, s, K.rhs_buffers())
         np.testing.assert_array_equal(xd_reused, xd_fresh)

@@ -169,19 +169,28 @@ def _freeze_horizontal(sbuf, P, mem, mo):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _apparent(g, V, kappa, cant):
+def _apparent(g, V, kappa, cant, sbuf):
     """Lateral and vertical apparent acceleration in the curving, banked track frame.
 
     The track frame rolls by -cant (positive cant lifts the right rail of a left curve,
     kappa > 0): lateral = g sin(cant) - V^2 kappa cos(cant) (negative = outward for a left
     curve with cant deficiency), vertical = -g cos(cant) - V^2 kappa sin(cant).
-    """
-    if cant == 0.0:  # level track: cos(+-0) = 1 and sin(+-0) = +-0 exactly, no libm calls
+    cos and sin are taken from libm only for a new cant: level track has cos(+-0) = 1 and
+    sin(+-0) = +-0 exactly, and the last nonzero cant and its cos, sin are kept in ``sbuf``
+    (block ``cant_trig``; constant in a curve, shared by the three lookup points)."""
+    ct = S.CT0
+    if cant == 0.0:
         c = 1.0
         sn = cant
+    elif cant == sbuf[ct + S.CT_CANT]:  # a zeroed buffer holds cant 0: never matched here
+        c = sbuf[ct + S.CT_COS]
+        sn = sbuf[ct + S.CT_SIN]
     else:
         c = math.cos(cant)
         sn = math.sin(cant)
+        sbuf[ct + S.CT_CANT] = cant
+        sbuf[ct + S.CT_COS] = c
+        sbuf[ct + S.CT_SIN] = sn
     return g * sn - V * V * kappa * c, -g * c - V * V * kappa * sn
 
 
@@ -213,7 +222,7 @@ def track_lookups(track, s, P, tbuf, sbuf):
     track_values_at(track, s + a, tbuf[S.TB_WS], True)
     track_values_at(track, s - a, tbuf[S.TB_WS + 1], True)
     for row in range(S.N_TRACK_ROWS):
-        ay, az = _apparent(g, V, tbuf[row, TK_CURV], tbuf[row, TK_CANT])
+        ay, az = _apparent(g, V, tbuf[row, TK_CURV], tbuf[row, TK_CANT], sbuf)
         sbuf[S.TD_APP0 + S.N_APP * row + S.APP_Y] = ay
         sbuf[S.TD_APP0 + S.N_APP * row + S.APP_Z] = az
     kap_c = tbuf[S.TB_CB, TK_CURV]

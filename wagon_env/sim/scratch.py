@@ -64,6 +64,10 @@ KT_VERSINE, KT_VERSINE_RATE = 2, 3  # lateral versine, and its rate
 KT_ROLL_RATE = 4      # cant-difference rate
 N_KT = 5
 
+# --- the last nonzero cant angle and its cos, sin (block "cant_trig", kernel._apparent) ----
+CT_CANT, CT_COS, CT_SIN = 0, 1, 2
+N_CT = 3
+
 # --- rows of tbuf --------------------------------------------------------------------------
 TB_WS = 0        # rows 0, 1: at wheelset 0 (x = +a) and 1 (x = -a)
 TB_CB = 2        # row 2: at the carbody centre
@@ -74,11 +78,13 @@ SBUF: dict[str, Block] = consecutive_blocks(
     ("kin", N_KIN),           # carbody kinematics at the wheelset (KIN_*)
     ("track_key", N_TK_KEY),  # track-lookup cache key (TK_KEY_*)
     ("track_derived", N_TRACK_ROWS * N_APP + N_WS * N_KT),  # APP_*, KT_* per row/wheelset
+    ("cant_trig", N_CT),      # last nonzero cant and its cos, sin (CT_*)
 )
 SB_H = SBUF["horizontal"]
 SB_KIN = SBUF["kin"]
 SB_TRACK_KEY = SBUF["track_key"]
 SB_TRACK_DERIVED = SBUF["track_derived"]
+SB_CANT_TRIG = SBUF["cant_trig"]
 N_SBUF = block_size(SBUF)
 # start indices in sbuf (the kernels index the whole buffer: no slices in the time loop)
 H0 = SB_H[0]                 # the horizontal block (HX_* of suspension.horizontal)
@@ -90,6 +96,7 @@ KIN0 = SB_KIN[0]
 TK_KEY0 = SB_TRACK_KEY[0]
 TD_APP0 = SB_TRACK_DERIVED[0]                 # APP_* of tbuf row r at TD_APP0 + N_APP * r
 TD_KT0 = TD_APP0 + N_TRACK_ROWS * N_APP       # KT_* of wheelset w at TD_KT0 + N_KT * w
+CT0 = SB_CANT_TRIG[0]
 
 N_CREEP = 3      # fbuf: Fx, Fy, Mz of one contact point
 
