@@ -140,7 +140,7 @@ def test_horizontal_block_layout_is_disjoint() -> None:
     from wagon_env.suspension import horizontal as H
 
     spans = sorted([(H.HX_Q, H.HQ_SIZE), (H.HX_LOADS, H.HL_SIZE), (H.HX_OUT, H.HO_SIZE),
-                    (H.HX_D, 8), (H.HX_SC, 8)])
+                    (H.HX_D, 8), (H.HX_SC, 8), (H.HX_FX, 2)])
     for (a, na), (b, _) in zip(spans, spans[1:]):
         assert a + na == b, spans
     assert spans[-1][0] + spans[-1][1] == H.HX_SIZE

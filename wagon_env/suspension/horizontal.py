@@ -117,7 +117,8 @@ HX_LOADS = HX_Q + HQ_SIZE
 HX_OUT = HX_LOADS + HL_SIZE
 HX_D = HX_OUT + HO_SIZE  # 8 element deflections (the first half of the work array)
 HX_SC = HX_D + 8  # 8 load scales
-HX_SIZE = HX_SC + 8
+HX_FX = HX_SC + 8  # 2 longitudinal element forces the variable scales were computed from
+HX_SIZE = HX_FX + 2
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -144,7 +145,8 @@ def link_deflections(q: np.ndarray, p: np.ndarray, d: np.ndarray, qo: int = 0, p
 @njit(cache=True, error_model="numpy", inline="always")
 def _scales(b: np.ndarray, bo: int, p: np.ndarray, po: int, mem: np.ndarray, mo: int) -> None:
     """Load scales of the six coupling elements and the yaw-coupling loads into the HX_SC
-    part of the block ``b[bo:]``, from its loads and deflections."""
+    part of the block ``b[bo:]``, from its loads and deflections; with variable
+    characteristics also the longitudinal element forces they follow (HX_FX part)."""
     var = p[po + HP_VARIABLE]
     d = bo + HX_D
     sc = bo + HX_SC
@@ -156,6 +158,7 @@ def _scales(b: np.ndarray, bo: int, p: np.ndarray, po: int, mem: np.ndarray, mo:
         if var != 0.0:
             fx_el = coupling_force(b[d + side], p, mem, sx, po + HP_CX,
                                    mo + HM_X_L + side * CM_SIZE)
+            b[bo + HX_FX + side] = fx_el
             # force on the axlebox is -fx_el; axlebox offset relative to the carbody d[side]
             s1, s2 = lateral_scales(fz, -fx_el, b[d + side], p, po + HP_GEO)
             fzy = fz
@@ -184,8 +187,12 @@ def horizontal_forces_at(b: np.ndarray, bo: int, p: np.ndarray, po: int, mem: np
     cy = po + HP_CY
     a_al = p[po + HP_A_AL]
     b_l = p[po + HP_B_L]
-    fxl = coupling_force(b[d], p, mem, b[sc], cx, mo + HM_X_L)
-    fxr = coupling_force(b[d + 1], p, mem, b[sc + 1], cx, mo + HM_X_R)
+    if p[po + HP_VARIABLE] != 0.0:  # _scales evaluated them, same arguments and memory
+        fxl = b[bo + HX_FX]
+        fxr = b[bo + HX_FX + 1]
+    else:
+        fxl = coupling_force(b[d], p, mem, b[sc], cx, mo + HM_X_L)
+        fxr = coupling_force(b[d + 1], p, mem, b[sc + 1], cx, mo + HM_X_R)
     f1 = coupling_force(b[d + 2], p, mem, b[sc + 2], cy, mo + HM_Y1)
     f2 = coupling_force(b[d + 3], p, mem, b[sc + 3], cy, mo + HM_Y2)
     f3 = coupling_force(b[d + 4], p, mem, b[sc + 4], cy, mo + HM_Y3)
