@@ -9,8 +9,9 @@ This is the same algorithm inlined: the ARM optimized-routines / glibc >= 2.28 `
 the fused multiply-adds of glibc's FMA variant (``__exp_fma``, the one libm selects on CPUs
 with FMA and AVX2). On such a CPU it returns exactly what ``math.exp`` returns (tested on
 random arguments over the whole range); arguments outside the main path (|x| < 2^-54,
-|x| >= 512, inf, nan) go to ``math.exp`` itself. On a CPU without FMA, libm uses another
-variant whose last bit can differ; results stay deterministic on any one machine.
+|x| >= 512, inf, nan) go to ``math.exp`` itself. On a CPU without FMA, ``math.exp`` is
+another libm variant whose last bit can differ; this one gives the same bits on every machine
+(``llvm.fma`` is exact: an instruction, or a libm call where the CPU has none).
 """
 
 from __future__ import annotations
