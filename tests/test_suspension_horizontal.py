@@ -222,3 +222,25 @@ def test_fig28_friction_between_leaf_spring_and_axlebox_adds_yaw_stiffness_and_d
     H.quasi_static_carbody_yaw(psi, 4.5, p, LOADS, mem, out)
     assert np.abs(out[:, H.HO_MYAW_L]).max() <= 0.1 * r * FZ * (1 + 1e-12)
     assert np.abs(out[:, H.HO_MYAW_L]).max() > 0.9 * 0.1 * r * FZ  # it slips
+
+
+def test_variable_characteristics_longitudinal_forces_are_the_elements_own():
+    """With variable characteristics the assembly reuses the longitudinal element forces
+    that the load scales were computed from: they equal the element evaluated afresh at its
+    deflection, scale and memory, along a history with reversals, on one reused block."""
+    from wagon_env.suspension.coupling import CM_SIZE, coupling_force
+
+    p_v = wheelset_params(CFG, "kx3", "ky3", variable=True)
+    mem = H.new_horizontal_memory()
+    loads = LOADS.copy()
+    loads[H.HL_FZ_L] *= 1.3
+    b = np.zeros(H.HX_SIZE)
+    b[H.HX_LOADS:H.HX_LOADS + H.HL_SIZE] = loads
+    for xw in (1e-3, 2e-3, 0.5e-3, -1e-3, 0.2e-3):
+        b[H.HX_Q:H.HX_Q + H.HQ_SIZE] = _locked_q([0, 0, 0, xw, 0.5 * xw, 2e-4])
+        H.horizontal_update_at(b, 0, p_v, 0, mem, 0)
+        H.horizontal_forces_at(b, 0, p_v, 0, mem, 0)
+        for side, key in ((0, H.HO_FX_L), (1, H.HO_FX_R)):
+            fresh = coupling_force(b[H.HX_D + side], p_v, mem, b[H.HX_SC + side], H.HP_CX,
+                                   H.HM_X_L + side * CM_SIZE)
+            assert b[H.HX_OUT + key] == fresh and fresh != 0.0
