@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 from numba import njit
 
-from wagon_env.suspension.libm_exp import exp as inlined_exp
+from wagon_env.suspension.libm_exp import FMA_TARGET
+from wagon_env.suspension.libm_exp import _inlined_exp as inlined_exp
 
 
 def _cpu_has_fma_avx2() -> bool:
@@ -52,3 +53,9 @@ def test_inlined_exp_equals_libm_exp_bit_for_bit() -> None:
         assert _mismatches(a) == 0, name
     # and it is exp: e^1, e^-1 to the last bit
     assert inlined_exp(1.0) == math.e and inlined_exp(-1.0) == 1.0 / math.e
+
+
+def test_the_friction_elements_use_the_inlined_exp_on_this_cpu() -> None:
+    from wagon_env.suspension import libm_exp
+
+    assert FMA_TARGET and libm_exp.exp is libm_exp._inlined_exp

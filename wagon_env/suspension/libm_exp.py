@@ -149,8 +149,28 @@ TWO = np.uint64(2)
 ONE = np.uint64(1)
 
 
+def _target_has_fma() -> bool:
+    """Whether numba compiles for this CPU and it has FMA (``NUMBA_CPU_NAME`` unset or
+    "host"): for another target (e.g. "generic") ``llvm.fma`` becomes a libm call per
+    multiply-add, slower than ``math.exp`` itself."""
+    import llvmlite.binding as ll
+    from numba.core import config
+
+    if config.CPU_NAME not in (None, "host"):
+        return False
+    return "+fma" in ll.get_host_cpu_features().flatten().split(",")
+
+
+FMA_TARGET = _target_has_fma()
+
+
 @njit(cache=True, error_model="numpy", inline="always")
-def exp(x: float) -> float:
+def _libm_exp(x: float) -> float:
+    return math.exp(x)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _inlined_exp(x: float) -> float:
     """e^x, bit-identical to glibc's FMA ``exp`` (module doc)."""
     top = (_bits(x) >> EXPONENT_SHIFT) & EXPONENT_MASK
     if top - TOP_MIN > TOP_SPAN:  # unsigned: tiny, huge, inf, nan
@@ -167,3 +187,8 @@ def exp(x: float) -> float:
     r2 = r * r
     tmp = _fma(r2 * r2, _fma(r, C5, C4), _fma(_fma(r, C3, C2), r2, r + tail))
     return _fma(scale, tmp, scale)
+
+
+#: e^x for the friction elements: the inlined form where the compile target has FMA, else
+#: ``math.exp`` (the same bits on this machine either way, module doc)
+exp = _inlined_exp if FMA_TARGET else _libm_exp
