@@ -36,12 +36,13 @@ from wagon_env.contact.geometry import (
     G_GAP,
     G_KHERTZ,
     G_RADIUS,
-    G_VALID,
     G_YW,
     N_FIELDS,
     N_POINTS,
     STATUS_OK,
-    wheel_contact_geometry,
+    contact_cell,
+    point_field,
+    point_weights,
 )
 from wagon_env.sim import outputs as O
 from wagon_env.sim import scratch as S
@@ -154,9 +155,11 @@ HO0 = S.HO0
 
 # status codes of the integrator
 OK, NONFINITE, RUNAWAY = 0, 1, 2
+# rad: |contact angle| below this has cos > 0.07 (a point with dv <= 0 is not in contact)
+ANGLE_COS_POSITIVE = 1.5
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def _freeze_horizontal(sbuf, P, mem, mo):
     """Static solve: friction parts zero at the current deflections (horizontal block of
     ``sbuf``), sliders unloaded; memory of the wheelset at ``mem[mo:]``."""
@@ -168,7 +171,7 @@ def _freeze_horizontal(sbuf, P, mem, mo):
     mem[mo + HM_THETA_R] = sbuf[hd + 7]
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def _apparent(g, V, kappa, cant, sbuf):
     """Lateral and vertical apparent acceleration in the curving, banked track frame.
 
@@ -194,14 +197,14 @@ def _apparent(g, V, kappa, cant, sbuf):
     return g * sn - V * V * kappa * c, -g * c - V * V * kappa * sn
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def _x_of(w, P):
     """Longitudinal position of wheelset ``w`` from the carbody centre (+a leading)."""
     return P[p.A] if w == 0 else -P[p.A]
 
 
 # ------------------------------------------------------------------ track and apparent forces
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def track_lookups(track, s, P, tbuf, sbuf):
     """Track at both wheelsets and at the carbody centre into ``tbuf`` (the values the kernel
     reads: design channels everywhere, rail irregularities at the wheelsets), and the
@@ -244,7 +247,7 @@ def track_lookups(track, s, P, tbuf, sbuf):
     sbuf[key + S.TK_KEY_VALID] = 1.0
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def apparent_forces_wheelset(w, P, sbuf, xdot):
     """Apparent (curving, cant) forces on wheelset ``w``, its leaf springs and its track
     (accelerations from :func:`track_lookups`)."""
@@ -266,11 +269,12 @@ def apparent_forces_wheelset(w, P, sbuf, xdot):
 
 
 # ------------------------------------------------------------------ wheel-rail contact
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def wheel_rail_contact(w, side, x, P, tbuf, geo, creep, ft, xdot, gbuf, rec, record):
     """Normal and creep forces of wheel ``2 w + side`` (all its contact points) on the
     wheelset and the rail (thesis sec. 3.4); ``ft`` = ``creep_force_nodes(creep)``. Returns
-    RUNAWAY if the wheel left the lateral limit or the geometry table, else OK."""
+    RUNAWAY if the wheel left the lateral limit or the geometry table, else OK. The geometry
+    is read field by field from the table (``gbuf`` is not used; kept for the signature)."""
     V = P[p.SPEED]
     static = P[p.STATIC] > 0.5
     rigid_track = P[p.TR_RIGID] > 0.5
@@ -300,27 +304,37 @@ def wheel_rail_contact(w, side, x, P, tbuf, geo, creep, ft, xdot, gbuf, rec, rec
     dy = yw - y_r
     if abs(dy) > P[p.MAX_LAT]:
         status = RUNAWAY
-    if wheel_contact_geometry(geo, sg, dy, phw, gbuf) != STATUS_OK:
+    base, wgt, cell_status = contact_cell(geo, sg, dy, phw)
+    if cell_status != STATUS_OK:
         status = RUNAWAY
     y_sum = 0.0
     q_sum = 0.0
     e_sum = 0.0
     for k in range(N_POINTS):
-        if gbuf[k, G_VALID] < 0.5:
+        # fields are interpolated as they are needed: a point out of contact costs its gap
+        # and angle only (same floats as wheel_contact_geometry)
+        wk, valid = point_weights(geo, base, wgt, k)
+        if not valid:
             continue
-        gam = gbuf[k, G_ANGLE]
+        gam = point_field(geo, base, wk, k, G_ANGLE)
+        dv = z_r - zw - point_field(geo, base, wk, k, G_GAP)
+        # cos(gam) > 0 here, so dn = dv cos(gam) <= 0: no contact, no sine and cosine
+        if dv <= 0.0 and abs(gam) < ANGLE_COS_POSITIVE:
+            if record and k == 0:
+                rec[O.O_CREEPX + wheel] = 0.0
+                rec[O.O_CREEPY + wheel] = 0.0
+            continue
         cg = math.cos(gam)
         sgam = math.sin(gam)
-        dv = z_r - zw - gbuf[k, G_GAP]
         dn = dv * cg
         if dn <= 0.0:
             if record and k == 0:
                 rec[O.O_CREEPX + wheel] = 0.0
                 rec[O.O_CREEPY + wheel] = 0.0
             continue
-        nf = gbuf[k, G_KHERTZ] * dn * math.sqrt(dn)
-        r = gbuf[k, G_RADIUS]
-        yc_w = gbuf[k, G_YW]
+        nf = point_field(geo, base, wk, k, G_KHERTZ) * dn * math.sqrt(dn)
+        r = point_field(geo, base, wk, k, G_RADIUS)
+        yc_w = point_field(geo, base, wk, k, G_YW)
         fx = 0.0
         fy = 0.0
         mz = 0.0
@@ -335,8 +349,8 @@ def wheel_rail_contact(w, side, x, P, tbuf, geo, creep, ft, xdot, gbuf, rec, rec
             eta = (vy * cg + sg * vz * sgam) / V
             spin = (-sg * omega * sgam + (vpsw + V * kap) * cg) / V
             n13 = nf ** (1.0 / 3.0)
-            ca = gbuf[k, G_ACOEF] * n13
-            cb = gbuf[k, G_BCOEF] * n13
+            ca = point_field(geo, base, wk, k, G_ACOEF) * n13
+            cb = point_field(geo, base, wk, k, G_BCOEF) * n13
             fx, fy, mz = creep_forces_at(creep, ft, ca, cb, nf, xi, eta, spin, P[p.MU],
                                          P[p.G_SHEAR], P[p.KALKER_RED])
         # force on the wheel in track axes
@@ -369,7 +383,7 @@ def wheel_rail_contact(w, side, x, P, tbuf, geo, creep, ft, xdot, gbuf, rec, rec
 
 
 # ------------------------------------------------------------------ moving track
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def track_masses(w, x, P, xdot):
     """Rails on their vertical and lateral pads, sleeper on the ballast, under wheelset ``w``
     (thesis sec. 3.3); nothing on rigid track."""
@@ -388,7 +402,7 @@ def track_masses(w, x, P, xdot):
 
 
 # ------------------------------------------------------------------ carbody at a wheelset
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def carbody_at_wheelset(w, x, P, tbuf, sbuf):
     """Carbody seen from the local track at wheelset ``w`` into the ``kin`` block of ``sbuf``.
 
@@ -411,7 +425,7 @@ def carbody_at_wheelset(w, x, P, tbuf, sbuf):
 
 
 # ------------------------------------------------------------------ vertical leaf springs
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def vertical_leaf_springs(w, x, P, mem, sbuf, xdot, rec, record, update):
     """Both leaf springs of wheelset ``w`` as vertical friction coupling elements (Eq. 25-28):
     compression from the unloaded spring; their forces are the dynamic axlebox loads
@@ -458,7 +472,7 @@ def vertical_leaf_springs(w, x, P, mem, sbuf, xdot, rec, record, update):
 
 
 # ------------------------------------------------------------------ horizontal suspension
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def horizontal_suspension(w, x, P, mem, sbuf, xdot, rec, record, update):
     """Links, yaw coupling, stops and bearing play of wheelset ``w`` (Eq. 29-55, 65)."""
     static = P[p.STATIC] > 0.5
@@ -522,7 +536,7 @@ def horizontal_suspension(w, x, P, mem, sbuf, xdot, rec, record, update):
 
 
 # ------------------------------------------------------------------ dampers / actuators
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def _damper(x, xdot, P, cmd, j, stroke, srate, pp, pa):
     """Force of supplementary damper ``j`` (on carbody +, on wheelset -) and its state rate.
 
@@ -550,7 +564,7 @@ def _damper(x, xdot, P, cmd, j, stroke, srate, pp, pa):
     return semi_active_force(srate, z, P, pa)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def _record_damper(rec, j, fd, stroke, srate):
     rec[O.O_DAMP_F + j] = fd
     rec[O.O_DAMP_S + j] = stroke
@@ -558,7 +572,7 @@ def _record_damper(rec, j, fd, stroke, srate):
     rec[O.O_DAMP_P + j] = fd * srate
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def supplementary_dampers(w, x, xdot, P, cmd, sbuf, rec, record):
     """Lateral axlebox dampers of the Kbps test (sec. 4.1, axlebox - carbody) and the yaw
     damper (linkage joining the two axleboxes, stroke = lever b_l (psi_ws - psi_c)) of
@@ -603,7 +617,7 @@ def supplementary_dampers(w, x, xdot, P, cmd, sbuf, rec, record):
 
 
 # ------------------------------------------------------------------ wheelset inertia
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def gyroscopic(w, x, P, xdot):
     """Gyroscopic coupling of the spinning wheelset ``w`` (J_y Omega)."""
     iw = WS0 + N_WS_POS * w
@@ -612,7 +626,7 @@ def gyroscopic(w, x, P, xdot):
     xdot[V0 + iw + WS_YAW] -= P[p.J_WY] * omega * x[V0 + iw + WS_ROLL]
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def carbody_modes(x, P, xdot):
     """Modal stiffness and damping of the first torsion and bending modes (sec. 3.2)."""
     if P[p.FLEXIBLE] > 0.5:
@@ -621,7 +635,7 @@ def carbody_modes(x, P, xdot):
 
 
 # ------------------------------------------------------------------ accelerations
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def accelerations(x, P, xdot, ay_c):
     """Generalised forces (velocity block of ``xdot``) divided by the masses, in place; the
     position block set to the velocities (zero for a rigid track)."""
@@ -674,7 +688,7 @@ def accelerations(x, P, xdot, ay_c):
 
 
 # ------------------------------------------------------------------ output recording
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def record_bodies(x, xdot, t, s, P, rec):
     """Clock, wheelset and carbody displacements, and the carbody floor accelerations above
     both wheelsets (lateral includes the gravity component of the roll)."""
@@ -718,6 +732,13 @@ def rhs(x, t, s, P, mem, geo, creep, track, cmd, xdot, rec, record, update, gbuf
                      rec, record, update, gbuf, tbuf, sbuf)
 
 
+# Compile time: the subsystems and their helpers (here, suspension/*.py, contact lookups) are
+# compiled once each and inlined by LLVM (``forceinline=True``: alwaysinline), not by numba
+# (``inline="always"`` re-runs the callee's front end and retypes the grown caller at every call
+# site: 41 of the 44 CPU s of a cold reset). Same machine code structure, bit-identical
+# results; ``track.track_at`` stays a call (``forceinline=False``: inlined three times it
+# costs instructions). Callers pass run-time record/update flags: a literal True/False
+# compiles another specialisation of the whole kernel.
 @njit(cache=True, error_model="numpy", _nrt=False)
 def rhs_nodes(x, t, s, P, mem, geo, creep, ft, track, cmd, xdot, rec, record, update, gbuf,
               tbuf, sbuf):

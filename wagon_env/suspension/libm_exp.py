@@ -164,12 +164,12 @@ def _target_has_fma() -> bool:
 FMA_TARGET = _target_has_fma()
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def _libm_exp(x: float) -> float:
     return math.exp(x)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def _inlined_exp(x: float) -> float:
     """e^x, bit-identical to glibc's FMA ``exp`` (module doc)."""
     top = (_bits(x) >> EXPONENT_SHIFT) & EXPONENT_MASK

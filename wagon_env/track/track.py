@@ -64,7 +64,7 @@ OUT_NAMES = ("y_L", "y_R", "z_L", "z_R", "dy_L", "dy_R", "dz_L", "dz_R",
              "kappa", "phi", "dphi", "dkappa")
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def _cell(arr: np.ndarray, s: float) -> tuple[int, float]:
     """Node-major offset of the cell holding ``s`` and the position ``t`` in it (0..1); for
     ``s`` outside [s0, s_end] the offset of the nearest end node and ``t = -1``."""
@@ -80,7 +80,7 @@ def _cell(arr: np.ndarray, s: float) -> tuple[int, float]:
     return HEADER_LEN + i * nch, x - i
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def _design_at(arr: np.ndarray, b0: int, t: float, out: np.ndarray) -> None:
     """Design channels (kappa, phi and their cell slopes) into ``out`` (``OUT_*`` order)."""
     if t < 0.0:  # outside the grid: held end values, no slope
@@ -101,7 +101,7 @@ def _design_at(arr: np.ndarray, b0: int, t: float, out: np.ndarray) -> None:
     out[OUT_DKAPPA] = (k1 - k0) / ds
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
 def _rails_at(arr: np.ndarray, b0: int, t: float, out: np.ndarray, slopes: bool) -> None:
     """Rail irregularities (cubic Hermite) into ``out[OUT_YL..OUT_ZR]`` and, if ``slopes``,
     their exact derivatives into ``out[OUT_DYL..OUT_DZR]``."""
@@ -137,7 +137,8 @@ def _rails_at(arr: np.ndarray, b0: int, t: float, out: np.ndarray, slopes: bool)
         out[OUT_DYL + k] = g00 * p0 + g10 * m0 + g01 * p1 + g11 * m1
 
 
-@njit(cache=True)
+# forceinline=False: not inherited from the forceinline kernel subsystems that call it
+@njit(cache=True, error_model="numpy", forceinline=False)
 def track_at(arr: np.ndarray, s: float, out: np.ndarray) -> None:
     """Interpolate the packed track at distance ``s`` [m]; write N_OUT values into ``out``."""
     b0, t = _cell(arr, s)
@@ -145,7 +146,7 @@ def track_at(arr: np.ndarray, s: float, out: np.ndarray) -> None:
     _design_at(arr, b0, t, out)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", forceinline=False)  # a call, as track_at
 def track_values_at(arr: np.ndarray, s: float, out: np.ndarray, rails: bool) -> None:
     """The values of :func:`track_at` that the kernel reads, bit for bit: the design channels
     (kappa, phi, dphi/ds, dkappa/ds) and, if ``rails``, the rail irregularities y/z (not their
