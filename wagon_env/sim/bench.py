@@ -110,7 +110,7 @@ def _time_loop(which, n, x, xs, P, mem, geo, creep, ft, track, cmd, s, xdot, rec
         elif which == 1:
             K.apparent_forces_wheelset(0, P, sbuf, xdot)
         elif which == 2:
-            K.wheel_rail_contact(0, i & 1, x, P, tbuf, geo, creep, ft, xdot, gbuf, rec, False)
+            K.wheel_rail_contact(0, i & 1, x, P, tbuf, geo, creep, ft, xdot, rec, False)
         elif which == 3:
             K.track_masses(0, x, P, xdot)
         elif which == 4:

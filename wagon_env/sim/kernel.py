@@ -270,11 +270,11 @@ def apparent_forces_wheelset(w, P, sbuf, xdot):
 
 # ------------------------------------------------------------------ wheel-rail contact
 @njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
-def wheel_rail_contact(w, side, x, P, tbuf, geo, creep, ft, xdot, gbuf, rec, record):
+def wheel_rail_contact(w, side, x, P, tbuf, geo, creep, ft, xdot, rec, record):
     """Normal and creep forces of wheel ``2 w + side`` (all its contact points) on the
     wheelset and the rail (thesis sec. 3.4); ``ft`` = ``creep_force_nodes(creep)``. Returns
     RUNAWAY if the wheel left the lateral limit or the geometry table, else OK. The geometry
-    is read field by field from the table (``gbuf`` is not used; kept for the signature)."""
+    is read field by field from the table."""
     V = P[p.SPEED]
     static = P[p.STATIC] > 0.5
     rigid_track = P[p.TR_RIGID] > 0.5
@@ -724,9 +724,9 @@ def rhs(x, t, s, P, mem, geo, creep, track, cmd, xdot, rec, record, update, gbuf
 
     ``update``: move friction memories to the current deformations first (first RK stage).
     ``record``: write the measured outputs into ``rec`` (length ``outputs.N_OUT``).
-    Scratch buffers: ``rhs_buffers()`` (layout in ``sim/scratch.py``; ``fbuf`` is unused and
-    kept for the call signature). Returns OK, or RUNAWAY if a wheel left the contact tables /
-    the runaway limit.
+    Scratch buffers: ``rhs_buffers()`` (layout in ``sim/scratch.py``; ``gbuf`` and ``fbuf``
+    are unused and kept for the call signature). Returns OK, or RUNAWAY if a wheel left the
+    contact tables / the runaway limit.
     """
     return rhs_nodes(x, t, s, P, mem, geo, creep, creep_force_nodes(creep), track, cmd, xdot,
                      rec, record, update, gbuf, tbuf, sbuf)
@@ -764,7 +764,7 @@ def rhs_nodes(x, t, s, P, mem, geo, creep, ft, track, cmd, xdot, rec, record, up
     for w in range(2):
         apparent_forces_wheelset(w, P, sbuf, xdot)
         for side in range(2):
-            if wheel_rail_contact(w, side, x, P, tbuf, geo, creep, ft, xdot, gbuf, rec,
+            if wheel_rail_contact(w, side, x, P, tbuf, geo, creep, ft, xdot, rec,
                                   record) != OK:
                 status = RUNAWAY
         track_masses(w, x, P, xdot)

@@ -3,11 +3,11 @@
 The right-hand side (``sim/kernel.py``) works in four preallocated arrays so that the time
 loop allocates nothing:
 
-- ``gbuf`` (N_POINTS, N_FIELDS): the contact points of the wheel being evaluated
-  (``contact.geometry`` fields);
+- ``gbuf`` (N_POINTS, N_FIELDS): unused (the contact reads the geometry table field by field;
+  kept for the call signature, like ``fbuf``);
 - ``tbuf`` (N_TRACK_ROWS, N_TK): track lookups, row ``TB_WS + w`` at wheelset ``w`` and row
   ``TB_CB`` at the carbody centre;
-- ``fbuf`` (N_CREEP): creep forces of one contact point (Fx, Fy, Mz);
+- ``fbuf`` (N_CREEP): unused (was the creep forces of one contact point);
 - ``sbuf`` (N_SBUF): flat scratch, laid out in the named blocks of :data:`SBUF` below.
 
 A block is a ``(start, stop)`` pair of ints (numba reads module-level tuples as constants).
