@@ -260,7 +260,7 @@ def write_results(rows: Sequence[Mapping[str, Any]], out: str | Path) -> list[Pa
                 continue
             v0 = part["speed"][0] * KMH_PER_M_S
             for v, a, stop in zip(part["speed"], part["amplitude"], part["stopped"]):
-                ramp_lines.append(f"{r['policy']},{r['scenario']},{v0:.6g},{v * 3.6:.6g},"
+                ramp_lines.append(f"{r['policy']},{r['scenario']},{v0:.6g},{v * KMH_PER_M_S:.6g},"
                                   f"{a:.6g},{stop or '-'}")
     if len(ramp_lines) > 1:
         paths.append(atomic_write_text(out / "ramps.csv", "\n".join(ramp_lines) + "\n"))
@@ -274,8 +274,8 @@ def write_results(rows: Sequence[Mapping[str, Any]], out: str | Path) -> list[Pa
                                group_targets=acc_target if metric == "rms_carbody_lat_acc"
                                else None))
     for scenario in dict.fromkeys(r["scenario"] for r in rows):
-        parts = [{"policy": r["policy"], "start_kmh": part["speed"][0] * 3.6,
-                  "speed_kmh": np.asarray(part["speed"]) * 3.6,
+        parts = [{"policy": r["policy"], "start_kmh": part["speed"][0] * KMH_PER_M_S,
+                  "speed_kmh": np.asarray(part["speed"]) * KMH_PER_M_S,
                   "amplitude_m": np.asarray(part["amplitude"], dtype=float),
                   "stopped": list(part["stopped"])}
                  for r in rows if r["scenario"] == scenario and "ramp" in r
