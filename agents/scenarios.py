@@ -25,6 +25,11 @@ DEFAULT_SCENARIOS = ("laden_120_kx3ky3_low", "laden_80_kx3ky3_low", "laden_160_k
 #: passive wagon (``agents.targets``; the line in the charts)
 LADEN_TARGET = "laden_120_kx3ky3_low"
 LADEN_CHANGE = -0.60
+#: ... whose 95 % interval must lie wholly below this change (issue 26 item 2)
+LADEN_CI_BOUND = -0.55
+#: the comfort quantity these targets are judged on: rms carbody lateral acceleration in the
+#: EN 14363 band 0.4-10 Hz (``agents.comfort``, 200 Hz outputs)
+COMFORT_METRIC = "rms_carbody_lat_acc_filtered"
 _SCENARIO = re.compile(r"(?P<preset>.+)_kx(?P<kx>[1-5])ky(?P<ky>[1-5])_(?P<con>low|high)")
 #: first irregularity seed of the evaluation; training presets draw theirs below 500000
 HELD_OUT_SEED = 900_000

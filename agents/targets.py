@@ -10,10 +10,16 @@ bootstrap interval over the pairs (``agents.stats.paired_ratio_ci``):
   (``ci_low <= 0``);
 * terminations (derailment-criterion stops): not more stopped episodes than passive (a
   safety count: no interval slack);
-* laden 120 km/h (``LADEN_TARGET``): rms carbody lateral acceleration -60 % or better
-  (the mean change; its interval is shown);
-* empty scenarios: better than passive, i.e. the whole interval of the rms carbody
-  lateral acceleration change below 0 (and the conditions above).
+* laden 120 km/h (``LADEN_TARGET``, issue 26 item 2): the rms carbody lateral
+  acceleration band-limited as EN 14363 evaluates it (0.4-10 Hz, ``agents.comfort``;
+  ``COMFORT_METRIC``) changes by ``LADEN_CHANGE`` = -60 % or better (the mean change) with
+  its 95 % interval wholly below ``LADEN_CI_BOUND`` = -55 %; the unfiltered control-period
+  figure is reported beside it, not judged;
+* empty scenarios: better than passive, i.e. the whole interval of the band-limited rms
+  carbody lateral acceleration change below 0 (and the conditions above).
+
+Rows without the band-limited metric (episodes of an env that did not record its 200 Hz
+outputs: NaN) do not meet a target judged on it.
 
 Writes ``targets.csv`` and ``targets.md`` (atomically).
 """
@@ -24,14 +30,17 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from agents.scenarios import LADEN_CHANGE, LADEN_TARGET
+from agents.scenarios import COMFORT_METRIC, LADEN_CHANGE, LADEN_CI_BOUND, LADEN_TARGET
 from agents.stats import paired_ratio_ci
 from agents.writers import fmt_value
 from wagon_env.io import atomic_write_text
 
 #: (metric, label) of the "no worse than passive" checks
-NO_WORSE = (("rms_carbody_lat_acc", "rms carbody lat. acc."), ("p99_sumY", "p99 ΣY"),
-            ("max_Y_over_Q", "max Y/Q"))
+NO_WORSE = (("rms_carbody_lat_acc_filtered", "rms carbody lat. acc., 0.4-10 Hz"),
+            ("rms_carbody_lat_acc", "rms carbody lat. acc., unfiltered"),
+            ("p99_sumY", "p99 ΣY"), ("max_Y_over_Q", "max Y/Q"))
+#: the unfiltered control-period comfort quantity, shown beside ``COMFORT_METRIC``
+UNFILTERED = "rms_carbody_lat_acc"
 REFERENCE = "passive"
 
 
@@ -72,13 +81,16 @@ def check(row: Mapping[str, Any], ref: Mapping[str, Any]) -> dict[str, Any]:
                 "terminations_no_worse": frac_pol <= frac_ref})
     met &= frac_pol <= frac_ref
     special, ok = "", True
-    acc = out["rms_carbody_lat_acc_change"]
+    acc, acc_high = out[f"{COMFORT_METRIC}_change"], out[f"{COMFORT_METRIC}_change_ci_high"]
+    raw = out[f"{UNFILTERED}_change"]
     if row["scenario"] == LADEN_TARGET:
-        ok = bool(acc <= LADEN_CHANGE)
-        special = f"rms acc {acc:+.0%} (target {LADEN_CHANGE:+.0%})"
+        ok = bool(acc <= LADEN_CHANGE and acc_high < LADEN_CI_BOUND)
+        special = (f"rms acc 0.4-10 Hz {acc:+.0%}, CI high {acc_high:+.0%} (target "
+                   f"{LADEN_CHANGE:+.0%}, CI below {LADEN_CI_BOUND:+.0%}); unfiltered {raw:+.0%}")
     elif row["scenario"].startswith("empty"):
-        ok = bool(out["rms_carbody_lat_acc_change_ci_high"] < 0.0)
-        special = "better than passive" if ok else "not better than passive (rms acc)"
+        ok = bool(acc_high < 0.0)
+        special = ("better than passive" if ok
+                   else "not better than passive (rms acc 0.4-10 Hz)")
     out.update({"special_target": special, "special_met": ok, "all_met": bool(met and ok)})
     return out
 
@@ -96,6 +108,8 @@ def targets(rows: Sequence[Mapping[str, Any]], policies: Sequence[str] | None = 
 
 def _pct(r: Mapping[str, Any], metric: str) -> str:
     c, lo, hi = (r[f"{metric}_change{s}"] for s in ("", "_ci_low", "_ci_high"))
+    if c != c:
+        return "n/a (not recorded)"
     mark = "yes" if r[f"{metric}_no_worse"] else "**no**"
     return f"{c:+.0%} [{lo:+.0%}, {hi:+.0%}] {mark}"
 
@@ -109,13 +123,18 @@ def write(checks: Sequence[Mapping[str, Any]], out: str | Path) -> list[Path]:
     csv = "\n".join([",".join(cols)] + [",".join(fmt_value(r[c]) for c in cols)
                                         for r in checks])
     paths = [atomic_write_text(out / "targets.csv", csv + "\n")]
-    md = ["# Targets of the generalist policy (issue 17 item 2)", "",
+    md = ["# Targets of the generalist policy (issues 17 and 26)", "",
           "Per scenario: the change of the policy's mean against the passive wagon on the "
           "same held-out episodes, with the 95 % paired-bootstrap interval, and whether the "
           "target is met (`agents/targets.py`). No worse than passive: the interval reaches "
           "0 or below. Stops: episodes ended by a derailment criterion, policy vs passive "
           "(met when not more often). Laden 120 km/h: rms carbody lateral acceleration "
-          f"{LADEN_CHANGE:+.0%} or better; empty scenarios: the whole interval below 0.", "",
+          "band-limited 0.4-10 Hz as EN 14363 evaluates it (4th-order Butterworth per edge, "
+          f"200 Hz outputs; `agents/comfort.py`) {LADEN_CHANGE:+.0%} or better with the "
+          f"interval wholly below {LADEN_CI_BOUND:+.0%}; the unfiltered figure (sampled at "
+          "the control period) is shown beside it. Empty scenarios: the whole interval of "
+          "the band-limited change below 0. n/a: the episodes did not record the 200 Hz "
+          "outputs (the target is then not met).", "",
           "| policy | scenario | " + " | ".join(label for _, label in NO_WORSE)
           + " | stops (policy / passive) | scenario target | all met |",
           "|---|---|" + "---|" * (len(NO_WORSE) + 3)]

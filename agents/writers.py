@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from agents.metrics import EPISODE_METRICS, METRICS
-from agents.scenarios import LADEN_CHANGE, LADEN_TARGET
+from agents.scenarios import COMFORT_METRIC, LADEN_CHANGE, LADEN_TARGET
 from wagon_env.analysis.controlled_ramp import SURVIVAL_AMPLITUDE
 from wagon_env.io import atomic_savefig, atomic_write_text
 from wagon_env.units import KMH_PER_M_S
@@ -265,13 +265,13 @@ def write_results(rows: Sequence[Mapping[str, Any]], out: str | Path) -> list[Pa
     if len(ramp_lines) > 1:
         paths.append(atomic_write_text(out / "ramps.csv", "\n".join(ramp_lines) + "\n"))
     passive = {r["scenario"]: r for r in rows if r["policy"] == "passive"}
-    acc_target = ({LADEN_TARGET: (passive[LADEN_TARGET]["rms_carbody_lat_acc"]
+    acc_target = ({LADEN_TARGET: (passive[LADEN_TARGET][COMFORT_METRIC]
                                   * (1.0 + LADEN_CHANGE),
                                   f"target {LADEN_CHANGE:+.0%} of passive")}
                   if LADEN_TARGET in passive else {})
     for metric in DISPLAY:
         paths.append(bar_chart(rows, metric, out / f"evaluation_{metric}.png",
-                               group_targets=acc_target if metric == "rms_carbody_lat_acc"
+                               group_targets=acc_target if metric == COMFORT_METRIC
                                else None))
     for scenario in dict.fromkeys(r["scenario"] for r in rows):
         parts = [{"policy": r["policy"], "start_kmh": part["speed"][0] * KMH_PER_M_S,

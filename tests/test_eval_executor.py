@@ -92,8 +92,11 @@ def test_paired_ratio_ci() -> None:
         paired_ratio_ci([1.0], [1.0, 2.0])
 
 
-def _row(policy, scenario, acc, yq, stops=0, n=6):
-    eps = [{"episode": i, "rms_carbody_lat_acc": acc * (1 + 0.01 * i), "p99_sumY": 1e4,
+def _row(policy, scenario, acc, yq, stops=0, n=6, filtered=None):
+    """A row whose band-limited acceleration is ``filtered`` (default: ``acc``)."""
+    f = acc if filtered is None else filtered
+    eps = [{"episode": i, "rms_carbody_lat_acc": acc * (1 + 0.01 * i),
+            "rms_carbody_lat_acc_filtered": f * (1 + 0.01 * i), "p99_sumY": 1e4,
             "max_Y_over_Q": yq, "termination_reason": "wheel_lift" if i < stops else ""}
            for i in range(n)]
     return {"policy": policy, "scenario": scenario, "episodes": eps}
@@ -112,6 +115,32 @@ def test_targets_against_passive() -> None:
     assert not empty["all_met"]
     close = tg.check(_row("gen", "laden_120_kx3ky3_low", 0.35, 0.2), rows[0])
     assert not close["special_met"]  # -53 % misses the -60 % target
+
+
+def test_laden_target_is_judged_on_the_band_limited_acceleration() -> None:
+    passive = _row("passive", "laden_120_kx3ky3_low", 0.75, 0.2)
+    # -67 % unfiltered but only -40 % in the EN 14363 band: not met, both reported
+    low_band = tg.check(_row("gen", "laden_120_kx3ky3_low", 0.25, 0.2, filtered=0.45), passive)
+    assert not low_band["special_met"]
+    assert low_band["rms_carbody_lat_acc_change"] == pytest.approx(0.25 / 0.75 - 1)
+    assert low_band["rms_carbody_lat_acc_filtered_change"] == pytest.approx(0.45 / 0.75 - 1)
+    assert "unfiltered -67%" in low_band["special_target"]
+    # the reverse: -40 % unfiltered, -67 % filtered: met
+    assert tg.check(_row("gen", "laden_120_kx3ky3_low", 0.45, 0.2, filtered=0.25),
+                    passive)["special_met"]
+    # a mean of -60 % whose interval reaches above -55 %: not met
+    spread = _row("gen", "laden_120_kx3ky3_low", 0.3, 0.2)
+    for i, e in enumerate(spread["episodes"]):
+        e["rms_carbody_lat_acc_filtered"] = 0.75 * (1 + 0.01 * i) * (0.2 if i % 2 else 0.6)
+    wide = tg.check(spread, passive)
+    assert wide["rms_carbody_lat_acc_filtered_change"] <= -0.6
+    assert wide["rms_carbody_lat_acc_filtered_change_ci_high"] >= -0.55
+    assert not wide["special_met"]
+    # not recorded (NaN): not met, shown as n/a
+    nan = _row("gen", "laden_120_kx3ky3_low", 0.25, 0.2, filtered=float("nan"))
+    missing = tg.check(nan, passive)
+    assert not missing["special_met"] and not missing["all_met"]
+    assert tg._pct(missing, "rms_carbody_lat_acc_filtered") == "n/a (not recorded)"
 
 
 def test_results_command_writes_every_stage(tmp_path) -> None:
