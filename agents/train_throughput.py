@@ -3,11 +3,19 @@ the updates, for learner settings side by side in one run (alternating, same pre
 steps, same seed), and the deterministic evaluation return each trained model reaches.
 
     python -m agents.train_throughput --preset laden_120 --timesteps 16384 --repeats 1
+    python -m agents.train_throughput --timesteps 98304 --seeds 0 1 --curve-freq 16384 \
+        --variant ppo=1 --variant ppo_fast=1:configs/agents/ppo_fast.yml
 
-Each variant is ``label=torch_threads[:json hyperparameter overrides]``; ``default`` means
-torch's own thread count (``--torch-threads 0``: ``wagon-env train`` before that option). Writes
-``--out``/throughput.json (machine, load average before and after each run, wall time, rate,
-evaluation return per run) and throughput.png (:func:`plot`).
+Each variant is ``label=torch_threads[:config.yml][:json hyperparameter overrides]``;
+``default`` means torch's own thread count (``--torch-threads 0``: ``wagon-env train`` before
+that option); the config (default: ``configs/agents/<algo>.yml``) sets ``n_envs`` too. Every
+variant runs once per seed of ``--seeds`` and repeat. With ``--curve-freq N`` each run saves
+a checkpoint every N env steps (a multiple of every variant's n_envs; the save is inside the
+timed run), and after the timed run each checkpoint is evaluated on the same seeded episodes:
+the learning of the variants compared at equal env steps. Writes ``--out``/throughput.json
+(machine, load average before and after each run, wall time, rate, evaluation return per run
+and checkpoint), throughput.png (:func:`plot`) and, with checkpoints, learning.png
+(:func:`plot_learning`).
 """
 
 from __future__ import annotations
@@ -24,10 +32,15 @@ from typing import Any
 
 import numpy as np
 
+from agents.figures import finish, runs_band
+from agents.scenarios import VALIDATION_SEED
 from wagon_env.cli import run_module
 from wagon_env.io import atomic_write_text
 
 DEFAULT_VARIANTS = ("torch_default=default", "torch_1=1")
+#: first irregularity seed of the evaluation episodes (the validation range of
+#: ``agents.scenarios``: inside the training range, disjoint from the held-out seeds)
+EVAL_SEED = VALIDATION_SEED
 
 
 def cpu_model() -> str:
@@ -41,14 +54,31 @@ def cpu_model() -> str:
     return platform.processor() or "unknown"
 
 
-def parse_variant(text: str) -> tuple[str, int, dict[str, Any]]:
-    """``label=threads[:json]`` -> (label, torch threads (0: torch's default), hyperparameter
-    overrides)."""
+def parse_variant(text: str) -> tuple[str, int, str | None, dict[str, Any]]:
+    """``label=threads[:config.yml][:json]`` -> (label, torch threads (0: torch's default),
+    agent config path or None, hyperparameter overrides)."""
     label, sep, rest = text.partition("=")
     if not sep or not label:
-        raise ValueError(f"variant {text!r} must be label=threads[:json], e.g. torch_1=1")
-    threads, _, hyper = rest.partition(":")
-    return label, 0 if threads == "default" else int(threads), json.loads(hyper) if hyper else {}
+        raise ValueError(f"variant {text!r} must be label=threads[:config.yml][:json], e.g. "
+                         "torch_1=1 or fast=1:configs/agents/ppo_fast.yml")
+    threads, _, rest = rest.partition(":")
+    config = None
+    if rest and not rest.lstrip().startswith("{"):
+        config, _, rest = rest.partition(":")
+    try:
+        n = 0 if threads == "default" else int(threads)
+        hyper = json.loads(rest) if rest else {}
+    except ValueError as exc:
+        raise ValueError(f"variant {text!r}: {exc}") from None
+    return label, n, config or None, hyper
+
+
+def checkpoint_steps(run_dir: Path) -> list[tuple[int, Path]]:
+    """(env steps, model zip) of a run's CheckpointCallback files, by steps."""
+    found = []
+    for path in (run_dir / "checkpoints").glob("rl_model_*_steps.zip"):
+        found.append((int(path.stem.split("_")[-2]), path))
+    return sorted(found)
 
 
 def evaluation_return(model_path: Path, preset: str, episodes: int, seed: int) -> float:
@@ -69,43 +99,86 @@ def evaluation_return(model_path: Path, preset: str, episodes: int, seed: int) -
 
 
 def measure(variants: list[str], preset: str, timesteps: int, repeats: int, seed: int,
-            out: Path, eval_episodes: int, algo: str = "ppo") -> dict[str, Any]:
-    """Train every variant ``repeats`` times, alternating, each in a fresh
-    ``python -m agents.train`` process (torch's thread pool is per process: a run after one
-    with more threads would inherit its contention); return (and write) the record. The
-    wall time is the process's, start-up (imports, cached numba kernels) included."""
+            out: Path, eval_episodes: int, algo: str = "ppo", seeds: list[int] | None = None,
+            curve_freq: int = 0) -> dict[str, Any]:
+    """Train every variant ``repeats`` times per seed (``seeds``, default ``[seed]``),
+    alternating, each in a fresh ``python -m agents.train`` process (torch's thread pool is
+    per process: a run after one with more threads would inherit its contention); return
+    (and write) the record. The wall time is the process's, start-up (imports, cached numba
+    kernels) included. Every run is evaluated on the same ``eval_episodes`` seeded episodes
+    (first seed ``EVAL_SEED``), its checkpoints too (``curve_freq``)."""
     import torch
 
     torch.set_num_threads(1)  # the evaluations here; before torch runs anything
+    parsed = [parse_variant(v) for v in variants]  # a bad variant fails before any run
+    seeds = list(seeds or [seed])
     runs: list[dict[str, Any]] = []
     record = {"cpu": cpu_model(), "cores": os.cpu_count(), "preset": preset, "algo": algo,
-              "timesteps": timesteps, "seed": seed,
+              "timesteps": timesteps, "seeds": seeds, "curve_freq": curve_freq,
+              "eval_episodes": eval_episodes, "eval_seed": EVAL_SEED,
               "numba_threads": os.environ.get("NUMBA_NUM_THREADS", "default"), "runs": runs}
     for r in range(repeats):
-        for text in variants:
-            label, threads, hyper = parse_variant(text)
-            run_dir = out / f"{label}_{r}"
-            cmd = [sys.executable, "-m", "agents.train", "--algo", algo, "--preset", preset,
-                   "--timesteps", str(timesteps), "--seed", str(seed), "--eval-freq", "0",
-                   "--checkpoint-freq", "0", "--no-progress", "--torch-threads", str(threads),
-                   "--out", str(run_dir)]
-            if hyper:
-                cmd += ["--hyperparams", json.dumps(hyper)]
-            load0 = os.getloadavg()[0]
-            t0 = time.perf_counter()
-            subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-            wall = time.perf_counter() - t0
-            row = {"label": label, "repeat": r, "torch_threads": threads or "default",
-                   "hyperparams": hyper, "wall_s": wall, "steps_per_s": timesteps / wall,
-                   "load_before": load0, "load_after": os.getloadavg()[0]}
-            if eval_episodes:
-                row["eval_return"] = evaluation_return(run_dir / "model.zip", preset,
-                                                       eval_episodes, seed + 20_000)
-            runs.append(row)
-            print(json.dumps(row), flush=True)
-            atomic_write_text(out / "throughput.json", json.dumps(record, indent=1))
+        for s in seeds:
+            for label, threads, config, hyper in parsed:
+                run_dir = out / f"{label}_s{s}_{r}"
+                cmd = [sys.executable, "-m", "agents.train", "--algo", algo, "--preset",
+                       preset, "--timesteps", str(timesteps), "--seed", str(s),
+                       "--eval-freq", "0", "--checkpoint-freq", str(curve_freq),
+                       "--no-progress", "--torch-threads", str(threads), "--out", str(run_dir)]
+                if config:
+                    cmd += ["--config", config]
+                if hyper:
+                    cmd += ["--hyperparams", json.dumps(hyper)]
+                load0 = os.getloadavg()[0]
+                t0 = time.perf_counter()
+                subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+                wall = time.perf_counter() - t0
+                row = {"label": label, "repeat": r, "seed": s,
+                       "torch_threads": threads or "default", "config": config,
+                       "hyperparams": hyper, "wall_s": wall, "steps_per_s": timesteps / wall,
+                       "load_before": load0, "load_after": os.getloadavg()[0]}
+                if eval_episodes:
+                    row["eval_return"] = evaluation_return(run_dir / "model.zip", preset,
+                                                           eval_episodes, EVAL_SEED)
+                    row["curve"] = [[n, evaluation_return(path, preset, eval_episodes,
+                                                          EVAL_SEED)]
+                                    for n, path in checkpoint_steps(run_dir)]
+                runs.append(row)
+                print(json.dumps(row), flush=True)
+                atomic_write_text(out / "throughput.json", json.dumps(record, indent=1))
     plot([record], out / "throughput.png")
+    if any(r.get("curve") for r in runs):
+        plot_learning(record, out / "learning.png")
     return record
+
+
+def plot_learning(record: dict[str, Any], png: Path) -> Path:
+    """Evaluation return of every run's checkpoints against env steps, one colour per
+    variant (mean over its seeds, band: min-max; thin lines: single runs)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.4, 3.8))
+    labels = list(dict.fromkeys(r["label"] for r in record["runs"]))
+    for k, lab in enumerate(labels):
+        curves = [dict(map(tuple, r.get("curve", []))) for r in record["runs"]
+                  if r["label"] == lab]
+        steps = sorted(set.intersection(*(set(c) for c in curves))) if curves else []
+        if not steps:
+            continue
+        y = np.array([[c[n] for n in steps] for c in curves])
+        for row in y:
+            ax.plot(steps, row, color=f"C{k}", lw=0.6, alpha=0.5)
+        rate = np.mean([r["steps_per_s"] for r in record["runs"] if r["label"] == lab])
+        runs_band(ax, steps, y, f"C{k}",
+                  f"{lab}: mean of {len(curves)} runs, band min-max ({rate:.0f} steps/s)")
+    ax.set_xlabel("env steps (10 ms each)")
+    ax.set_ylabel(f"evaluation return, {record['eval_episodes']} episodes")
+    ax.set_title(f"{record['algo'].upper()} on {record['preset']}: learning at equal env steps"
+                 f" (seeds {', '.join(map(str, record['seeds']))})", fontsize=9)
+    return finish(fig, ax, png)
 
 
 def plot(records: list[dict[str, Any]], png: Path) -> Path:
@@ -115,8 +188,6 @@ def plot(records: list[dict[str, Any]], png: Path) -> Path:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-
-    from wagon_env.io import atomic_savefig
 
     fig, ax = plt.subplots(figsize=(6.4, 3.6))
     labels = list(dict.fromkeys(r["label"] for rec in records for r in rec["runs"]))
@@ -132,11 +203,7 @@ def plot(records: list[dict[str, Any]], png: Path) -> Path:
     ax.set_ylabel("env steps per second, incl. updates")
     ax.set_title(f"training throughput, {records[0]['cores']} cores, {records[0]['cpu']}; "
                  "dots: runs", fontsize=9)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    out = atomic_savefig(fig, png, dpi=90)
-    plt.close(fig)
-    return out
+    return finish(fig, ax, png)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -145,16 +212,21 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--timesteps", type=int, default=16384)
     parser.add_argument("--repeats", type=int, default=1)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--seeds", type=int, nargs="+", default=None,
+                        help="training seeds, each variant runs once per seed (default: --seed)")
+    parser.add_argument("--curve-freq", type=int, default=0,
+                        help="env steps between checkpoints evaluated afterwards (0: none)")
     parser.add_argument("--eval-episodes", type=int, default=2)
     parser.add_argument("--variant", action="append", default=None,
-                        help="label=threads[:json hyperparameters]; default: "
+                        help="label=threads[:config.yml][:json hyperparameters]; default: "
                         + ", ".join(DEFAULT_VARIANTS))
     parser.add_argument("--out", default="runs/throughput")
 
 
 def run(args: argparse.Namespace) -> int:
     measure(list(args.variant or DEFAULT_VARIANTS), args.preset, args.timesteps, args.repeats,
-            args.seed, Path(args.out), args.eval_episodes, args.algo)
+            args.seed, Path(args.out), args.eval_episodes, args.algo, args.seeds,
+            args.curve_freq)
     return 0
 
 

@@ -1,0 +1,106 @@
+"""The benchmark statistics (agents/benchmark_stats.py) against independent references and
+the resumable benchmark campaign (agents/benchmark.py) at a tiny budget."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from agents import benchmark as bm
+from agents.benchmark_stats import iqm, mean, performance_profile, stratified_bootstrap_ci
+
+
+def test_iqm_is_the_25_percent_trimmed_mean() -> None:
+    assert iqm(np.arange(1.0, 9.0).reshape(4, 2)) == pytest.approx(4.5)  # mean of 3..6
+    x = np.random.default_rng(1).normal(size=(5, 7))
+    assert iqm(x) == pytest.approx(stats.trim_mean(x.ravel(), 0.25))
+    stack = np.stack([x, x + 1.0])  # a stack of (runs, tasks) arrays: one IQM each
+    assert iqm(stack) == pytest.approx([iqm(x), iqm(x) + 1.0])
+    # robust to one outlier where the mean is not
+    y = np.ones((4, 3))
+    y[0, 0] = 1e6
+    assert iqm(y) == 1.0
+
+
+def test_bootstrap_matches_scipy_on_one_task_and_stratifies_tasks() -> None:
+    x = np.random.default_rng(2).normal(3.0, 1.0, size=(40, 1))
+    val, lo, hi = stratified_bootstrap_ci(x, mean, reps=2000)
+    ref = stats.bootstrap((x[:, 0],), np.mean, n_resamples=2000, method="percentile",
+                          confidence_level=0.95, random_state=3).confidence_interval
+    width = ref.high - ref.low
+    assert val == pytest.approx(x.mean())
+    assert lo == pytest.approx(ref.low, abs=0.05 * width)
+    assert hi == pytest.approx(ref.high, abs=0.05 * width)
+    # two tasks of different levels: resampling within each keeps one of each per run, so
+    # the mean's interval is narrower than the pooled (unstratified) bootstrap's
+    two = np.column_stack([np.full(6, 0.0) + np.linspace(-0.1, 0.1, 6),
+                           np.full(6, 10.0) + np.linspace(-0.1, 0.1, 6)])
+    _, slo, shi = stratified_bootstrap_ci(two, mean, reps=2000)
+    pooled = stats.bootstrap((two.ravel(),), np.mean, n_resamples=2000, method="percentile",
+                             random_state=0).confidence_interval
+    assert shi - slo < 0.2 * (pooled.high - pooled.low)
+    assert slo <= 5.0 <= shi
+    # constant scores: a point interval
+    assert stratified_bootstrap_ci(np.full((3, 2), 0.4)) == (0.4, 0.4, 0.4)
+
+
+def test_performance_profile_is_the_score_distribution() -> None:
+    x = np.array([[0.1, 0.5], [0.3, 0.7]])
+    frac, lo, hi = performance_profile(x, [0.0, 0.2, 0.6, 1.0], reps=500)
+    assert frac.tolist() == [1.0, 0.75, 0.25, 0.0]
+    assert np.all(lo <= frac) and np.all(frac <= hi)
+    assert lo[0] == hi[0] == 1.0 and lo[-1] == hi[-1] == 0.0
+    with pytest.raises(ValueError, match="runs, tasks"):
+        performance_profile(np.array([1.0]), [0.0])
+
+
+def test_budget_parsing() -> None:
+    assert [bm.parse_budget(t) for t in ("1e6", "5M", "200k", "4096")] == [
+        1_000_000, 5_000_000, 200_000, 4096]
+    assert bm.budget_label(5_000_000) == "5M" and bm.budget_label(4096) == "4096"
+    for bad in ("abc", "0", "1.5"):
+        with pytest.raises(ValueError, match="budget"):
+            bm.parse_budget(bad)
+
+
+def _campaign(out, seeds, budgets=(256,)) -> bm.Campaign:
+    short = {"episode": {"duration": 0.4}}
+    return bm.Campaign(out, ["ppo"], list(budgets), list(seeds), preset="test_100",
+                       scenarios=["test_100_kx3ky3_low"], episodes=1,
+                       curve_scenarios=["test_100_kx3ky3_low"], curve_episodes=1,
+                       curve_points=2, n_envs=4, env_kwargs=short, eval_env_kwargs=short,
+                       hyperparams={"ppo": {"n_steps": 32, "batch_size": 64, "n_epochs": 1}})
+
+
+def test_campaign_trains_resumes_skips_and_reports(tmp_path) -> None:
+    lines: list[str] = []
+    camp = _campaign(tmp_path / "bench", [0])
+    # seed 0 stopped after its first checkpoint: run it there, drop the later files
+    camp.train_cell("ppo", 256, 0, lines.append)
+    d0 = camp.cell_dir("ppo", 256, 0)
+    (d0 / bm.TRAINED).unlink()
+    for _, p in bm.checkpoints(d0)[1:]:
+        p.unlink()
+    assert [n for n, _ in bm.checkpoints(d0)] == [128]
+    camp.run(lines.append)
+    assert any("resuming at 128 steps" in ln for ln in lines)
+    assert json.loads((d0 / bm.TRAINED).read_text())["steps"] == 256
+    rows = list(camp.cells.rows().values())
+    assert [int(r["seed"]) for r in rows] == [0]
+    assert all(r["acc_filtered_passive"] not in ("", "nan") for r in rows)
+    curve = list(camp.curves.rows().values())
+    assert {int(r["steps"]) for r in curve} >= {128, 256}
+    lines.clear()
+    camp.run(lines.append)  # every cell done: skipped
+    assert all("skipped" in ln for ln in lines) and len(lines) == 1
+    # a report with planned but missing seeds names them
+    wider = _campaign(tmp_path / "bench", [0, 1, 2])
+    paths = bm.report(wider, tmp_path / "report", "python -m agents.benchmark run ...")
+    md = (tmp_path / "report" / "benchmark.md").read_text()
+    assert "| PPO | 256 | 1/3 |" in md
+    assert "Missing cells (algorithm, budget, seed): ppo 256 1, ppo 256 2." in md
+    assert {p.name for p in paths} == {"benchmark.md", "benchmark_profiles.png",
+                                       "benchmark_curves.png"}
