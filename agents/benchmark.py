@@ -118,11 +118,23 @@ class Campaign:
         self.n_envs, self.env_kwargs = n_envs, dict(env_kwargs or {})
         self.eval_env_kwargs = dict(eval_env_kwargs or {})
         self.torch_threads = torch_threads
+        for a in self.algos:
+            n = self.n_envs_of(a)
+            for b in self.budgets:
+                if b % n:
+                    raise ValueError(f"--budgets: {b} env steps of {a} is not a multiple of its "
+                                     f"n_envs = {n} (e.g. {b // n * n or n} or {(b // n + 1) * n})")
         self.cells = ResultsStore(self.out / "cells.csv", CELL_COLUMNS, what="benchmark cells")
         self.curves = ResultsStore(self.out / "curves.csv", CURVE_COLUMNS,
                                    what="benchmark curves")
 
     # ------------------------------------------------------------------ identities
+    def n_envs_of(self, algo: str) -> int:
+        """The batched envs a cell of ``algo`` trains on (``n_envs`` or its config's)."""
+        from agents.train import load_config
+
+        return int(self.n_envs or load_config(algo, self.configs.get(algo))["n_envs"])
+
     def config_file(self, algo: str) -> str:
         from wagon_env.config import config_path
 
@@ -177,9 +189,7 @@ class Campaign:
             if cfg.get("seed") != seed or cfg.get("algo") != algo:
                 raise ValueError(f"{d}: holds a run of {cfg.get('algo')} seed "
                                  f"{cfg.get('seed')}, not {algo} seed {seed}")
-        from agents.train import load_config
-
-        n_envs = self.n_envs or load_config(algo, self.configs.get(algo))["n_envs"]
+        n_envs = self.n_envs_of(algo)
         freq = max(budget // self.curve_points // n_envs, 1) * n_envs
         log(f"{algo} {budget_label(budget)} seed {seed}: "
             + (f"resuming at {done_steps} steps" if last else "training") + f" to {budget}")

@@ -23,6 +23,9 @@ import numpy as np
 State = Any
 #: policy spec prefix of an RLlib checkpoint (``rllib:PATH``, ``agents.rllib_train``)
 RLLIB_PREFIX = "rllib:"
+#: policy spec prefix of a policy behind the safety supervisor (``supervised:SPEC``,
+#: ``agents.supervisor``)
+SUPERVISED_PREFIX = "supervised:"
 #: the env settings a trained model takes from its training preset
 MODEL_ENV_KEYS = ("observation", "control_period", "damper_mode")
 

@@ -3,7 +3,9 @@
 A spec is a registered controller name (``agents.policies.REGISTRY``), a viscous setting
 ``viscous_cl<kN s/m>_cy<kN s/m>``, ``reference`` or another policy shipped as
 ``agents/<name>/model.zip``, a path to a model zip, an RLlib checkpoint ``rllib:PATH``
-(``agents.rllib_train``) or a seed group ``NAME=SPEC,SPEC,...``. This module checks a spec
+(``agents.rllib_train``), a supervised policy ``supervised:SPEC`` (``agents.supervisor``:
+SPEC behind the safety envelope of ``configs/agents/supervisor.yml``) or a seed group
+``NAME=SPEC,SPEC,...``. This module checks a spec
 before any run (:func:`check_policy_spec`), builds its policy (:func:`make_policy`,
 :func:`load_model_policy`), names its row (:func:`policy_name`) and gives the env settings it
 needs (:func:`policy_env_overrides`). The evaluation, the studies and the task runner import
@@ -20,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from agents.controllers import ViscousPolicy, controller_env_kwargs, make_controller
-from agents.policies import MODEL_ENV_KEYS, REGISTRY, RLLIB_PREFIX
+from agents.policies import MODEL_ENV_KEYS, REGISTRY, RLLIB_PREFIX, SUPERVISED_PREFIX
 from wagon_env.resources import package_dir
 from wagon_env.yaml_load import read_yaml
 
@@ -69,6 +71,8 @@ def policy_members(spec: str) -> tuple[str, tuple[str, ...]]:
 def canonical_spec(spec: str) -> str:
     """A model path of a package policy as that policy's name (so that the selected seed,
     given by path in a seed group, and ``reference`` are the same tasks); else ``spec``."""
+    if spec.startswith(SUPERVISED_PREFIX):
+        return SUPERVISED_PREFIX + canonical_spec(spec[len(SUPERVISED_PREFIX):])
     if spec.endswith(".zip") and Path(spec).is_file():
         path = Path(spec).resolve()
         for name, p in package_policies().items():
@@ -86,6 +90,11 @@ def check_policy_spec(spec: str, normalize: bool = True) -> Path | None:
 
     if spec in REGISTRY or VISCOUS_GRID.fullmatch(spec):
         return None
+    if spec.startswith(SUPERVISED_PREFIX):
+        from agents.supervisor import load_envelope
+
+        load_envelope()
+        return check_policy_spec(spec[len(SUPERVISED_PREFIX):], normalize)
     if spec.startswith(RLLIB_PREFIX):
         from agents.rllib_train import checkpoint_module_dir
 
@@ -122,6 +131,10 @@ def make_policy(spec: str, control_period: float = 0.01, normalize: bool = True)
     VecNormalize statistics; ``normalize=False``: on raw observations)."""
     if spec in REGISTRY:
         return make_controller(spec, control_period=control_period)
+    if spec.startswith(SUPERVISED_PREFIX):
+        from agents.supervisor import supervised_policy
+
+        return supervised_policy(spec[len(SUPERVISED_PREFIX):], control_period, normalize)
     grid = VISCOUS_GRID.fullmatch(spec)
     if grid:
         return ViscousPolicy(float(grid["cl"]) * 1e3, float(grid["cy"]) * 1e3)
@@ -160,6 +173,8 @@ def policy_name(spec: str) -> str:
     """Row label: the controller or package-policy name, the seed group's name, the
     model's file stem (its folder's name for a ``model.zip``), or ``rllib-<run folder>``
     for an RLlib checkpoint."""
+    if spec.startswith(SUPERVISED_PREFIX):
+        return f"supervised-{policy_name(spec[len(SUPERVISED_PREFIX):])}"
     if spec.startswith(RLLIB_PREFIX):
         path = Path(spec[len(RLLIB_PREFIX):]).resolve()
         return f"rllib-{(path.parent if path.name == 'checkpoint' else path).name}"
@@ -220,6 +235,8 @@ def policy_env_overrides(spec: str) -> dict[str, Any]:
     training-preset settings (:func:`model_env_overrides`)."""
     if spec in REGISTRY:
         return controller_env_kwargs(spec)
+    if spec.startswith(SUPERVISED_PREFIX):
+        return policy_env_overrides(spec[len(SUPERVISED_PREFIX):])
     if VISCOUS_GRID.fullmatch(spec):
         return controller_env_kwargs("viscous")
     if spec.startswith(RLLIB_PREFIX):

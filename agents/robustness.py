@@ -77,9 +77,10 @@ def exceeds(m: Mapping[str, Any]) -> bool:
 def robustness(policy_spec: str, scenarios: Sequence[str], names: Sequence[str], *,
                episodes: int, seed: int = 0, env_kwargs: Mapping[str, Any] | None = None,
                progress: bool = False, executor: Any = None, store: Any = None,
-               log: Any = None) -> list[dict[str, Any]]:
+               log: Any = None, keep_episodes: bool = False) -> list[dict[str, Any]]:
     """One row per (scenario, condition); the episodes run as ``agents.tasks`` on
-    ``executor`` (this process without one)."""
+    ``executor`` (this process without one). ``keep_episodes``: each row also carries its
+    episodes' metrics (``"episode_metrics"``, in seed order: rows of two policies pair)."""
     from agents.evaluate import episode_tasks
     from agents.policy_specs import policy_name
 
@@ -101,7 +102,8 @@ def robustness(policy_spec: str, scenarios: Sequence[str], names: Sequence[str],
                      "condition": name, **summarise_metrics(eps),
                      "safety_exceedances": int(sum(exceeds(e) for e in eps)),
                      "episodes": len(eps),
-                     "terminations": ";".join(e["termination_reason"] or "-" for e in eps)})
+                     "terminations": ";".join(e["termination_reason"] or "-" for e in eps),
+                     **({"episode_metrics": list(eps)} if keep_episodes else {})})
     return rows
 
 

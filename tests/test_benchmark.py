@@ -66,6 +66,13 @@ def test_budget_parsing() -> None:
             bm.parse_budget(bad)
 
 
+def test_a_budget_must_be_whole_vector_steps(tmp_path) -> None:
+    with pytest.raises(ValueError, match="not a multiple of its n_envs = 4"):
+        bm.Campaign(tmp_path, ["ppo"], [258], [0], n_envs=4)
+    with pytest.raises(ValueError, match="unknown algo"):
+        bm.Campaign(tmp_path, ["dqn"], [256], [0])
+
+
 def _campaign(out, seeds, budgets=(256,)) -> bm.Campaign:
     short = {"episode": {"duration": 0.4}}
     return bm.Campaign(out, ["ppo"], list(budgets), list(seeds), preset="test_100",

@@ -1,0 +1,223 @@
+"""Safety supervisor: a trained policy that falls back to passive (zero action) while its
+measured signals are outside a declared envelope (``configs/agents/supervisor.yml``).
+
+The supervised policy is one policy (spec ``supervised:<policy spec>``, e.g.
+``supervised:reference``), evaluated as such. Per wagon it keeps, in ``predict``'s
+``state`` (a cached policy carries nothing from one episode to the next; ``episode_start``
+resets it), per supervised observation entry the state of a band-pass filter (Butterworth,
+order 2 per edge, second-order sections at the control rate; no band: the raw signal) and
+the running mean square ``m`` of its output ``y`` (first-order lag of time constant ``tau``:
+``m += (y^2 - m) dt / tau``, ``dt`` the control period), and whether it is on the fallback:
+
+* trip: any entry's running rms ``sqrt(m)`` above its ``trip`` limit -> zero action for
+  ``hold`` seconds (``hold x hold_growth^k`` after the k-th earlier trip of the episode);
+* release: once the hold has passed and every running rms is below ``release x trip``.
+
+The signals are the policy's own observation (the same sensors, noise, bias and latency),
+in physical units through the observation layout's block scales (``wagon_env.envs.layouts``);
+blocks whose scale is set per episode cannot be supervised.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from agents.policies import SUPERVISED_PREFIX, batch_obs
+from wagon_env.config import config_path
+from wagon_env.yaml_load import read_yaml
+
+__all__ = ["SUPERVISED_PREFIX", "Envelope", "Signal", "SupervisedPolicy", "load_envelope",
+           "supervised_policy"]
+#: the default envelope file (``configs/agents/supervisor.yml``)
+DEFAULT_CONFIG = "supervisor"
+#: Butterworth order per band edge of the supervised bands
+BAND_ORDER = 2
+
+
+@dataclass(frozen=True)
+class Signal:
+    """One supervised observation block: trip limit of the running rms [its unit] and the
+    band [Hz] (None: unfiltered)."""
+
+    trip: float
+    band: tuple[float, float] | None = None
+
+
+@dataclass(frozen=True)
+class Envelope:
+    """Signals (observation block -> :class:`Signal`), running-rms time constant ``tau``
+    [s], fallback ``hold`` [s] and its growth per further trip, release fraction."""
+
+    signals: Mapping[str, Signal]
+    tau: float
+    hold: float
+    hold_growth: float
+    release: float
+
+
+def _number(where: str, key: str, v: Any, ok: bool, allowed: str) -> float:
+    if not isinstance(v, int | float) or isinstance(v, bool) or not ok:
+        raise ValueError(f"{where}: {key} = {v!r}, allowed {allowed}")
+    return float(v)
+
+
+def load_envelope(path: str | Path | None = None) -> Envelope:
+    """The envelope file (default ``configs/agents/supervisor.yml``), checked: ValueError
+    naming the field, its value and the allowed range."""
+    path = Path(path) if path else config_path(DEFAULT_CONFIG, "agents")
+    doc = read_yaml(path, "supervisor config")
+    where = f"supervisor config {path}"
+    if not isinstance(doc, Mapping) or not isinstance(doc.get("signals"), Mapping):
+        raise ValueError(f"{where}: needs tau, hold, hold_growth, release and a signals mapping")
+    num = {k: doc.get(k) for k in ("tau", "hold", "hold_growth", "release")}
+    tau = _number(where, "tau", num["tau"], isinstance(num["tau"], int | float)
+                  and num["tau"] > 0, "> 0 s")
+    hold = _number(where, "hold", num["hold"], isinstance(num["hold"], int | float)
+                   and num["hold"] >= 0, ">= 0 s")
+    growth = _number(where, "hold_growth", num["hold_growth"],
+                     isinstance(num["hold_growth"], int | float) and num["hold_growth"] >= 1,
+                     ">= 1")
+    release = _number(where, "release", num["release"], isinstance(num["release"], int | float)
+                      and 0 < num["release"] <= 1, "in (0, 1]")
+    signals = {}
+    for name, spec in doc["signals"].items():
+        spec = spec if isinstance(spec, Mapping) else {}
+        trip = _number(where, f"signals.{name}.trip", spec.get("trip"),
+                       isinstance(spec.get("trip"), int | float) and spec.get("trip", 0) > 0,
+                       "> 0")
+        band = spec.get("band")
+        if band is not None:
+            if (not isinstance(band, list | tuple) or len(band) != 2
+                    or not all(isinstance(b, int | float) for b in band)
+                    or not 0 < band[0] < band[1]):
+                raise ValueError(f"{where}: signals.{name}.band = {band!r}, allowed [low, high]"
+                                 " Hz with 0 < low < high")
+            band = (float(band[0]), float(band[1]))
+        signals[str(name)] = Signal(trip, band)
+    if not signals:
+        raise ValueError(f"{where}: signals is empty; name at least one observation block")
+    return Envelope(signals, tau, hold, growth, release)
+
+
+def entries(observation: str, envelope: Envelope) -> list[tuple[int, float, Signal]]:
+    """(observation index, scale to physical units, signal) of every supervised entry of
+    the observation set ``observation``."""
+    from wagon_env.envs.layouts import observation_layout
+
+    layout = observation_layout(observation)
+    missing = set(envelope.signals) - {b.name for b in layout.blocks}
+    if missing:
+        raise KeyError(f"supervisor: {sorted(missing)} not in observation {observation!r} "
+                       f"(blocks {[b.name for b in layout.blocks]})")
+    out = []
+    for block in layout.blocks:
+        if block.name not in envelope.signals:
+            continue
+        if block.scale is None:
+            raise ValueError(f"supervisor: block {block.name!r} is scaled per episode; "
+                             "supervise a block with a fixed scale")
+        s = layout.slice(block.name)
+        scales = np.broadcast_to(np.asarray(block.scale, dtype=float), (block.count,))
+        out += [(i, float(c), envelope.signals[block.name])
+                for i, c in zip(range(s.start, s.stop), scales)]
+    return out
+
+
+def band_sos(band: tuple[float, float] | None, control_period: float) -> np.ndarray:
+    """Second-order sections of the band-pass at the control rate ((0, 6): no band);
+    ValueError when the band's upper edge is not below the Nyquist frequency."""
+    if band is None:
+        return np.zeros((0, 6))
+    from scipy.signal import butter
+
+    nyquist = 0.5 / control_period
+    if band[1] >= nyquist:
+        raise ValueError(f"supervisor band {band} Hz: the upper edge must be below the "
+                         f"Nyquist frequency {nyquist:g} Hz of the control period "
+                         f"{control_period:g} s")
+    return butter(BAND_ORDER, band, btype="bandpass", fs=1.0 / control_period, output="sos")
+
+
+class SupervisedPolicy:
+    """``policy`` behind the ``envelope``; ``control_period`` [s]; ``observation``: the
+    observation set it reads (default: the policy's layout's, else ``sensors``)."""
+
+    def __init__(self, policy: Any, envelope: Envelope, control_period: float,
+                 observation: str | None = None) -> None:
+        layout = getattr(policy, "layout", None)
+        observation = observation or (layout or {}).get("observation", "sensors")
+        self.policy = policy
+        self.layout = layout
+        self.source = f"supervised {getattr(policy, 'source', 'policy')}"
+        self.envelope = envelope
+        ent = entries(observation, envelope)
+        self.idx = np.array([i for i, _, _ in ent])
+        self.scale = np.array([c for _, c, _ in ent])
+        self.trip = np.array([s.trip for _, _, s in ent])
+        self.sos = [band_sos(s.band, control_period) for _, _, s in ent]
+        self.n_sections = max(len(s) for s in self.sos)
+        self.alpha = min(control_period / envelope.tau, 1.0)
+        self.control_period = control_period
+
+    def initial_state(self, n: int) -> dict[str, np.ndarray]:
+        """Per wagon: filter states, running mean squares, fallback flag, steps left on the
+        fallback, trips so far."""
+        return {"zi": np.zeros((n, self.idx.size, self.n_sections, 2)),
+                "ms": np.zeros((n, self.idx.size)), "fallback": np.zeros(n, dtype=bool),
+                "left": np.zeros(n, dtype=int), "trips": np.zeros(n, dtype=int)}
+
+    def _filter(self, x: np.ndarray, zi: np.ndarray) -> np.ndarray:
+        """One sample of every entry's band-pass (transposed direct form II per section)."""
+        y = x.copy()
+        for j, sos in enumerate(self.sos):
+            for k, (b0, b1, b2, _, a1, a2) in enumerate(sos):
+                u = y[:, j]
+                out = b0 * u + zi[:, j, k, 0]
+                zi[:, j, k, 0] = b1 * u - a1 * out + zi[:, j, k, 1]
+                zi[:, j, k, 1] = b2 * u - a2 * out
+                y[:, j] = out
+        return y
+
+    def predict(self, obs: np.ndarray, state: Any = None, episode_start: Any = None,
+                deterministic: bool = True) -> tuple[np.ndarray, Any]:
+        batch, single = batch_obs(obs)
+        n = batch.shape[0]
+        inner_state, sup = state if state is not None else (None, None)
+        if sup is None:
+            sup = self.initial_state(n)
+        if episode_start is not None:
+            start = np.asarray(episode_start, dtype=bool).reshape(n)
+            fresh = self.initial_state(n)
+            for k in sup:
+                sup[k][start] = fresh[k][start]
+        action, inner_state = self.policy.predict(obs, state=inner_state,
+                                                  episode_start=episode_start,
+                                                  deterministic=deterministic)
+        y = self._filter(batch[:, self.idx] * self.scale, sup["zi"])
+        sup["ms"] += self.alpha * (y * y - sup["ms"])
+        rms = np.sqrt(sup["ms"])
+        trip = ~sup["fallback"] & (rms > self.trip).any(axis=1)
+        hold = self.envelope.hold * self.envelope.hold_growth ** sup["trips"]
+        sup["left"] = np.where(trip, np.round(hold / self.control_period).astype(int),
+                               np.maximum(sup["left"] - 1, 0))
+        sup["trips"] += trip
+        inside = (rms < self.envelope.release * self.trip).all(axis=1)
+        sup["fallback"] = (sup["fallback"] | trip) & ~((sup["left"] == 0) & inside)
+        act = np.array(action, dtype=np.float32, copy=True).reshape(n, -1)
+        act[sup["fallback"]] = 0.0
+        return (act[0] if single else act), (inner_state, sup)
+
+
+def supervised_policy(inner_spec: str, control_period: float, normalize: bool = True,
+                      config: str | Path | None = None) -> SupervisedPolicy:
+    """``supervised:<inner_spec>`` as a policy (the inner one by
+    ``agents.policy_specs.make_policy``)."""
+    from agents.policy_specs import make_policy
+
+    inner = make_policy(inner_spec, control_period=control_period, normalize=normalize)
+    return SupervisedPolicy(inner, load_envelope(config), control_period)

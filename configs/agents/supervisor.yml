@@ -1,0 +1,26 @@
+# Safety supervisor of a trained policy (agents/supervisor.py; issue 26 item 3): the policy
+# acts while its measured signals stay inside this envelope; outside it the supervisor
+# commands zero action (the passive wagon: the env's zero action is the wagon without
+# dampers) for `hold` seconds, then hands back when the signals are inside again; each
+# further trip in the same episode multiplies the hold by `hold_growth`.
+#
+# Envelope: per listed observation block (physical units: the observation times its block's
+# scale, wagon_env/envs/layouts.py) and entry, the running rms (first-order exponential mean
+# of the square, time constant `tau`) of the signal band-passed to `band` (Butterworth,
+# order 2 per edge, at the control rate); a trip when any entry's running rms exceeds `trip`.
+#
+# Why this band: the carbody's rigid-body and hunting motion lies below ~5 Hz; on the empty
+# wagon at 100 km/h (held-out seed 900000) the carbody floor acceleration of the passive
+# wagon has 0.2 % of its energy at 10-20 Hz and that of the reference policy 1.2 %
+# (~0.035 m/s^2 rms), while with 20 ms latency the reference's has 87 % there (1.08 m/s^2 rms):
+# a control-loop oscillation the wagon alone does not make. The band was chosen from that
+# diagnostic (one episode each, docs/results/supervisor.md); the trip level 0.25 m/s^2 is
+# ~7 x the nominal reference's level there, not fitted to any evaluated row.
+tau: 0.5          # s, time constant of the running rms
+hold: 2.0         # s, time on the fallback after the first trip of an episode
+hold_growth: 2.0  # each further trip in the episode doubles the hold (4 s, 8 s, ...)
+release: 0.5      # hand back when every running rms is below release x its trip limit
+signals:
+  cb_acc_y:       # carbody floor lateral acceleration above each wheelset [m/s^2]
+    band: [10.0, 20.0]  # Hz
+    trip: 0.25    # m/s^2, running rms in the band

@@ -1,0 +1,107 @@
+"""The safety supervisor (agents/supervisor.py): trips to zero action on a band-limited
+envelope, holds with growing hysteresis, releases, resets per episode, and is a policy spec."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from agents.policy_specs import policy_env_overrides, policy_name
+from agents.supervisor import Envelope, Signal, SupervisedPolicy, load_envelope
+from wagon_env.envs.layouts import observation_layout
+
+DT = 0.01
+LAYOUT = observation_layout("sensors")
+ACC = LAYOUT.slice("cb_acc_y")
+SCALE = 1.5  # m/s^2 of one observation unit of cb_acc_y (layouts.SENSORS)
+
+
+class Constant:
+    """A policy that always commands +1 on every actuator."""
+
+    layout = None
+
+    def predict(self, obs, state=None, episode_start=None, deterministic=True):
+        obs = np.asarray(obs)
+        return np.ones(obs.shape[:-1] + (6,), dtype=np.float32), state
+
+
+def _obs(acc_m_s2: float) -> np.ndarray:
+    o = np.zeros(LAYOUT.size, dtype=np.float32)
+    o[ACC] = acc_m_s2 / SCALE
+    return o
+
+
+def _run(policy, signal, state=None, start=True):
+    """Actions (first actuator) over the samples of ``signal`` [m/s^2]."""
+    out = []
+    for k, a in enumerate(signal):
+        act, state = policy.predict(_obs(a), state=state,
+                                    episode_start=np.array([start and k == 0]))
+        out.append(float(act[0]))
+    return np.array(out), state
+
+
+ENV = Envelope({"cb_acc_y": Signal(0.25, (10.0, 20.0))}, tau=0.5, hold=2.0, hold_growth=2.0,
+               release=0.5)
+
+
+def test_trips_on_the_band_not_on_low_frequency_motion() -> None:
+    sup = SupervisedPolicy(Constant(), ENV, DT, observation="sensors")
+    t = np.arange(0, 4.0, DT)
+    slow, _ = _run(sup, 2.0 * np.sin(2 * np.pi * 2.0 * t))     # 2 m/s^2 at 2 Hz: inside
+    assert np.all(slow == 1.0)
+    fast, _ = _run(sup, 1.0 * np.sin(2 * np.pi * 15.0 * t))    # 1 m/s^2 at 15 Hz: trips
+    first = int(np.argmax(fast == 0.0))
+    assert 0 < first < 100 and np.all(fast[first:] == 0.0)     # within 1 s, then held
+
+
+def test_hold_release_growth_and_episode_reset() -> None:
+    sup = SupervisedPolicy(Constant(), ENV, DT, observation="sensors")
+    t = np.arange(0, 1.0, DT)
+    burst = np.sin(2 * np.pi * 15.0 * t)
+    a1, state = _run(sup, burst)
+    trip1 = int(np.argmax(a1 == 0.0))
+    quiet, state = _run(sup, np.zeros(600), state, start=False)
+    back = int(np.argmax(quiet == 1.0))
+    # the hold (2 s) counts from the trip; then the band's rms has decayed below release
+    assert (100 - trip1) + back >= 200 and np.all(quiet[back:] == 1.0)
+    a2, state = _run(sup, burst, state, start=False)
+    trip2 = int(np.argmax(a2 == 0.0))
+    quiet2, state = _run(sup, np.zeros(800), state, start=False)
+    back2 = int(np.argmax(quiet2 == 1.0))
+    assert (100 - trip2) + back2 >= 400  # the second trip holds twice as long
+    # a new episode starts active with a fresh hold
+    a3, _ = _run(sup, np.zeros(10), state, start=True)
+    assert np.all(a3 == 1.0)
+
+
+def test_batch_members_are_supervised_independently() -> None:
+    sup = SupervisedPolicy(Constant(), ENV, DT, observation="sensors")
+    state = None
+    for k in range(100):
+        obs = np.stack([_obs(np.sin(2 * np.pi * 15.0 * k * DT)), _obs(0.0)])
+        act, state = sup.predict(obs, state=state, episode_start=np.array([k == 0] * 2))
+    assert act.shape == (2, 6) and np.all(act[0] == 0.0) and np.all(act[1] == 1.0)
+
+
+def test_envelope_file_and_errors(tmp_path) -> None:
+    env = load_envelope()  # the committed configs/agents/supervisor.yml
+    assert env.signals["cb_acc_y"].band == (10.0, 20.0) and env.hold > 0
+    bad = tmp_path / "s.yml"
+    bad.write_text("tau: 0.5\nhold: 1\nhold_growth: 1\nrelease: 1.5\nsignals: {cb_acc_y: "
+                   "{trip: 1}}\n")
+    with pytest.raises(ValueError, match=r"release = 1.5, allowed in \(0, 1\]"):
+        load_envelope(bad)
+    bad.write_text("tau: 0.5\nhold: 1\nhold_growth: 1\nrelease: 1\nsignals: {cb_acc_y: "
+                   "{trip: 1, band: [10, 60]}}\n")
+    with pytest.raises(ValueError, match="Nyquist"):
+        SupervisedPolicy(Constant(), load_envelope(bad), DT, observation="sensors")
+    with pytest.raises(KeyError, match="not in observation"):
+        SupervisedPolicy(Constant(), Envelope({"nope": Signal(1.0)}, 1.0, 1.0, 1.0, 1.0), DT,
+                         observation="sensors")
+
+
+def test_policy_spec_names_and_env_of_the_inner_policy() -> None:
+    assert policy_name("supervised:reference") == "supervised-reference"
+    assert policy_env_overrides("supervised:reference") == policy_env_overrides("reference")
