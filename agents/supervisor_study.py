@@ -23,14 +23,13 @@ from typing import Any
 import numpy as np
 
 from agents import robustness as rb
-from agents.figures import finish
 from agents.stats import paired_ratio_ci
 from agents.supervisor import SUPERVISED_PREFIX, load_envelope
 from agents.targets import NO_WORSE
 from agents.writers import fmt_value
 from wagon_env.cli import run_module
 from wagon_env.executor import add_executor_arguments, executor_from_args
-from wagon_env.io import atomic_write_text
+from wagon_env.io import atomic_savefig, atomic_write_text
 
 CONDITIONS = ("nominal", "noise_x4", "latency_10ms", "latency_20ms")
 
@@ -134,8 +133,12 @@ def plot(rows: Sequence[Mapping[str, Any]], png: Path) -> Path:
     axes[0].set_yticks(y, [f"{s}\n{c}" for s, c in groups], fontsize=7)
     axes[0].invert_yaxis()
     fig.suptitle("policy with and without the safety supervisor; bars: 95 % paired-bootstrap "
-                 "CI", fontsize=9)
-    return finish(fig, axes[-1], png)
+                 "CI", fontsize=9, x=0.3)
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="upper right", ncol=3, fontsize=7)
+    fig.tight_layout(rect=(0.0, 0.0, 1.0, 0.95))
+    out = atomic_savefig(fig, png, dpi=90)
+    plt.close(fig)
+    return out
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

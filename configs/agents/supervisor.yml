@@ -14,8 +14,8 @@
 # wagon has 0.2 % of its energy at 10-20 Hz and that of the reference policy 1.2 %
 # (~0.035 m/s^2 rms), while with 20 ms latency the reference's has 87 % there (1.08 m/s^2 rms):
 # a control-loop oscillation the wagon alone does not make. The band was chosen from that
-# diagnostic (one episode each, docs/results/supervisor.md); the trip level 0.25 m/s^2 is
-# ~7 x the nominal reference's level there, not fitted to any evaluated row.
+# diagnostic (one episode each; docs/results.md, "Safety supervisor"); the trip level
+# 0.25 m/s^2 is ~7 x the nominal reference's level there, not fitted to any evaluated row.
 tau: 0.5          # s, time constant of the running rms
 hold: 2.0         # s, time on the fallback after the first trip of an episode
 hold_growth: 2.0  # each further trip in the episode doubles the hold (4 s, 8 s, ...)
