@@ -33,12 +33,14 @@ def test_scratch_blocks_are_disjoint_and_cover_the_buffer() -> None:
     assert shapes == [S.BUFFER_SHAPES[k] for k in ("tbuf", "sbuf")]
 
 
-def test_consecutive_blocks_rejects_duplicates_and_empty_blocks() -> None:
-    assert S.consecutive_blocks(("a", 2), ("b", 3)) == {"a": (0, 2), "b": (2, 5)}
+def test_named_layout_rejects_duplicates_and_empty_blocks() -> None:
+    from wagon_env.named_layout import Block, NamedLayout
+
+    assert NamedLayout([Block("a", 2), Block("b", 3)]).spans() == {"a": (0, 2), "b": (2, 5)}
     with pytest.raises(ValueError, match="'a'"):
-        S.consecutive_blocks(("a", 2), ("a", 1))
+        NamedLayout([Block("a", 2), Block("a", 1)])
     with pytest.raises(ValueError, match="'b'"):
-        S.consecutive_blocks(("a", 2), ("b", 0))
+        NamedLayout([Block("a", 2), Block("b", 0)])
 
 
 def test_status_codes_are_distinct_and_named() -> None:
@@ -128,7 +130,7 @@ def test_horizontal_block_layout_is_disjoint() -> None:
     from wagon_env.suspension import horizontal as H
 
     spans = sorted([(H.HX_Q, H.HQ_SIZE), (H.HX_LOADS, H.HL_SIZE), (H.HX_OUT, H.HO_SIZE),
-                    (H.HX_D, 8), (H.HX_SC, 8), (H.HX_FX, 2)])
+                    (H.HX_D, H.N_ELEMENTS), (H.HX_SC, H.N_ELEMENTS), (H.HX_FX_L, 2)])
     for (a, na), (b, _) in zip(spans, spans[1:]):
         assert a + na == b, spans
     assert spans[-1][0] + spans[-1][1] == H.HX_SIZE

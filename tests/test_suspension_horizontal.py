@@ -218,7 +218,7 @@ def test_fig28_friction_between_leaf_spring_and_axlebox_adds_yaw_stiffness_and_d
     p = wheelset_params(CFG, "kx3", "ky3", mu_lsa=0.1)
     mem = H.new_horizontal_memory()
     psi = 1e-3 * np.sin(2 * np.pi * np.arange(801) / 400)
-    out = np.zeros((psi.size, H.HO_SIZE + 2))
+    out = np.zeros((psi.size, H.QS_SIZE))
     H.quasi_static_carbody_yaw(psi, 4.5, p, LOADS, mem, out)
     assert np.abs(out[:, H.HO_MYAW_L]).max() <= 0.1 * r * FZ * (1 + 1e-12)
     assert np.abs(out[:, H.HO_MYAW_L]).max() > 0.9 * 0.1 * r * FZ  # it slips

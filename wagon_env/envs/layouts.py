@@ -16,11 +16,10 @@ lateral (one per axlebox, box = 2 * wheelset + side, side 0 left), 4-5 yaw (per 
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass
 
-import numpy as np
-
+from wagon_env import named_layout
+from wagon_env.named_layout import NamedLayout
 from wagon_env.sim import layout as L
 from wagon_env.units import KMH_PER_M_S
 
@@ -34,77 +33,13 @@ LOAD_SCALE = 22.5e3 * 9.81
 
 
 @dataclass(frozen=True)
-class Block:
-    """``count`` consecutive entries of one signal."""
+class Block(named_layout.Block):
+    """``count`` consecutive entries of one signal; for a sensor also its noise and bias."""
 
-    name: str
-    count: int
-    unit: str
-    #: reference magnitude(s) [unit]: one value, one per entry, or None (set per episode)
-    scale: float | tuple[float, ...] | None
-    description: str
-    entries: tuple[str, ...] = ()  # explicit entry names (default: name_k)
     #: sensor reading: white-noise std of one sample and std of the per-episode offset [unit]
     #: at ``sensor_noise`` / ``sensor_bias`` = 1 (None: not a sensor, no noise)
     noise_std: float | None = None
     bias_std: float | None = None
-
-    def entry_names(self) -> tuple[str, ...]:
-        if self.entries:
-            return self.entries
-        return (self.name,) if self.count == 1 else tuple(f"{self.name}_{k}"
-                                                          for k in range(self.count))
-
-
-class NamedLayout:
-    """Blocks laid out one after another; ``slice(name)``, ``index(name)`` by block name."""
-
-    def __init__(self, blocks: Sequence[Block]) -> None:
-        self.blocks = tuple(blocks)
-        self._slices: dict[str, slice] = {}
-        i = 0
-        for b in self.blocks:
-            if b.name in self._slices:
-                raise ValueError(f"layout block {b.name!r} declared twice")
-            if b.entries and len(b.entries) != b.count:
-                raise ValueError(f"layout block {b.name!r}: {len(b.entries)} names for "
-                                 f"{b.count} entries")
-            self._slices[b.name] = slice(i, i + b.count)
-            i += b.count
-        self.size = i
-        self.names: tuple[str, ...] = tuple(n for b in self.blocks for n in b.entry_names())
-
-    def slice(self, name: str) -> slice:
-        """Slice of block ``name``."""
-        try:
-            return self._slices[name]
-        except KeyError:
-            raise KeyError(f"no block {name!r}; blocks: {list(self._slices)}") from None
-
-    def index(self, name: str) -> int:
-        """Index of the single-entry block ``name``."""
-        s = self.slice(name)
-        if s.stop - s.start != 1:
-            raise KeyError(f"block {name!r} has {s.stop - s.start} entries: use slice()")
-        return s.start
-
-    def structure(self) -> dict[str, int]:
-        """Block name -> number of entries, in order (Gymnasium's ``observation_structure``)."""
-        return {b.name: b.count for b in self.blocks}
-
-    def units(self) -> tuple[str, ...]:
-        """Unit of every entry."""
-        return tuple(b.unit for b in self.blocks for _ in range(b.count))
-
-    def scales(self, blocks: Sequence[str]) -> np.ndarray:
-        """Reference magnitudes of the entries of ``blocks`` (fixed scales only), in order."""
-        out = []
-        for name in blocks:
-            b = self.blocks[list(self._slices).index(name)]
-            if b.scale is None:
-                raise ValueError(f"block {name!r} has a per-episode scale")
-            out += list(b.scale) if isinstance(b.scale, tuple) else [b.scale] * b.count
-        return np.array(out, dtype=np.float64)
 
 
 _LAT_YAW = (N_LATERAL_DAMPERS, N_YAW_DAMPERS)

@@ -7,7 +7,7 @@ through ``kernel.rhs``, so a batched trajectory is bit for bit the one of a stan
 ``Simulator`` with the same inputs.
 
 Work buffers: one flat float64 row per wagon, laid out in the named blocks of
-:data:`WORK_BLOCKS`: the RK stages of ``integrate_steps`` and its recording row, the
+:data:`WORK`: the RK stages of ``integrate_steps`` and its recording row, the
 derivative of the measurement, the scratch buffers of ``kernel.rhs_buffers`` (``tbuf``,
 ``sbuf``; layout in ``sim/scratch.py``) and the axlebox accelerations of the
 observation; the row is padded to whole 64-byte cache lines. Reusing the buffers from call to
@@ -19,26 +19,28 @@ wagon's track; a wagon that gets a new track starts from a zeroed row.
 from __future__ import annotations
 
 from wagon_env.jit import njit
+from wagon_env.named_layout import Block, NamedLayout, Span
 from wagon_env.sim import outputs as O
 from wagon_env.sim import scratch as S
-from wagon_env.sim.kernel import rhs_nodes
+from wagon_env.sim.kernel import N_RK_STAGES, rhs_nodes
 from wagon_env.sim.layout import N_STATE, N_WS
 from wagon_env.track.track import N_OUT as N_TK
 
+#: a wagon's work row
+WORK = NamedLayout([
+    Block("stages", N_RK_STAGES * N_STATE, "SI", description="k1..k4 and the stage state of RK4"),
+    Block("rec_row", O.N_OUT, "SI", description="integrate_steps' recording row"),
+    Block("xdot", N_STATE, "SI", description="derivative at the measurement (not used)"),
+    Block("tbuf", S.N_TRACK_ROWS * N_TK, "SI", description="track lookups"),
+    Block("sbuf", S.N_SBUF, "SI", description="flat scratch, with the track-lookup key"),
+    Block("box_acc", N_WS, "m/s^2", description="axlebox lateral accelerations"),
+])
 #: blocks of a wagon's work row: (start, stop) by name
-WORK_BLOCKS: dict[str, S.Block] = S.consecutive_blocks(
-    ("stages", 5 * N_STATE),              # k1..k4 and the stage state of RK4
-    ("rec_row", O.N_OUT),                 # integrate_steps' recording row
-    ("xdot", N_STATE),                    # derivative at the measurement (not used)
-    ("tbuf", S.N_TRACK_ROWS * N_TK),      # track lookups
-    ("sbuf", S.N_SBUF),                   # flat scratch, with the track-lookup key
-    ("box_acc", N_WS),                    # axlebox lateral accelerations [m/s^2]
-)
+WORK_BLOCKS: dict[str, Span] = WORK.spans()
 _LINE = 8  # float64 per 64-byte cache line: wagons on different threads share no line
-N_WORK = -(-S.block_size(WORK_BLOCKS) // _LINE) * _LINE
-W_STAGES, W_REC_ROW, W_XDOT, W_TBUF, W_SBUF, W_BOX_ACC = (
-    WORK_BLOCKS[k][0] for k in ("stages", "rec_row", "xdot", "tbuf", "sbuf", "box_acc"))
-
+N_WORK = -(-WORK.size // _LINE) * _LINE
+W_STAGES, W_REC_ROW, W_XDOT = WORK.start("stages"), WORK.start("rec_row"), WORK.start("xdot")
+W_TBUF, W_SBUF, W_BOX_ACC = WORK.start("tbuf"), WORK.start("sbuf"), WORK.start("box_acc")
 
 @njit(cache=True, error_model="numpy")
 def measure_one(x, t, s, P, mem, tables, cmd, row, xdot, scratch):

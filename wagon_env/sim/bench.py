@@ -20,6 +20,7 @@ from wagon_env.sim import kernel as K
 from wagon_env.sim import layout as L
 from wagon_env.sim import scratch as S
 from wagon_env.sim.bundles import Recording, Scratch, Tables
+from wagon_env.suspension.horizontal import HL_FZ0_L, HL_FZ0_R
 from wagon_env.track.track import N_OUT as N_TK
 from wagon_env.units import KMH_PER_M_S
 
@@ -84,16 +85,17 @@ def _time_subsystem(which, n, x, P, mem, geo, creep, track, cmd, s):
     scratch = Scratch(np.zeros((S.N_TRACK_ROWS, N_TK)), np.zeros(S.N_SBUF))
     rec = np.zeros(256)
     tables = Tables(geo, creep, K.creep_force_nodes(creep), track)
-    scratch.sbuf[S.LOADS0] = P[K.p.FZ0]
-    scratch.sbuf[S.LOADS0 + 1] = P[K.p.FZ0]
+    scratch.sbuf[S.LOADS0 + HL_FZ0_L] = P[K.p.FZ0]
+    scratch.sbuf[S.LOADS0 + HL_FZ0_R] = P[K.p.FZ0]
     # a consistent scratch state: one full right-hand side first
     off = n < 0  # run-time False: the one compiled specialisation of rhs_nodes
     K.rhs_nodes(x, 0.0, s, P, mem, tables, cmd, xdot, rec, off, off, scratch)
     K.carbody_at_wheelset(0, x, P, scratch.tbuf, scratch.sbuf)
-    clock = np.array([0.0, s, 0.0])
+    clock = np.zeros(L.N_CLOCK)
+    clock[L.C_DIST] = s
     # record the first step only (a run-time int: a literal would type another Recording)
     recording = Recording(np.zeros((1, 256)), np.int64(1 << 30), np.zeros(1, dtype=np.int64))
-    work = np.empty((5, x.shape[0]))
+    work = np.empty((K.N_RK_STAGES, x.shape[0]))
     return _time_loop(which, n, x, x.copy(), P, mem, tables, cmd, s, xdot, rec, scratch, clock,
                       recording, work)
 
@@ -139,7 +141,7 @@ def _time_loop(which, n, x, xs, P, mem, tables, cmd, s, xdot, rec, scratch, cloc
         else:
             K.integrate_steps(xs, clock, 1, 5.0e-4, P, mem, tables, cmd, recording, work, rec,
                               scratch)
-        acc += xdot[K.V0 + K.WS0 + 1]
+        acc += xdot[K.V0 + K.WS0 + K.WS_Y]
     return acc
 
 

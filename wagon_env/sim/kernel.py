@@ -43,10 +43,14 @@ from wagon_env.contact.geometry import (
     point_weights,
 )
 from wagon_env.jit import njit
+from wagon_env.named_layout import Block, NamedLayout
 from wagon_env.sim import outputs as O
 from wagon_env.sim import scratch as S
 from wagon_env.sim.bundles import Recording, Scratch, Tables
 from wagon_env.sim.layout import (
+    C_DIST,
+    C_STEPS,
+    C_TIME,
     CB_BEND,
     CB_PITCH,
     CB_ROLL,
@@ -59,6 +63,7 @@ from wagon_env.sim.layout import (
     LS0,
     LS_Y,
     LS_YAW,
+    N_BOX,
     N_LS_POS,
     N_POS,
     N_STATE,
@@ -101,7 +106,7 @@ from wagon_env.suspension.horizontal import (
     HE_YAW_R,
     HL_FZ0_L,
     HL_FZ0_R,
-    HM_SIZE,
+    HL_FZ_L,
     HM_THETA_L,
     HM_THETA_R,
     HO_F1,
@@ -148,13 +153,20 @@ from wagon_env.track.track import OUT_ZL as TK_ZL
 from wagon_env.track.track import OUT_ZR as TK_ZR
 from wagon_env.track.track import track_values_at
 from wagon_env.vehicle import pindex as p
-from wagon_env.vehicle.pindex import MEM_WS
+from wagon_env.vehicle.pindex import MEM_H, MEM_LEAF, MEM_WS
 
 N_SBUF = S.N_SBUF
 KIN0 = S.KIN0
 LOADS0 = S.LOADS0
 HQ0 = S.HQ0
 HO0 = S.HO0
+
+#: the rows of RK4's work array: the four stage derivatives and the stage state
+RK_STAGES = NamedLayout([Block("k1", 1, "-"), Block("k2", 1, "-"), Block("k3", 1, "-"),
+                         Block("k4", 1, "-"), Block("x_stage", 1, "-")])
+RK_K1, RK_K2, RK_K3 = RK_STAGES.index("k1"), RK_STAGES.index("k2"), RK_STAGES.index("k3")
+RK_K4, RK_XT = RK_STAGES.index("k4"), RK_STAGES.index("x_stage")
+N_RK_STAGES = RK_STAGES.size
 
 # status codes of the integrator
 OK, NONFINITE, RUNAWAY = 0, 1, 2
@@ -449,7 +461,7 @@ def vertical_leaf_springs(w, x, P, mem, sbuf, xdot, rec, record, update):
         zb = zw + py * phw
         zcp = x[CB_Z] + py * ph_end - xw_pos * x[CB_PITCH] + flex * wb * x[CB_BEND]
         comp = P[p.VZ_STATIC] + (zb - zcp)
-        mo = MEM_WS * w + HM_SIZE + side * CM_SIZE
+        mo = MEM_WS * w + MEM_LEAF + side * CM_SIZE
         scale = elastic_force(comp, P, 1.0, p.VP0)
         if scale < 0.0:
             scale = 0.0
@@ -459,7 +471,7 @@ def vertical_leaf_springs(w, x, P, mem, sbuf, xdot, rec, record, update):
             else:
                 coupling_update(comp, P, mem, scale, p.VP0, mo)
         fz_el = coupling_force(comp, P, mem, scale, p.VP0, mo)
-        sbuf[LOADS0 + 2 + side] = fz_el
+        sbuf[LOADS0 + HL_FZ_L + side] = fz_el
         # +fz_el on the carbody (up, rolled lever), -fz_el on the wheelset
         lever_y = py - z_link * ph_end
         xdot[V0 + CB_Z] += fz_el
@@ -484,7 +496,7 @@ def horizontal_suspension(w, x, P, mem, sbuf, xdot, rec, record, update):
     flex = P[p.FLEXIBLE]
     z_link = P[p.H_LINK] - P[p.H_CG]
     h_box = P[p.H_BOX] - P[p.R0]  # box seat above axle centre
-    mo = MEM_WS * w
+    mo = MEM_WS * w + MEM_H
     hq = HQ0
     ho = HO0
     xw_pos = _x_of(w, P)
@@ -612,11 +624,11 @@ def supplementary_dampers(w, x, xdot, P, cmd, sbuf, rec, record):
     lev = P[p.YAW_LEVER]
     stroke = lev * (psw - sbuf[KIN0 + S.KIN_PSI])
     srate = lev * (vpsw - sbuf[KIN0 + S.KIN_PSI_RATE])
-    fd = _damper(x, xdot, P, cmd, 4 + w, stroke, srate, p.DYP0, p.DYA0)
+    fd = _damper(x, xdot, P, cmd, N_BOX + w, stroke, srate, p.DYP0, p.DYA0)
     xdot[V0 + iw + WS_YAW] -= lev * fd
     xdot[V0 + CB_YAW] += lev * fd
     if record:
-        _record_damper(rec, 4 + w, fd, stroke, srate)
+        _record_damper(rec, N_BOX + w, fd, stroke, srate)
 
 
 # ------------------------------------------------------------------ wheelset inertia
@@ -679,7 +691,7 @@ def accelerations(x, P, xdot, ay_c):
                 xdot[V0 + it + d] = F[it + d] / P[p.TR_MS]
             else:
                 xdot[V0 + it + d] = F[it + d] / mr
-    for j in range(4):
+    for j in range(N_BOX):
         ils = LS0 + N_LS_POS * j
         xdot[V0 + ils + LS_Y] = (F[ils + LS_Y] + m_ls * ay_c) / m_ls
         xdot[V0 + ils + LS_YAW] = F[ils + LS_YAW] / P[p.J_LS]
@@ -802,7 +814,7 @@ def integrate(x, clock, n_steps, dt, P, mem, geo, creep, track, cmd, rec, rec_ev
     n = x.shape[0]
     return integrate_steps(x, clock, n_steps, dt, P, mem,
                            Tables(geo, creep, creep_force_nodes(creep), track), cmd,
-                           Recording(rec, rec_every, rec_count), np.empty((5, n)),
+                           Recording(rec, rec_every, rec_count), np.empty((N_RK_STAGES, n)),
                            np.zeros(rec.shape[1]),
                            Scratch(np.zeros((S.N_TRACK_ROWS, N_TK)), np.zeros(S.N_SBUF)))
 
@@ -811,8 +823,9 @@ def integrate(x, clock, n_steps, dt, P, mem, geo, creep, track, cmd, rec, rec_ev
 def integrate_steps(x, clock, n_steps, dt, P, mem, tables, cmd, recording, work, row, scratch):
     """The time loop of :func:`integrate` on caller-provided bundles and arrays: ``tables``
     (``bundles.Tables``, ``ft`` = ``creep_force_nodes(creep)``), ``recording``
-    (``bundles.Recording``), ``work`` (5, N_STATE) for the RK stages, ``row`` (N_OUT) and
-    ``scratch`` as :func:`rhs_buffers` (fresh buffers per track).
+    (``bundles.Recording``), ``work`` (N_RK_STAGES, N_STATE) for the RK stages
+    (``RK_STAGES``), ``row`` (N_OUT) and ``scratch`` as :func:`rhs_buffers` (fresh buffers per
+    track).
 
     Compiled without reference counting (``_nrt=False``, as :func:`rhs_nodes`): it allocates
     nothing, and the atomic reference counts numba otherwise places on every array argument
@@ -820,20 +833,20 @@ def integrate_steps(x, clock, n_steps, dt, P, mem, tables, cmd, recording, work,
     """
     rec, rec_every, rec_count = recording.rows, recording.every, recording.count
     n = x.shape[0]
-    k1 = work[0]
-    k2 = work[1]
-    k3 = work[2]
-    k4 = work[3]
-    xt = work[4]
+    k1 = work[RK_K1]
+    k2 = work[RK_K2]
+    k3 = work[RK_K3]
+    k4 = work[RK_K4]
+    xt = work[RK_XT]
     V = P[p.SPEED]
     # run-time flags (a literal True/False would compile another specialisation of the large
     # rhs_nodes: ~25 s of cold start each); all stages share the one compiled for rhs()
     update = n_steps >= 0
     off = not update
     for _ in range(n_steps):
-        t = clock[0]
-        s = clock[1]
-        do_rec = (int(clock[2]) % rec_every == 0) and rec_count[0] < rec.shape[0]
+        t = clock[C_TIME]
+        s = clock[C_DIST]
+        do_rec = (int(clock[C_STEPS]) % rec_every == 0) and rec_count[0] < rec.shape[0]
         if do_rec:
             for i in range(row.shape[0]):
                 row[i] = 0.0
@@ -859,9 +872,9 @@ def integrate_steps(x, clock, n_steps, dt, P, mem, tables, cmd, recording, work,
             x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
             if not math.isfinite(x[i]):
                 bad = True
-        clock[0] = t + dt
-        clock[1] = s + V * dt
-        clock[2] += 1.0
+        clock[C_TIME] = t + dt
+        clock[C_DIST] = s + V * dt
+        clock[C_STEPS] += 1.0
         if bad:
             return NONFINITE
     return OK

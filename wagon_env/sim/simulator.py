@@ -94,7 +94,7 @@ class Simulator:
         self._record = record
         self.x = np.zeros(L.N_STATE)
         self.mem = np.zeros(memory_size())
-        self.clock = np.zeros(3)
+        self.clock = np.zeros(L.N_CLOCK)
         self._chunks: list[np.ndarray] = []
         self._last_cmd = np.zeros(L.N_DAMPER)
         self._x_static: np.ndarray | None = None
@@ -117,11 +117,11 @@ class Simulator:
 
     @property
     def time(self) -> float:
-        return float(self.clock[0])
+        return float(self.clock[L.C_TIME])
 
     @property
     def distance(self) -> float:
-        return float(self.clock[1])
+        return float(self.clock[L.C_DIST])
 
     # ------------------------------------------------------------------ control
     def reset(self, seed: int | None = None) -> np.ndarray:
@@ -201,7 +201,7 @@ class Simulator:
         cmd = np.zeros(L.N_DAMPER) if damper_commands is None else np.asarray(
             damper_commands, dtype=np.float64)
         if cmd.shape != (L.N_DAMPER,):
-            raise ValueError(f"damper_commands must have shape (6,), got {cmd.shape}")
+            raise ValueError(f"damper_commands must have shape ({L.N_DAMPER},), got {cmd.shape}")
         if not np.all(np.isfinite(cmd)):
             raise ValueError(f"damper_commands must be finite, got {cmd}")
         self._last_cmd = cmd

@@ -49,6 +49,7 @@ from __future__ import annotations
 import numpy as np
 
 from wagon_env.jit import njit
+from wagon_env.named_layout import Block, NamedLayout
 
 from .coupling import CM_DIR, CM_SIZE, CP_SIZE, coupling_force, coupling_update
 from .elements import (
@@ -60,72 +61,137 @@ from .elements import (
 )
 from .links import LG_SIZE, lateral_scales, longitudinal_scale
 
-# --- q layout ----------------------------------------------------------------------------------
-HQ_XC, HQ_YC, HQ_PSIC, HQ_XWS, HQ_YWS, HQ_PSIWS = 0, 1, 2, 3, 4, 5
-HQ_PSILS_L, HQ_PSILS_R, HQ_YLS_L, HQ_YLS_R = 6, 7, 8, 9
-HQ_SIZE = 10
+#: ``q``: displacements in the track frame (module doc)
+HQ = NamedLayout([
+    Block("x_c", 1, "m", description="carbody longitudinal displacement at the wheelset"),
+    Block("y_c", 1, "m", description="carbody lateral displacement at the wheelset"),
+    Block("psi_c", 1, "rad", description="carbody yaw"),
+    Block("x_ws", 1, "m"), Block("y_ws", 1, "m"), Block("psi_ws", 1, "rad"),
+    Block("psi_ls_l", 1, "rad", description="left leaf-spring yaw (absolute)"),
+    Block("psi_ls_r", 1, "rad", description="right leaf-spring yaw (absolute)"),
+    Block("y_ls_l", 1, "m", description="left leaf-spring lateral displacement (absolute)"),
+    Block("y_ls_r", 1, "m", description="right leaf-spring lateral displacement (absolute)"),
+])
+HQ_XC, HQ_YC, HQ_PSIC = HQ.index("x_c"), HQ.index("y_c"), HQ.index("psi_c")
+HQ_XWS, HQ_YWS, HQ_PSIWS = HQ.index("x_ws"), HQ.index("y_ws"), HQ.index("psi_ws")
+HQ_PSILS_L, HQ_PSILS_R = HQ.index("psi_ls_l"), HQ.index("psi_ls_r")
+HQ_YLS_L, HQ_YLS_R = HQ.index("y_ls_l"), HQ.index("y_ls_r")
+HQ_SIZE = HQ.size
 
-# --- p layout ----------------------------------------------------------------------------------
-HP_A_AL = 0  # longitudinal position of the lateral elements a_al [m]
-HP_B_L = 1  # lateral semi-distance of the axleboxes b_l [m]
-HP_VARIABLE = 2  # 1: continuously variable characteristics (sec. 5.8)
-HP_MU_LSA = 3  # friction coefficient leaf spring - axlebox mu_lsa [-]
-HP_R_LSA = 4  # mean contact radius r of Eq. 65 [m]
-HP_K_PSI = 5  # yaw stiffness in series with the slider [Nm/rad]
-HP_STOP_X_PLAY = 6  # longitudinal bump-stop play [m]
-HP_STOP_X_K = 7  # longitudinal bump-stop stiffness [N/m]
-HP_STOP_Y_PLAY = 8  # lateral bump-stop play [m]
-HP_STOP_Y_K = 9  # lateral bump-stop stiffness [N/m]
-HP_STOP_ONSET = 10  # progressive onset width of the stops [m]
-HP_PLAY = 11  # total lateral bearing play leaf spring - axlebox [m]
-HP_PLAY_K = 12  # stiffness outside the play (rigid constraint when play = 0) [N/m]
-HP_PLAY_ONSET = 13  # onset width of the bearing-play spring [m]
-HP_GEO = 14  # link geometry, LG_SIZE values (links.py)
-HP_CX = HP_GEO + LG_SIZE  # longitudinal coupling element, CP_SIZE values (normalised)
-HP_CY = HP_CX + CP_SIZE  # lateral coupling element (per-axlebox normalised), CP_SIZE values
-HP_SIZE = HP_CY + CP_SIZE
+#: ``p``: parameters of one wheelset's horizontal suspension (``cases.wheelset_params``)
+HP = NamedLayout([
+    Block("a_al", 1, "m", description="longitudinal position of the lateral elements a_al"),
+    Block("b_l", 1, "m", description="lateral semi-distance of the axleboxes b_l"),
+    Block("variable", 1, "-", description="1: continuously variable characteristics (5.8)"),
+    Block("mu_lsa", 1, "-", description="friction coefficient leaf spring - axlebox mu_lsa"),
+    Block("r_lsa", 1, "m", description="mean contact radius r of Eq. 65"),
+    Block("k_psi", 1, "N m/rad", description="yaw stiffness in series with the slider"),
+    Block("stop_x_play", 1, "m", description="longitudinal bump-stop play"),
+    Block("stop_x_k", 1, "N/m", description="longitudinal bump-stop stiffness"),
+    Block("stop_y_play", 1, "m", description="lateral bump-stop play"),
+    Block("stop_y_k", 1, "N/m", description="lateral bump-stop stiffness"),
+    Block("stop_onset", 1, "m", description="progressive onset width of the stops"),
+    Block("play", 1, "m", description="total lateral bearing play leaf spring - axlebox"),
+    Block("play_k", 1, "N/m",
+          description="stiffness outside the play (rigid constraint when play = 0)"),
+    Block("play_onset", 1, "m", description="onset width of the bearing-play spring"),
+    Block("geo", LG_SIZE, "SI", description="link geometry (links.py)"),
+    Block("cx", CP_SIZE, "SI", description="longitudinal coupling element (normalised)"),
+    Block("cy", CP_SIZE, "SI",
+          description="lateral coupling element (per-axlebox normalised)"),
+])
+HP_A_AL, HP_B_L, HP_VARIABLE = HP.index("a_al"), HP.index("b_l"), HP.index("variable")
+HP_MU_LSA, HP_R_LSA, HP_K_PSI = HP.index("mu_lsa"), HP.index("r_lsa"), HP.index("k_psi")
+HP_STOP_X_PLAY, HP_STOP_X_K = HP.index("stop_x_play"), HP.index("stop_x_k")
+HP_STOP_Y_PLAY, HP_STOP_Y_K = HP.index("stop_y_play"), HP.index("stop_y_k")
+HP_STOP_ONSET = HP.index("stop_onset")
+HP_PLAY, HP_PLAY_K, HP_PLAY_ONSET = HP.index("play"), HP.index("play_k"), HP.index("play_onset")
+HP_GEO, HP_CX, HP_CY = HP.start("geo"), HP.start("cx"), HP.start("cy")
+HP_SIZE = HP.size
 
-# --- mem layout --------------------------------------------------------------------------------
-HM_X_L = 0
-HM_X_R = HM_X_L + CM_SIZE
-HM_Y1 = HM_X_R + CM_SIZE
-HM_Y2 = HM_Y1 + CM_SIZE
-HM_Y3 = HM_Y2 + CM_SIZE
-HM_Y4 = HM_Y3 + CM_SIZE
-HM_THETA_L = HM_Y4 + CM_SIZE
-HM_THETA_R = HM_THETA_L + 1
-HM_SIZE = HM_THETA_R + 1
+#: ``mem``: the six coupling memories (CM_SIZE each) and the two slider angles
+HM = NamedLayout([
+    *(Block(f"coupling_{e}", CM_SIZE, "SI", description=f"coupling element {e}")
+      for e in ("x_l", "x_r", "y1", "y2", "y3", "y4")),
+    Block("theta_l", 1, "rad", description="left yaw-coupling slider angle"),
+    Block("theta_r", 1, "rad", description="right yaw-coupling slider angle"),
+])
+HM_X_L, HM_X_R = HM.start("coupling_x_l"), HM.start("coupling_x_r")
+HM_Y1, HM_Y2 = HM.start("coupling_y1"), HM.start("coupling_y2")
+HM_Y3, HM_Y4 = HM.start("coupling_y3"), HM.start("coupling_y4")
+HM_THETA_L, HM_THETA_R = HM.index("theta_l"), HM.index("theta_r")
+HM_SIZE = HM.size
 
-# --- loads layout ------------------------------------------------------------------------------
-HL_FZ0_L, HL_FZ0_R, HL_FZ_L, HL_FZ_R = 0, 1, 2, 3
-HL_SIZE = 4
+#: ``loads``: static and dynamic vertical axlebox loads
+HL = NamedLayout([Block("fz0_l", 1, "N"), Block("fz0_r", 1, "N"), Block("fz_l", 1, "N"),
+                  Block("fz_r", 1, "N")])
+HL_FZ0_L, HL_FZ0_R = HL.index("fz0_l"), HL.index("fz0_r")
+HL_FZ_L, HL_FZ_R = HL.index("fz_l"), HL.index("fz_r")
+HL_SIZE = HL.size
 
-# --- out layout --------------------------------------------------------------------------------
-HO_FX_WS, HO_FY_WS, HO_MZ_WS = 0, 1, 2
-HO_FY_LS_L, HO_MZ_LS_L, HO_FY_LS_R, HO_MZ_LS_R = 3, 4, 5, 6
-HO_FX_C, HO_FY_C, HO_MZ_C = 7, 8, 9
-HO_FX_L, HO_FX_R, HO_F1, HO_F2, HO_F3, HO_F4 = 10, 11, 12, 13, 14, 15
-HO_MYAW_L, HO_MYAW_R = 16, 17
-HO_SIZE = 18
+#: ``out``: generalised forces and diagnostics (module doc)
+HO = NamedLayout([
+    Block("fx_ws", 1, "N"), Block("fy_ws", 1, "N"), Block("mz_ws", 1, "N m"),
+    Block("fy_ls_l", 1, "N"), Block("mz_ls_l", 1, "N m"),
+    Block("fy_ls_r", 1, "N"), Block("mz_ls_r", 1, "N m"),
+    Block("fx_c", 1, "N"), Block("fy_c", 1, "N"), Block("mz_c", 1, "N m"),
+    Block("fx_l", 1, "N"), Block("fx_r", 1, "N"),
+    Block("f1", 1, "N"), Block("f2", 1, "N"), Block("f3", 1, "N"), Block("f4", 1, "N"),
+    Block("myaw_l", 1, "N m"), Block("myaw_r", 1, "N m"),
+])
+HO_FX_WS, HO_FY_WS, HO_MZ_WS = HO.index("fx_ws"), HO.index("fy_ws"), HO.index("mz_ws")
+HO_FY_LS_L, HO_MZ_LS_L = HO.index("fy_ls_l"), HO.index("mz_ls_l")
+HO_FY_LS_R, HO_MZ_LS_R = HO.index("fy_ls_r"), HO.index("mz_ls_r")
+HO_FX_C, HO_FY_C, HO_MZ_C = HO.index("fx_c"), HO.index("fy_c"), HO.index("mz_c")
+HO_FX_L, HO_FX_R = HO.index("fx_l"), HO.index("fx_r")
+HO_F1, HO_F2, HO_F3, HO_F4 = HO.index("f1"), HO.index("f2"), HO.index("f3"), HO.index("f4")
+HO_MYAW_L, HO_MYAW_R = HO.index("myaw_l"), HO.index("myaw_r")
+HO_SIZE = HO.size
 
-# --- elements: index of each element's deflection and load scale in the work array ---------
-HE_X_L, HE_X_R = 0, 1                     # longitudinal couplings, left and right
-HE_Y1, HE_Y2, HE_Y3, HE_Y4 = 2, 3, 4, 5   # lateral couplings, elements 1-4
-HE_YAW_L, HE_YAW_R = 6, 7                 # leaf spring - wheelset relative yaw, left and right
-N_COUPLINGS = 6                           # HE_X_L..HE_Y4: friction coupling elements
-N_ELEMENTS = 8
+#: the elements: index of each element's deflection and load scale in the work array
+HE = NamedLayout([
+    Block("x_l", 1, "m", description="longitudinal coupling, left"),
+    Block("x_r", 1, "m", description="longitudinal coupling, right"),
+    Block("y1", 1, "m"), Block("y2", 1, "m"), Block("y3", 1, "m"), Block("y4", 1, "m"),
+    Block("yaw_l", 1, "rad", description="leaf spring - wheelset relative yaw, left"),
+    Block("yaw_r", 1, "rad", description="leaf spring - wheelset relative yaw, right"),
+])
+HE_X_L, HE_X_R = HE.index("x_l"), HE.index("x_r")
+HE_Y1, HE_Y2, HE_Y3, HE_Y4 = HE.index("y1"), HE.index("y2"), HE.index("y3"), HE.index("y4")
+HE_YAW_L, HE_YAW_R = HE.index("yaw_l"), HE.index("yaw_r")
+N_COUPLINGS = HE_Y4 + 1                   # HE_X_L..HE_Y4: friction coupling elements
+N_ELEMENTS = HE.size
 assert (HE_Y3, HE_Y4, HE_YAW_R) == (HE_Y1 + 2, HE_Y2 + 2, HE_YAW_L + 1)  # per-side strides
+assert HM.count("coupling_x_l") * N_COUPLINGS == HM_THETA_L  # coupling memories in HE order
 
-# --- one scratch block holding q, loads, out and the work array (kernel time loop) --------------
-# The kernels pass whole arrays with offsets: slices (views) of numba arrays cost two atomic
-# reference-count operations each, a large part of the right-hand side when taken per call.
-HX_Q = 0
-HX_LOADS = HX_Q + HQ_SIZE
-HX_OUT = HX_LOADS + HL_SIZE
-HX_D = HX_OUT + HO_SIZE  # element deflections (HE_*; the first half of the work array)
-HX_SC = HX_D + N_ELEMENTS  # element load scales (HE_*)
-HX_FX = HX_SC + 8  # 2 longitudinal element forces the variable scales were computed from
-HX_SIZE = HX_FX + 2
+#: one scratch block holding q, loads, out and the work array (kernel time loop). The
+#: kernels pass whole arrays with offsets: slices (views) of numba arrays cost two atomic
+#: reference-count operations each, a large part of the right-hand side when taken per call.
+HX = NamedLayout([
+    Block("q", HQ_SIZE, "SI", entries=HQ.names),
+    Block("loads", HL_SIZE, "N", entries=HL.names),
+    Block("out", HO_SIZE, "SI", entries=HO.names),
+    Block("d", N_ELEMENTS, "SI", description="element deflections (HE_*)",
+          entries=tuple(f"d_{n}" for n in HE.names)),
+    Block("sc", N_ELEMENTS, "N", description="element load scales (HE_*)",
+          entries=tuple(f"sc_{n}" for n in HE.names)),
+    Block("fx", 2, "N", description="the 2 longitudinal element forces the variable scales "
+          "were computed from", entries=("fx_l", "fx_r")),
+])
+HX_Q, HX_LOADS, HX_OUT = HX.start("q"), HX.start("loads"), HX.start("out")
+HX_D, HX_SC = HX.start("d"), HX.start("sc")
+HX_FX_L, HX_FX_R = HX.start("fx"), HX.start("fx") + 1
+HX_SIZE = HX.size
+
+#: one row of :func:`quasi_static_carbody_yaw`'s result: the outputs, then the leaf-spring
+#: yaw angles
+QS = NamedLayout([
+    Block("out", HO_SIZE, "SI", entries=HO.names),
+    Block("psi_ls_l", 1, "rad"),
+    Block("psi_ls_r", 1, "rad"),
+])
+QS_PSILS_L, QS_PSILS_R = QS.index("psi_ls_l"), QS.index("psi_ls_r")
+QS_SIZE = QS.size
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
@@ -153,7 +219,7 @@ def link_deflections(q: np.ndarray, p: np.ndarray, d: np.ndarray, qo: int = 0, p
 def _scales(b: np.ndarray, bo: int, p: np.ndarray, po: int, mem: np.ndarray, mo: int) -> None:
     """Load scales of the six coupling elements and the yaw-coupling loads into the HX_SC
     part of the block ``b[bo:]``, from its loads and deflections; with variable
-    characteristics also the longitudinal element forces they follow (HX_FX part)."""
+    characteristics also the longitudinal element forces they follow (HX_FX_L, HX_FX_R)."""
     var = p[po + HP_VARIABLE]
     d = bo + HX_D
     sc = bo + HX_SC
@@ -165,7 +231,7 @@ def _scales(b: np.ndarray, bo: int, p: np.ndarray, po: int, mem: np.ndarray, mo:
         if var != 0.0:
             fx_el = coupling_force(b[d + HE_X_L + side], p, mem, sx, po + HP_CX,
                                    mo + HM_X_L + side * CM_SIZE)
-            b[bo + HX_FX + side] = fx_el
+            b[bo + HX_FX_L + side] = fx_el
             # force on the axlebox is -fx_el; axlebox offset relative to the carbody d[side]
             s1, s2 = lateral_scales(fz, -fx_el, b[d + HE_X_L + side], p, po + HP_GEO)
             fzy = fz
@@ -195,8 +261,8 @@ def horizontal_forces_at(b: np.ndarray, bo: int, p: np.ndarray, po: int, mem: np
     a_al = p[po + HP_A_AL]
     b_l = p[po + HP_B_L]
     if p[po + HP_VARIABLE] != 0.0:  # _scales evaluated them, same arguments and memory
-        fxl = b[bo + HX_FX]
-        fxr = b[bo + HX_FX + 1]
+        fxl = b[bo + HX_FX_L]
+        fxr = b[bo + HX_FX_R]
     else:
         fxl = coupling_force(b[d + HE_X_L], p, mem, b[sc + HE_X_L], cx, mo + HM_X_L)
         fxr = coupling_force(b[d + HE_X_R], p, mem, b[sc + HE_X_R], cx, mo + HM_X_R)
@@ -298,8 +364,8 @@ def horizontal_wheelset_update(q: np.ndarray, p: np.ndarray, mem: np.ndarray,
 def new_horizontal_memory(n: int | None = None) -> np.ndarray:
     """Memory at rest for one wheelset (shape (HM_SIZE,)) or ``n`` wheelsets (n, HM_SIZE)."""
     mem = np.zeros(HM_SIZE if n is None else (n, HM_SIZE))
-    for k in range(6):
-        mem[..., k * CM_SIZE + CM_DIR] = 1.0
+    for k in range(N_COUPLINGS):
+        mem[..., HM_X_L + k * CM_SIZE + CM_DIR] = 1.0
     return mem
 
 
@@ -330,7 +396,7 @@ def quasi_static_carbody_yaw(psi_c: np.ndarray, a_ca: float, p: np.ndarray,
                              loads: np.ndarray, mem: np.ndarray, res: np.ndarray) -> None:
     """Wheelset fixed, carbody yaw history psi_c imposed (Fig. 28), massless leaf springs.
 
-    ``res`` (n, HO_SIZE + 2): the outputs per sample plus the leaf-spring yaw angles.
+    ``res`` (n, QS_SIZE): the outputs per sample plus the leaf-spring yaw angles (``QS``).
     """
     q = np.zeros(HQ_SIZE)
     out = np.zeros(HO_SIZE)
@@ -342,5 +408,5 @@ def quasi_static_carbody_yaw(psi_c: np.ndarray, a_ca: float, p: np.ndarray,
         horizontal_wheelset_update(q, p, mem, loads)
         horizontal_wheelset_forces(q, p, mem, loads, out)
         res[i, :HO_SIZE] = out
-        res[i, HO_SIZE] = q[HQ_PSILS_L]
-        res[i, HO_SIZE + 1] = q[HQ_PSILS_R]
+        res[i, QS_PSILS_L] = q[HQ_PSILS_L]
+        res[i, QS_PSILS_R] = q[HQ_PSILS_R]

@@ -69,10 +69,10 @@ def fig28_data(cfg: dict[str, Any], fz: float, kx: str = "kx3", ky: str = "ky3",
     for label, kw in variants.items():
         p = wheelset_params(cfg, kx, ky, **kw)
         mem = H.new_horizontal_memory()
-        res = np.zeros((psi.size, H.HO_SIZE + 2))
+        res = np.zeros((psi.size, H.QS_SIZE))
         H.quasi_static_carbody_yaw(psi, a_ca, p, loads, mem, res)
         a_al = p[H.HP_A_AL]
-        psi_ls = res[:, H.HO_SIZE]
+        psi_ls = res[:, H.QS_PSILS_L]
         out[label] = {"psi_c": psi, "f_outer": res[:, H.HO_F1], "f_inner": res[:, H.HO_F2],
                       "fx_right": res[:, H.HO_FX_R], "mz_ws": res[:, H.HO_MZ_WS],
                       "psi_ls": psi_ls,
