@@ -31,30 +31,42 @@ import numpy as np
 from numba import get_num_threads, prange
 
 from wagon_env.jit import njit
+from wagon_env.named_layout import Block, NamedLayout
 
 from .kalker import kalker_coefficients
 
-# --- creep table header ----------------------------------------------------------------------
-C_VERSION = 0
-C_NXI = 1  # same grid for xi_n and eta_n
-C_CXI = 2  # mapping u = x / (c + |x|)
-C_UXI = 3  # u_max
-C_NPHI = 4
-C_CPHI = 5
-C_UPHI = 6
-C_NAB = 7
-C_LAB0 = 8  # ln(a/b) of the first node
-C_DLAB = 9
-C_NU = 10
-C_REDUCTION = 11
-C_NKC = 12  # Kalker-coefficient grid over ln(a/b)
-C_LKC0 = 13
-C_DLKC = 14
-C_OFF_KC = 15
-C_OFF_F = 16
-C_RXI = 17  # range R of xi_n, eta_n
-C_RPHI = 18
-C_SIZE = 24
+#: creep table header (padded: the table data start at C_SIZE)
+CREEP_HEADER = NamedLayout([
+    Block("version", 1, "-"),
+    Block("n_xi", 1, "-", description="same grid for xi_n and eta_n"),
+    Block("c_xi", 1, "-", description="mapping u = x / (c + |x|)"),
+    Block("u_xi", 1, "-", description="u_max"),
+    Block("n_phi", 1, "-"), Block("c_phi", 1, "-"), Block("u_phi", 1, "-"),
+    Block("n_ab", 1, "-"),
+    Block("lab0", 1, "-", description="ln(a/b) of the first node"),
+    Block("dlab", 1, "-"),
+    Block("nu", 1, "-", description="Poisson's ratio"),
+    Block("reduction", 1, "-"),
+    Block("n_kc", 1, "-", description="Kalker-coefficient grid over ln(a/b)"),
+    Block("lkc0", 1, "-"), Block("dlkc", 1, "-"),
+    Block("off_kc", 1, "-"), Block("off_f", 1, "-"),
+    Block("r_xi", 1, "-", description="range R of xi_n, eta_n"),
+    Block("r_phi", 1, "-"),
+    Block("reserved", 5, "-"),
+])
+C_VERSION = CREEP_HEADER.index("version")
+C_NXI, C_CXI, C_UXI = (CREEP_HEADER.index("n_xi"), CREEP_HEADER.index("c_xi"),
+                       CREEP_HEADER.index("u_xi"))
+C_NPHI, C_CPHI, C_UPHI = (CREEP_HEADER.index("n_phi"), CREEP_HEADER.index("c_phi"),
+                          CREEP_HEADER.index("u_phi"))
+C_NAB, C_LAB0, C_DLAB = (CREEP_HEADER.index("n_ab"), CREEP_HEADER.index("lab0"),
+                         CREEP_HEADER.index("dlab"))
+C_NU, C_REDUCTION = CREEP_HEADER.index("nu"), CREEP_HEADER.index("reduction")
+C_NKC, C_LKC0, C_DLKC = (CREEP_HEADER.index("n_kc"), CREEP_HEADER.index("lkc0"),
+                         CREEP_HEADER.index("dlkc"))
+C_OFF_KC, C_OFF_F = CREEP_HEADER.index("off_kc"), CREEP_HEADER.index("off_f")
+C_RXI, C_RPHI = CREEP_HEADER.index("r_xi"), CREEP_HEADER.index("r_phi")
+C_SIZE = CREEP_HEADER.size
 CREEP_VERSION = 2.0  # 2: forces stored as float32 pairs packed in the float64 array
 
 # unsigned offsets: numba indexes an array with an unsigned integer without the code that

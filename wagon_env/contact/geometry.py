@@ -32,35 +32,51 @@ from dataclasses import dataclass
 import numpy as np
 
 from wagon_env.jit import njit
+from wagon_env.named_layout import Block, NamedLayout
 
 from .hertz import hertz_coefficients
 from .profiles import Profile
 
-# --- per-point fields of the table and of the lookup output --------------------------------
-G_GAP = 0  # vertical gap at nominal centre height [m]
-G_ANGLE = 1  # contact angle gamma [rad], >0 = normal tilted towards the track centre
-G_RADIUS = 2  # rolling radius [m]
-G_YW = 3  # contact position on the wheel from the wheelset centre, outward [m]
-G_YR = 4  # contact position on the rail head (rail profile frame), outward [m]
-G_ACOEF = 5  # a = a_coef N^(1/3), rolling direction [m/N^(1/3)]
-G_BCOEF = 6  # b = b_coef N^(1/3), lateral [m/N^(1/3)]
-G_KHERTZ = 7  # N = K_H delta_n^1.5 [N/m^1.5]
-G_VALID = 8  # 1.0 if the point exists
-N_FIELDS = 9
+#: per-point fields of the table and of the lookup output
+POINT_FIELDS = NamedLayout([
+    Block("gap", 1, "m", description="vertical gap at nominal centre height"),
+    Block("angle", 1, "rad",
+          description="contact angle gamma, >0 = normal tilted towards the track centre"),
+    Block("radius", 1, "m", description="rolling radius"),
+    Block("y_w", 1, "m", description="contact position on the wheel from the wheelset "
+          "centre, outward"),
+    Block("y_r", 1, "m", description="contact position on the rail head (rail profile "
+          "frame), outward"),
+    Block("a_coef", 1, "m/N^(1/3)", description="a = a_coef N^(1/3), rolling direction"),
+    Block("b_coef", 1, "m/N^(1/3)", description="b = b_coef N^(1/3), lateral"),
+    Block("k_hertz", 1, "N/m^1.5", description="N = K_H delta_n^1.5"),
+    Block("valid", 1, "-", description="1.0 if the point exists"),
+])
+G_GAP, G_ANGLE, G_RADIUS = (POINT_FIELDS.index("gap"), POINT_FIELDS.index("angle"),
+                            POINT_FIELDS.index("radius"))
+G_YW, G_YR = POINT_FIELDS.index("y_w"), POINT_FIELDS.index("y_r")
+G_ACOEF, G_BCOEF = POINT_FIELDS.index("a_coef"), POINT_FIELDS.index("b_coef")
+G_KHERTZ, G_VALID = POINT_FIELDS.index("k_hertz"), POINT_FIELDS.index("valid")
+N_FIELDS = POINT_FIELDS.size
 N_POINTS = 2
 
-# --- header of the flat geo array ------------------------------------------------------------
-H_VERSION = 0
-H_NDY = 1
-H_DY0 = 2
-H_DDY = 3
-H_NROLL = 4
-H_ROLL0 = 5
-H_DROLL = 6
-H_OFF_LEFT = 7
-H_OFF_RIGHT = 8
-H_NFIELDS = 9
-H_SIZE = 16
+#: header of the flat geo array (padded: the table data start at H_SIZE)
+GEO_HEADER = NamedLayout([
+    Block("version", 1, "-"),
+    Block("n_dy", 1, "-"), Block("dy0", 1, "m"), Block("ddy", 1, "m"),
+    Block("n_roll", 1, "-"), Block("roll0", 1, "rad"), Block("droll", 1, "rad"),
+    Block("off_left", 1, "-", description="start of the left side's table"),
+    Block("off_right", 1, "-", description="start of the right side's table"),
+    Block("n_fields", 1, "-"),
+    Block("reserved", 6, "-"),
+])
+H_VERSION = GEO_HEADER.index("version")
+H_NDY, H_DY0, H_DDY = GEO_HEADER.index("n_dy"), GEO_HEADER.index("dy0"), GEO_HEADER.index("ddy")
+H_NROLL, H_ROLL0 = GEO_HEADER.index("n_roll"), GEO_HEADER.index("roll0")
+H_DROLL = GEO_HEADER.index("droll")
+H_OFF_LEFT, H_OFF_RIGHT = GEO_HEADER.index("off_left"), GEO_HEADER.index("off_right")
+H_NFIELDS = GEO_HEADER.index("n_fields")
+H_SIZE = GEO_HEADER.size
 GEO_VERSION = 2.0  # 2: tread / flange region minima
 
 SEPARATION = 2.0e-3  # m, least lateral distance on the wheel of tread and flange points
@@ -541,12 +557,32 @@ def side_table(side: SideSetup, h0: float, dys: np.ndarray, rolls: np.ndarray,
     return table
 
 
-# rigid-pair columns
-R_Y, R_ROLL, R_LIFT = 0, 1, 2
-R_RL, R_RR, R_GL, R_GR, R_YWL, R_YWR, R_YRL, R_YRR = 3, 4, 5, 6, 7, 8, 9, 10
-R_AL, R_BL, R_KL, R_AR, R_BR, R_KR = 11, 12, 13, 14, 15, 16
-R_GAP1L, R_GAP1R = 17, 18  # gap of a second contact point (inf if none), for two-point info
-N_RIGID = 19
+#: rigid-pair columns
+RIGID_PAIR = NamedLayout([
+    Block("y", 1, "m", description="wheelset lateral displacement"),
+    Block("roll", 1, "rad"), Block("lift", 1, "m"),
+    Block("r_l", 1, "m"), Block("r_r", 1, "m"),
+    Block("gamma_l", 1, "rad"), Block("gamma_r", 1, "rad"),
+    Block("y_w_l", 1, "m"), Block("y_w_r", 1, "m"),
+    Block("y_r_l", 1, "m"), Block("y_r_r", 1, "m"),
+    Block("a_coef_l", 1, "m/N^(1/3)"), Block("b_coef_l", 1, "m/N^(1/3)"),
+    Block("k_hertz_l", 1, "N/m^1.5"),
+    Block("a_coef_r", 1, "m/N^(1/3)"), Block("b_coef_r", 1, "m/N^(1/3)"),
+    Block("k_hertz_r", 1, "N/m^1.5"),
+    Block("gap1_l", 1, "m", description="gap of a second contact point (inf if none)"),
+    Block("gap1_r", 1, "m"),
+])
+R_Y, R_ROLL, R_LIFT = RIGID_PAIR.index("y"), RIGID_PAIR.index("roll"), RIGID_PAIR.index("lift")
+R_RL, R_RR = RIGID_PAIR.index("r_l"), RIGID_PAIR.index("r_r")
+R_GL, R_GR = RIGID_PAIR.index("gamma_l"), RIGID_PAIR.index("gamma_r")
+R_YWL, R_YWR = RIGID_PAIR.index("y_w_l"), RIGID_PAIR.index("y_w_r")
+R_YRL, R_YRR = RIGID_PAIR.index("y_r_l"), RIGID_PAIR.index("y_r_r")
+R_AL, R_BL, R_KL = (RIGID_PAIR.index("a_coef_l"), RIGID_PAIR.index("b_coef_l"),
+                    RIGID_PAIR.index("k_hertz_l"))
+R_AR, R_BR, R_KR = (RIGID_PAIR.index("a_coef_r"), RIGID_PAIR.index("b_coef_r"),
+                    RIGID_PAIR.index("k_hertz_r"))
+R_GAP1L, R_GAP1R = RIGID_PAIR.index("gap1_l"), RIGID_PAIR.index("gap1_r")
+N_RIGID = RIGID_PAIR.size
 
 
 def _global_first(points: np.ndarray) -> np.ndarray:

@@ -34,26 +34,43 @@ import math
 import numpy as np
 
 from wagon_env.jit import njit
+from wagon_env.named_layout import Block, NamedLayout
 
 from .libm_exp import exp as libm_exp
 
-# --- parameter array layout (float64[CP_SIZE]) -------------------------------------------------
-CP_F0 = 0  # static preload F0 [N] (never scaled)
-CP_KE = 1  # elastic stiffness Ke [N/m] or [1/m] if CP_KE_SCALED
-CP_KE2 = 2  # elastic stiffness beyond the knee (two-stage spring); = CP_KE for single stage
-CP_DKNEE = 3  # deflection of the knee [m] (use a huge value for single stage)
-CP_KF = 4  # friction gradient after a reversal kf = k1 - k2 [N/m] or [1/m] if CP_KF_SCALED
-CP_FFA = 5  # friction limit FfA / scale [-] (FfB = -FfA)
-CP_KE_SCALED = 6  # 1.0: Ke, Ke2 are multiplied by scale
-CP_KF_SCALED = 7  # 1.0: kf is multiplied by scale
-CP_SIZE = 8
+#: parameter array layout (float64[CP_SIZE])
+COUPLING_PARAMS = NamedLayout([
+    Block("f0", 1, "N", description="static preload F0 (never scaled)"),
+    Block("ke", 1, "N/m", description="elastic stiffness Ke ([1/m] if ke_scaled)"),
+    Block("ke2", 1, "N/m", description="elastic stiffness beyond the knee (two-stage "
+          "spring); = ke for single stage"),
+    Block("d_knee", 1, "m", description="deflection of the knee (huge for single stage)"),
+    Block("kf", 1, "N/m", description="friction gradient after a reversal kf = k1 - k2 "
+          "([1/m] if kf_scaled)"),
+    Block("ffa", 1, "-", description="friction limit FfA / scale (FfB = -FfA)"),
+    Block("ke_scaled", 1, "-", description="1.0: Ke, Ke2 are multiplied by scale"),
+    Block("kf_scaled", 1, "-", description="1.0: kf is multiplied by scale"),
+])
+CP_F0, CP_KE, CP_KE2 = (COUPLING_PARAMS.index("f0"), COUPLING_PARAMS.index("ke"),
+                        COUPLING_PARAMS.index("ke2"))
+CP_DKNEE, CP_KF, CP_FFA = (COUPLING_PARAMS.index("d_knee"), COUPLING_PARAMS.index("kf"),
+                           COUPLING_PARAMS.index("ffa"))
+CP_KE_SCALED = COUPLING_PARAMS.index("ke_scaled")
+CP_KF_SCALED = COUPLING_PARAMS.index("kf_scaled")
+CP_SIZE = COUPLING_PARAMS.size
 
-# --- memory layout (float64[CM_SIZE]) ---------------------------------------------------------
-CM_D1 = 0  # deformation at the last reversal point delta_1 [m]
-CM_U1 = 1  # normalised friction force at the reversal point Ff_1 / scale [-]
-CM_DIR = 2  # loading direction of the current branch: +1 (towards +FfA) or -1
-CM_DPREV = 3  # deformation at the last accepted step [m]
-CM_SIZE = 4
+#: memory layout (float64[CM_SIZE])
+COUPLING_MEMORY = NamedLayout([
+    Block("d1", 1, "m", description="deformation at the last reversal point delta_1"),
+    Block("u1", 1, "-", description="normalised friction force at the reversal point "
+          "Ff_1 / scale"),
+    Block("dir", 1, "-", description="loading direction of the current branch: +1 (towards "
+          "+FfA) or -1"),
+    Block("d_prev", 1, "m", description="deformation at the last accepted step"),
+])
+CM_D1, CM_U1 = COUPLING_MEMORY.index("d1"), COUPLING_MEMORY.index("u1")
+CM_DIR, CM_DPREV = COUPLING_MEMORY.index("dir"), COUPLING_MEMORY.index("d_prev")
+CM_SIZE = COUPLING_MEMORY.size
 
 NO_KNEE = 1.0e30
 MIN_SCALE = 1.0e-9

@@ -24,20 +24,29 @@ from __future__ import annotations
 import numpy as np
 
 from wagon_env.jit import njit
+from wagon_env.named_layout import Block, NamedLayout
 
-# passive damper parameter layout (float64[DP_SIZE])
-DP_C = 0  # damping coefficient c [Ns/m]
-DP_KS = 1  # series stiffness k_s [N/m]
-DP_FBO = 2  # blow-off force [N] (<= 0: no blow-off)
-DP_BO_RATIO = 3  # slope ratio beyond blow-off c2/c [-]
-DP_SIZE = 4
+#: passive damper parameter layout (float64[DP_SIZE])
+DAMPER_PASSIVE = NamedLayout([
+    Block("c", 1, "N s/m", description="damping coefficient c"),
+    Block("k_s", 1, "N/m", description="series stiffness k_s"),
+    Block("f_bo", 1, "N", description="blow-off force (<= 0: no blow-off)"),
+    Block("bo_ratio", 1, "-", description="slope ratio beyond blow-off c2/c"),
+])
+DP_C, DP_KS = DAMPER_PASSIVE.index("c"), DAMPER_PASSIVE.index("k_s")
+DP_FBO, DP_BO_RATIO = DAMPER_PASSIVE.index("f_bo"), DAMPER_PASSIVE.index("bo_ratio")
+DP_SIZE = DAMPER_PASSIVE.size
 
-# actuator / semi-active parameter layout (float64[DA_SIZE])
-DA_FMAX = 0  # actuator force limit [N]
-DA_TAU = 1  # actuator first-order lag [s]
-DA_CMIN = 2  # semi-active minimum coefficient [Ns/m]
-DA_CMAX = 3  # semi-active maximum coefficient [Ns/m]
-DA_SIZE = 4
+#: actuator / semi-active parameter layout (float64[DA_SIZE])
+DAMPER_ACTUATOR = NamedLayout([
+    Block("f_max", 1, "N", description="actuator force limit"),
+    Block("tau", 1, "s", description="actuator first-order lag"),
+    Block("c_min", 1, "N s/m", description="semi-active minimum coefficient"),
+    Block("c_max", 1, "N s/m", description="semi-active maximum coefficient"),
+])
+DA_FMAX, DA_TAU = DAMPER_ACTUATOR.index("f_max"), DAMPER_ACTUATOR.index("tau")
+DA_CMIN, DA_CMAX = DAMPER_ACTUATOR.index("c_min"), DAMPER_ACTUATOR.index("c_max")
+DA_SIZE = DAMPER_ACTUATOR.size
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)

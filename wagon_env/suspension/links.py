@@ -23,13 +23,20 @@ import math
 import numpy as np
 
 from wagon_env.jit import njit
+from wagon_env.named_layout import Block, NamedLayout
 
-# link-geometry parameter layout (float64[LG_SIZE])
-LG_A = 0  # distance between the carbody link brackets A [m] (Eq. 18: L cos(phi) + 2 l_g sin a0)
-LG_H = 1  # lever arm of Fx, H_box + H_spring - l_g cos(alpha0) [m] (Eq. 58)
-LG_TAN_A0 = 2  # tan(alpha0) [-]
-LG_COS_A0 = 3  # cos(alpha0) [-]
-LG_SIZE = 4
+#: link-geometry parameter layout (float64[LG_SIZE])
+LINK_GEOMETRY = NamedLayout([
+    Block("a", 1, "m", description="distance between the carbody link brackets A (Eq. 18: "
+          "L cos(phi) + 2 l_g sin a0)"),
+    Block("h", 1, "m", description="lever arm of Fx, H_box + H_spring - l_g cos(alpha0) "
+          "(Eq. 58)"),
+    Block("tan_a0", 1, "-", description="tan(alpha0)"),
+    Block("cos_a0", 1, "-", description="cos(alpha0)"),
+])
+LG_A, LG_H = LINK_GEOMETRY.index("a"), LINK_GEOMETRY.index("h")
+LG_TAN_A0, LG_COS_A0 = LINK_GEOMETRY.index("tan_a0"), LINK_GEOMETRY.index("cos_a0")
+LG_SIZE = LINK_GEOMETRY.size
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)

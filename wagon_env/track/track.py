@@ -33,6 +33,7 @@ import numpy as np
 
 from wagon_env.config import ConfigError, check_choice, check_keys, check_range, load_yaml
 from wagon_env.jit import njit
+from wagon_env.named_layout import Block, NamedLayout
 from wagon_env.track.design import TRACK_BASE, DesignGeometry, parse_sections, sample_design
 from wagon_env.track.irregularities import (
     KICK_SHAPES,
@@ -48,20 +49,44 @@ from wagon_env.track.irregularities import (
 from wagon_env.track.routes import RouteSpec, expand_generator, parse_route
 
 LAYOUT_VERSION = 1.0
-HDR_VERSION, HDR_S0, HDR_DS, HDR_N, HDR_NCH, HDR_SEND, HDR_BASE = 0, 1, 2, 3, 4, 5, 6
-HEADER_LEN = 8
+#: header of the packed track array
+TRACK_HEADER = NamedLayout([
+    Block("version", 1, "-"), Block("s0", 1, "m"), Block("ds", 1, "m"),
+    Block("n", 1, "-", description="samples per channel"),
+    Block("n_channels", 1, "-"), Block("s_end", 1, "m"),
+    Block("base", 1, "m", description="rail-centre distance b"),
+    Block("reserved", 1, "-"),
+])
+HDR_VERSION, HDR_S0, HDR_DS = (TRACK_HEADER.index("version"), TRACK_HEADER.index("s0"),
+                               TRACK_HEADER.index("ds"))
+HDR_N, HDR_NCH = TRACK_HEADER.index("n"), TRACK_HEADER.index("n_channels")
+HDR_SEND, HDR_BASE = TRACK_HEADER.index("s_end"), TRACK_HEADER.index("base")
+HEADER_LEN = TRACK_HEADER.size
 
-CH_YL, CH_YR, CH_ZL, CH_ZR = 0, 1, 2, 3
-CH_DYL, CH_DYR, CH_DZL, CH_DZR = 4, 5, 6, 7
-CH_KAPPA, CH_PHI = 8, 9
-N_CH = 10
+#: the sampled channels: rail irregularities and their slopes, curvature, cant
+CHANNELS = NamedLayout([
+    Block("y_L", 1, "m"), Block("y_R", 1, "m"), Block("z_L", 1, "m"), Block("z_R", 1, "m"),
+    Block("dy_L", 1, "-"), Block("dy_R", 1, "-"), Block("dz_L", 1, "-"), Block("dz_R", 1, "-"),
+    Block("kappa", 1, "1/m"), Block("phi", 1, "rad"),
+])
+CH_YL, CH_YR, CH_ZL, CH_ZR = (CHANNELS.index("y_L"), CHANNELS.index("y_R"),
+                              CHANNELS.index("z_L"), CHANNELS.index("z_R"))
+CH_DYL, CH_DYR, CH_DZL, CH_DZR = (CHANNELS.index("dy_L"), CHANNELS.index("dy_R"),
+                                  CHANNELS.index("dz_L"), CHANNELS.index("dz_R"))
+CH_KAPPA, CH_PHI = CHANNELS.index("kappa"), CHANNELS.index("phi")
+N_CH = CHANNELS.size
 
-OUT_YL, OUT_YR, OUT_ZL, OUT_ZR = 0, 1, 2, 3
-OUT_DYL, OUT_DYR, OUT_DZL, OUT_DZR = 4, 5, 6, 7
-OUT_KAPPA, OUT_PHI, OUT_DPHI, OUT_DKAPPA = 8, 9, 10, 11
-N_OUT = 12
-OUT_NAMES = ("y_L", "y_R", "z_L", "z_R", "dy_L", "dy_R", "dz_L", "dz_R",
-             "kappa", "phi", "dphi", "dkappa")
+#: what ``track_values_at`` returns: the channels, then the rates of cant and curvature
+TRACK_VALUES = NamedLayout([*CHANNELS.blocks, Block("dphi", 1, "rad/m"),
+                            Block("dkappa", 1, "1/m^2")])
+OUT_YL, OUT_YR, OUT_ZL, OUT_ZR = (TRACK_VALUES.index("y_L"), TRACK_VALUES.index("y_R"),
+                                  TRACK_VALUES.index("z_L"), TRACK_VALUES.index("z_R"))
+OUT_DYL, OUT_DYR = TRACK_VALUES.index("dy_L"), TRACK_VALUES.index("dy_R")
+OUT_DZL, OUT_DZR = TRACK_VALUES.index("dz_L"), TRACK_VALUES.index("dz_R")
+OUT_KAPPA, OUT_PHI = TRACK_VALUES.index("kappa"), TRACK_VALUES.index("phi")
+OUT_DPHI, OUT_DKAPPA = TRACK_VALUES.index("dphi"), TRACK_VALUES.index("dkappa")
+N_OUT = TRACK_VALUES.size
+OUT_NAMES = TRACK_VALUES.names
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, forceinline=True)
