@@ -22,6 +22,7 @@ from wagon_env.analysis.limit_cycle import (
     ramp_settings,
     run_cached,
 )
+from wagon_env.units import KMH_PER_M_S
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -128,7 +129,7 @@ def run(args: argparse.Namespace) -> int:
         line = f"{r.name}: {len(r)} speeds, {r.wall_time:.0f} s wall"
         if r.direction == "down":
             vc = r.critical_speed
-            line += (f", non-linear critical speed {vc * 3.6:.0f} km/h" if math.isfinite(vc)
+            line += (f", non-linear critical speed {vc * KMH_PER_M_S:.0f} km/h" if math.isfinite(vc)
                      else ", no surviving oscillation")
         line += f", attractors: {', '.join(classes) or 'none'}"
         if r.failure:

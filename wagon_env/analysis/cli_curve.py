@@ -13,6 +13,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from wagon_env.units import KMH_PER_M_S
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--config", default="kbps_laden", help="wagon config")
@@ -48,7 +50,7 @@ def run(args: argparse.Namespace) -> int:
 
     if not (0 < args.speed <= 400):
         raise ValueError(f"--speed = {args.speed} km/h must be in (0, 400]")
-    cases = thesis_cases(args.config, args.speed / 3.6, args.mu, parse_overrides(args.set),
+    cases = thesis_cases(args.config, args.speed / KMH_PER_M_S, args.mu, parse_overrides(args.set),
                          fig50=not args.no_fig50)
     out = Path(args.out)
     runs = []

@@ -26,6 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from wagon_env.executor import add_executor_arguments, executor_from_args
+from wagon_env.units import KMH_PER_M_S
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -120,7 +121,7 @@ def run(args: argparse.Namespace, policy_ramp: PolicyRampFactory | None = None) 
     def finished(_: int, row: dict) -> None:
         rows[row["index"]] = row
         write_csv(csv_path, grid, rows)
-        vc = row["critical_speed"] * 3.6
+        vc = row["critical_speed"] * KMH_PER_M_S
         bar.set_postfix_str(f"{row['point']}: " + (f"{vc:.0f} km/h" if math.isfinite(vc)
                                                    else "stable"))
         bar.update(1)

@@ -19,6 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
+from wagon_env.units import KMH_PER_M_S
+
 
 def parse_speeds(text: str) -> np.ndarray:
     """``"40:240:5"`` (start:stop:step, stop included) or ``"60,80,100"`` -> speeds [km/h]."""
@@ -59,7 +61,7 @@ def run(args: argparse.Namespace) -> int:
     overrides = parse_overrides(args.set)
     out = Path(args.out)
     t0 = time.perf_counter()
-    sweep = stability_sweep(args.config, speeds / 3.6, overrides)
+    sweep = stability_sweep(args.config, speeds / KMH_PER_M_S, overrides)
     wall = time.perf_counter() - t0
     write_csv(sweep, out / "stability.csv")
     plot_stability(sweep, out / "root_locus.png", out / "damping.png")

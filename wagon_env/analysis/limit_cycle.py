@@ -431,7 +431,7 @@ def run_ramp(case: RampCase, progress: Callable[[float], None] | None = None) ->
         try:
             points.append(settle(sim, settings.convergence, settings.measure_windows))
         except SimulationError as exc:
-            failure = f"{v * 3.6:.1f} km/h: {exc}"
+            failure = f"{v * KMH_PER_M_S:.1f} km/h: {exc}"
             nan = math.nan
             points.append(SpeedPoint(float(v), nan, nan, nan, nan, nan, nan, nan, nan, nan,
                                      "failed"))
@@ -469,7 +469,7 @@ def run_ramps(cases: Sequence[RampCase], workers: int = 2, progress: bool = True
 
     def speed_done(i: int, v: float) -> None:
         bar.update(1)
-        bar.set_postfix_str(f"{cases[i].name} {v * 3.6:.0f} km/h")
+        bar.set_postfix_str(f"{cases[i].name} {v * KMH_PER_M_S:.0f} km/h")
 
     try:
         return executor.map(run_ramp, cases, on_result=on_result, on_progress=speed_done)

@@ -11,6 +11,7 @@ import numpy as np
 from wagon_env.analysis.limit_cycle import RampResult
 from wagon_env.analysis.signals import PERCENTILE
 from wagon_env.io import atomic_savefig
+from wagon_env.units import KMH_PER_M_S
 
 MARKERS = {"down": "+", "up": "o"}
 COLOURS = ("tab:blue", "tab:red", "tab:green", "tab:purple", "tab:orange", "tab:brown",
@@ -43,7 +44,7 @@ def plot_bifurcation(results: Sequence[RampResult], path: str | os.PathLike, tit
         base = r.name.rsplit("_", 1)[0]
         colour = COLOURS[names.index(base) % len(COLOURS)]
         label = labels[k] if labels is not None else f"{r.name} ({r.direction})"
-        v = r.speed * 3.6
+        v = r.speed * KMH_PER_M_S
         m = MARKERS.get(r.direction, "x")
         kw = dict(marker=m, linestyle="none", color=colour, markersize=5 if m == "o" else 7)
         if m == "o":
@@ -62,7 +63,7 @@ def plot_bifurcation(results: Sequence[RampResult], path: str | os.PathLike, tit
         a.grid(alpha=0.3)
         for s in vlines:
             if np.isfinite(s):
-                a.axvline(s * 3.6, color="k", lw=0.8, ls=":")
+                a.axvline(s * KMH_PER_M_S, color="k", lw=0.8, ls=":")
         tops = [np.nanmax(ln.get_ydata()) for ln in a.get_lines()
                 if len(ln.get_ydata()) and np.any(np.isfinite(ln.get_ydata()))
                 and ln.get_linestyle() == "None"]

@@ -40,6 +40,7 @@ from wagon_env.analysis.limit_cycle import (
 )
 from wagon_env.analysis.validation.helpers import TWIN_VMAX_KMH, branch_twin
 from wagon_env.store import ResultsStore
+from wagon_env.units import KMH_PER_M_S
 
 #: CSV columns after the grid fields
 COLUMNS = ("critical_speed_kmh", "stable_to_top", "attractors", "ws_amp_min_mm",
@@ -235,7 +236,7 @@ def csv_columns(grid: Grid) -> tuple[str, ...]:
 def row_cells(grid: Grid, r: Mapping[str, Any]) -> list[Any]:
     """One scan.csv line of a finished point (km/h, mm, Hz, s)."""
     vc = float(r["critical_speed"])
-    return [*(r["point"][f] for f in grid.fields), _fmt(vc, 3.6),
+    return [*(r["point"][f] for f in grid.fields), _fmt(vc, KMH_PER_M_S),
             int(not math.isfinite(vc)), "+".join(r["attractors"]) or "none",
             _fmt(r["ws_amp"][0], 1e3), _fmt(r["ws_amp"][1], 1e3), _fmt(r["freq"][0]),
             _fmt(r["freq"][1]), r["ramps"], f"{r['wall_time']:.2f}", r["key"],
@@ -274,7 +275,7 @@ def read_csv(path: Path, grid: Grid, tasks: Sequence[ScanTask]) -> dict[int, dic
         try:
             out[t.index] = {
                 "index": t.index, "point": dict(t.point),
-                "critical_speed": _num(r["critical_speed_kmh"], 3.6),
+                "critical_speed": _num(r["critical_speed_kmh"], KMH_PER_M_S),
                 "attractors": [a for a in r["attractors"].split("+") if a != "none"],
                 "ws_amp": (_num(r["ws_amp_min_mm"], 1e3), _num(r["ws_amp_max_mm"], 1e3)),
                 "freq": (_num(r["freq_min_Hz"]), _num(r["freq_max_Hz"])),
@@ -307,7 +308,7 @@ def plot_scan(grid: Grid, rows: Mapping[int, Mapping[str, Any]], path: str | os.
     done = np.zeros(grid.shape, dtype=bool)
     for i, r in rows.items():
         idx = np.unravel_index(i, grid.shape)
-        vc[idx] = float(r["critical_speed"]) * 3.6
+        vc[idx] = float(r["critical_speed"]) * KMH_PER_M_S
         done[idx] = True
     stable = done & ~np.isfinite(vc)
     labels = [[str(v) for v in vals] for vals in grid.values]

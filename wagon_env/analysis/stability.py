@@ -165,10 +165,10 @@ class StabilitySweep:
     def summary(self) -> str:
         """``linear critical speed: X km/h (mode ...)`` or ``... above Y km/h``."""
         if self.critical_mode is None:
-            return f"linear critical speed: above {self.speeds[-1] * 3.6:.0f} km/h"
+            return f"linear critical speed: above {self.speeds[-1] * KMH_PER_M_S:.0f} km/h"
         m = self.critical_mode
-        return (f"linear critical speed: {self.critical_speed * 3.6:.1f} km/h (mode {m.name}, "
-                f"{m.frequency:.2f} Hz; {', '.join(m.dominant_states)})")
+        return (f"linear critical speed: {self.critical_speed * KMH_PER_M_S:.1f} km/h "
+                f"(mode {m.name}, {m.frequency:.2f} Hz; {', '.join(m.dominant_states)})")
 
 
 def max_growth(builder: LinearModelBuilder, speed: float) -> tuple[float, Mode]:
@@ -287,17 +287,17 @@ def plot_stability(sweep: StabilitySweep, root_locus: Any, damping: Any,
     for k, name in enumerate(names):
         sel = [m for m in ms if m.name == name and m.frequency > 0]
         for a in (ax, zoom):
-            a.plot([m.speed * 3.6 for m in sel], [m.damping_ratio for m in sel],
+            a.plot([m.speed * KMH_PER_M_S for m in sel], [m.damping_ratio for m in sel],
                    "os^vD<>"[k % 7], ms=3, color=colours[k], ls="none",
                    label=name if a is ax else None)
     ratios = [m.damping_ratio for m in ms if m.frequency > 0] or [0.0]
     ax.set_ylim(min(-0.05, min(ratios) - 0.02), max(0.1, max(ratios) + 0.03))
     zoom.set_ylim(-ZOOM_DAMPING, ZOOM_DAMPING)
-    top = sweep.speeds[-1] * 3.6
+    top = sweep.speeds[-1] * KMH_PER_M_S
     if math.isfinite(sweep.critical_speed):
-        text = f"v_lin = {sweep.critical_speed * 3.6:.1f} km/h"
+        text = f"v_lin = {sweep.critical_speed * KMH_PER_M_S:.1f} km/h"
         for a in (ax, zoom):
-            a.axvline(sweep.critical_speed * 3.6, color="r", ls="--", lw=1.2,
+            a.axvline(sweep.critical_speed * KMH_PER_M_S, color="r", ls="--", lw=1.2,
                       label=text if a is ax else None)
     else:
         text = f"v_lin > {top:.0f} km/h (no mode unstable in the sweep)"

@@ -8,12 +8,14 @@ from pathlib import Path
 from wagon_env.config import parse_overrides
 from wagon_env.io import derived
 from wagon_env.sim.plots import plot_time_series, summary
+from wagon_env.units import KMH_PER_M_S
 from wagon_env.vehicle.params import DEFAULT_SPEED
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--config", default="kbps_laden", help="wagon config (configs/wagons)")
-    parser.add_argument("--speed", type=float, default=DEFAULT_SPEED * 3.6, help="speed [km/h]")
+    parser.add_argument("--speed", type=float, default=DEFAULT_SPEED * KMH_PER_M_S,
+                        help="speed [km/h]")
     parser.add_argument("--duration", type=float, default=10.0, help="simulated time [s]")
     parser.add_argument("--track", default="tangent_kick", help="track config (configs/tracks)")
     parser.add_argument("--seed", type=int, default=None, help="irregularity seed")
@@ -26,7 +28,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from wagon_env.sim.simulator import Simulator
 
-    sim = Simulator(args.config, speed=args.speed / 3.6, track=args.track,
+    sim = Simulator(args.config, speed=args.speed / KMH_PER_M_S, track=args.track,
                     overrides=parse_overrides(args.set), track_seed=args.seed)
     sample = sim.record_every * sim.dt
     if not args.duration >= sample:  # finite and > 0 checked by the dispatcher

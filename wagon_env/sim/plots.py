@@ -8,6 +8,7 @@ import numpy as np
 
 from wagon_env.io import atomic_savefig
 from wagon_env.sim.result import SimulationResult
+from wagon_env.units import KMH_PER_M_S
 
 
 def plot_time_series(res: SimulationResult, path: str | os.PathLike, title: str = "") -> None:
@@ -38,7 +39,7 @@ def plot_time_series(res: SimulationResult, path: str | os.PathLike, title: str 
         ax.legend(fontsize=7, loc="upper right", ncol=2)
     axes[-1].set_xlabel("time [s]")
     speed = res.meta.get("speed", float("nan"))
-    fig.suptitle(title or f"{res.meta.get('config', '')} at {speed * 3.6:.0f} km/h, "
+    fig.suptitle(title or f"{res.meta.get('config', '')} at {speed * KMH_PER_M_S:.0f} km/h, "
                  f"track {res.meta.get('track', '')}")
     fig.tight_layout()
     atomic_savefig(fig, path)

@@ -10,6 +10,7 @@ import numpy as np
 from wagon_env.io import atomic_savefig
 from wagon_env.track.irregularities import estimate_psd, psd_cycles
 from wagon_env.track.track import Track
+from wagon_env.units import KMH_PER_M_S
 
 
 def plot_track(track: Track, path: str | os.PathLike) -> Path:
@@ -105,16 +106,16 @@ def plot_route(track: Track, path: str | os.PathLike) -> Path:
     ax[2].plot(s, track.design.cant * 1e3, color="k")
     ax[2].set_ylabel("cant h [mm]  (signed like the curve)")
     for w in route.windows:
-        ax[3].fill_between([w.start, w.end], [w.v_min * 3.6] * 2, [w.v_max * 3.6] * 2,
-                           color="tab:green", alpha=0.25, lw=0)
-        ax[3].plot([w.start, w.end], [w.v_max * 3.6] * 2, color="tab:green")
+        ax[3].fill_between([w.start, w.end], [w.v_min * KMH_PER_M_S] * 2,
+                           [w.v_max * KMH_PER_M_S] * 2, color="tab:green", alpha=0.25, lw=0)
+        ax[3].plot([w.start, w.end], [w.v_max * KMH_PER_M_S] * 2, color="tab:green")
     ax[3].plot([], [], color="tab:green", label="allowed speed window (cant deficiency, "
                f"excess, cant rate; I_lim {route.limits.cant_deficiency * 1e3:.0f} mm)")
     if route.speed is not None:
-        ax[3].axhline(route.speed * 3.6, color="tab:red", ls="--",
-                      label=f"running speed {route.speed * 3.6:.1f} km/h")
+        ax[3].axhline(route.speed * KMH_PER_M_S, color="tab:red", ls="--",
+                      label=f"running speed {route.speed * KMH_PER_M_S:.1f} km/h")
     ax[3].set_ylabel("speed [km/h]")
-    ax[3].set_ylim(0.0, 1.35 * max(w.v_max for w in route.windows) * 3.6)
+    ax[3].set_ylim(0.0, 1.35 * max(w.v_max for w in route.windows) * KMH_PER_M_S)
     ax[3].legend(loc="upper right", fontsize=8, ncol=2)
     for a in ax[1:]:
         a.set_xlabel("s [m]")
