@@ -28,6 +28,7 @@ should stop: the wheel has left the tabulated range).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -99,9 +100,65 @@ def _interp_uniform(x0, dx, vals, x):
     return vals[i] * (1.0 - t) + vals[i + 1] * t
 
 
+# --- the table builder's named bundles (numba named tuples) ---------------------------------
+class WheelGrid(NamedTuple):
+    """A wheel profile on its uniform lateral grid (wheel-local, outward +y)."""
+
+    y0: float            # first grid point [m]
+    dy: float            # grid step [m]
+    y: np.ndarray        # grid points [m]
+    z: np.ndarray        # profile height [m]
+    ang: np.ndarray      # profile slope angle [rad]
+    curv: np.ndarray     # profile curvature [1/m]
+
+
+class RailGrid(NamedTuple):
+    """The placed rail head's upper envelope on a uniform grid of the side frame's Y."""
+
+    y0: float            # first grid point [m]
+    dy: float            # grid step [m]
+    z: np.ndarray        # height below the top of rail [m]
+    ang: np.ndarray      # slope angle, inclination included [rad]
+    curv: np.ndarray     # curvature [1/m]
+    ylocal: np.ndarray   # lateral coordinate in the rail profile's own frame [m]
+
+
+class SideArrays(NamedTuple):
+    """One wheel/rail pair in its side frame, for the numba kernels (:class:`SideSetup`)."""
+
+    wheel: WheelGrid
+    rail: RailGrid
+    r_nom: float         # nominal rolling radius [m]
+    b_w: float           # lateral position of the taping line [m]
+
+
+class HertzInputs(NamedTuple):
+    """What the Hertz coefficients of a point need: the table of ``hertz`` and E*."""
+
+    table: np.ndarray    # ``hertz.build_hertz_table()``
+    e_star: float        # combined elastic modulus [Pa]
+
+
+class GapWork(NamedTuple):
+    """Work arrays of a gap profile, one entry per wheel grid point."""
+
+    gaps: np.ndarray     # vertical gap [m] (+inf where no rail lies below)
+    ys: np.ndarray       # lateral position of the wheel point in the side frame [m]
+
+
+def gap_work(side: SideArrays) -> GapWork:
+    """Fresh work arrays for the gap profiles of ``side``."""
+    n = side.wheel.y.shape[0]
+    return GapWork(np.empty(n), np.empty(n))
+
+
 @njit(cache=True, error_model="numpy")
-def _gap_profile(dy, phi, wy, wz, r_nom, b_w, h0, ry0, rdy, rz, gaps, ys):
-    """Vertical gap at every wheel point; +inf where no rail lies below."""
+def _gap_profile(dy, phi, side, h0, work):
+    """Vertical gap at every wheel point into ``work``; +inf where no rail lies below."""
+    wy, wz = side.wheel.y, side.wheel.z
+    r_nom, b_w = side.r_nom, side.b_w
+    ry0, rdy, rz = side.rail.y0, side.rail.dy, side.rail.z
+    gaps, ys = work.gaps, work.ys
     c = np.cos(phi)
     s = np.sin(phi)
     n_r = rz.shape[0]
@@ -139,8 +196,13 @@ def _refine(gaps, k):
 
 
 @njit(cache=True, error_model="numpy")
-def _fill_point(row, gaps, ys, k, phi, wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w,
-                ry0, rdy, rang, rcurv, ryl, htab, e_star):
+def _fill_point(row, work, k, phi, side, hertz):
+    """The fields of the contact point at wheel grid point ``k`` (refined) into ``row``."""
+    wheel = side.wheel
+    wy0, dwy, wy, wz, wang, wcurv = wheel.y0, wheel.dy, wheel.y, wheel.z, wheel.ang, wheel.curv
+    r_nom, b_w = side.r_nom, side.b_w
+    ry0, rdy, rcurv, ryl = side.rail.y0, side.rail.dy, side.rail.curv, side.rail.ylocal
+    gaps, ys = work.gaps, work.ys
     t, g = _refine(gaps, k)
     yl = wy[k] + t * dwy
     kk = k + t
@@ -164,7 +226,7 @@ def _fill_point(row, gaps, ys, k, phi, wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w
     B = 0.5 * (cw - cr)
     if B < A / CONFORMAL_Q:
         B = A / CONFORMAL_Q
-    ac, bc, kh = hertz_coefficients(htab, A, B, e_star)
+    ac, bc, kh = hertz_coefficients(hertz.table, A, B, hertz.e_star)
     row[G_ACOEF] = ac
     row[G_BCOEF] = bc
     row[G_KHERTZ] = kh
@@ -172,8 +234,7 @@ def _fill_point(row, gaps, ys, k, phi, wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w
 
 
 @njit(cache=True, error_model="numpy")
-def _contact_points(dy, phi, wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w, h0,
-                    ry0, rdy, rz, rang, rcurv, ryl, htab, e_star, k_split, gaps, ys, out):
+def _contact_points(dy, phi, side, h0, hertz, k_split, work, out):
     """Fill ``out`` (N_POINTS, N_FIELDS) for one (dy, phi); returns the number of points.
 
     Point 0 is the minimum of the gap over the tread region of the wheel (wheel points
@@ -183,7 +244,8 @@ def _contact_points(dy, phi, wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w, h0,
     force computed from it - never does. The split lies in the flange root where no rigid
     contact occurs (``flange_split``), so one physical contact is never counted twice.
     """
-    _gap_profile(dy, phi, wy, wz, r_nom, b_w, h0, ry0, rdy, rz, gaps, ys)
+    _gap_profile(dy, phi, side, h0, work)
+    gaps = work.gaps
     n = gaps.shape[0]
     for f in range(N_FIELDS):
         out[0, f] = 0.0
@@ -200,8 +262,7 @@ def _contact_points(dy, phi, wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w, h0,
                 k0 = k
         if not np.isfinite(gaps[k0]):
             continue
-        _fill_point(out[region], gaps, ys, k0, phi, wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w,
-                    ry0, rdy, rang, rcurv, ryl, htab, e_star)
+        _fill_point(out[region], work, k0, phi, side, hertz)
         count += 1
     return count
 
@@ -209,22 +270,20 @@ def _contact_points(dy, phi, wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w, h0,
 # serial: compiling the parallel (parfor) version costs ~3 s more on a cold start than the
 # 1-2 s this loop runs once per contact combination
 @njit(cache=True, error_model="numpy")
-def _side_table(dys, rolls, wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w, h0,
-                ry0, rdy, rz, rang, rcurv, ryl, htab, e_star, k_split, table):
+def _side_table(dys, rolls, side, h0, hertz, k_split, table):
+    n = side.wheel.y.shape[0]
     for i in range(dys.shape[0]):
-        gaps = np.empty(wy.shape[0])
-        ys = np.empty(wy.shape[0])
+        work = GapWork(np.empty(n), np.empty(n))
         out = np.zeros((N_POINTS, N_FIELDS))
         for j in range(rolls.shape[0]):
-            _contact_points(dys[i], rolls[j], wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w, h0,
-                            ry0, rdy, rz, rang, rcurv, ryl, htab, e_star, k_split, gaps, ys,
-                            out)
+            _contact_points(dys[i], rolls[j], side, h0, hertz, k_split, work, out)
             table[i, j] = out
 
 
 @njit(cache=True, error_model="numpy")
-def _min_gap(dy, phi, wy, wz, r_nom, b_w, h0, ry0, rdy, rz, gaps, ys):
-    _gap_profile(dy, phi, wy, wz, r_nom, b_w, h0, ry0, rdy, rz, gaps, ys)
+def _min_gap(dy, phi, side, h0, work):
+    _gap_profile(dy, phi, side, h0, work)
+    gaps = work.gaps
     k0 = 0
     for k in range(gaps.shape[0]):
         if gaps[k] < gaps[k0]:
@@ -233,36 +292,31 @@ def _min_gap(dy, phi, wy, wz, r_nom, b_w, h0, ry0, rdy, rz, gaps, ys):
 
 
 @njit(cache=True, error_model="numpy")
-def _pair_gap_diff(y, phi, wyl, wzl, rnl, bl, wyr, wzr, rnr, br, h0, ryl0, rdyl, rzl,
-                   ryr0, rdyr, rzr, gl, yl, gr, yr):
-    return (_min_gap(y, phi, wyl, wzl, rnl, bl, h0, ryl0, rdyl, rzl, gl, yl)
-            - _min_gap(-y, -phi, wyr, wzr, rnr, br, h0, ryr0, rdyr, rzr, gr, yr))
+def _pair_gap_diff(y, phi, left, right, h0, work_l, work_r):
+    return (_min_gap(y, phi, left, h0, work_l)
+            - _min_gap(-y, -phi, right, h0, work_r))
 
 
 @njit(cache=True, error_model="numpy")
-def _rigid_roll(ys_grid, wyl, wzl, rnl, bl, wyr, wzr, rnr, br, h0, ryl0, rdyl, rzl,
-                ryr0, rdyr, rzr, phi_max):
+def _rigid_roll(ys_grid, left, right, h0, phi_max):
     """Roll phi0(y) at which both wheels touch: root of gL(y, phi) - gR(-y, -phi) (Illinois)."""
-    gl = np.empty(wyl.shape[0])
-    yl = np.empty(wyl.shape[0])
-    gr = np.empty(wyr.shape[0])
-    yr = np.empty(wyr.shape[0])
+    nl = left.wheel.y.shape[0]
+    nr = right.wheel.y.shape[0]
+    work_l = GapWork(np.empty(nl), np.empty(nl))
+    work_r = GapWork(np.empty(nr), np.empty(nr))
     phis = np.empty(ys_grid.shape[0])
     for i in range(ys_grid.shape[0]):
         y = ys_grid[i]
         a = -phi_max
         b = phi_max
-        fa = _pair_gap_diff(y, a, wyl, wzl, rnl, bl, wyr, wzr, rnr, br, h0, ryl0, rdyl, rzl,
-                            ryr0, rdyr, rzr, gl, yl, gr, yr)
-        fb = _pair_gap_diff(y, b, wyl, wzl, rnl, bl, wyr, wzr, rnr, br, h0, ryl0, rdyl, rzl,
-                            ryr0, rdyr, rzr, gl, yl, gr, yr)
+        fa = _pair_gap_diff(y, a, left, right, h0, work_l, work_r)
+        fb = _pair_gap_diff(y, b, left, right, h0, work_l, work_r)
         if fa * fb > 0.0:
             phis[i] = np.nan
             continue
         for _ in range(100):
             c = b - fb * (b - a) / (fb - fa)
-            fc = _pair_gap_diff(y, c, wyl, wzl, rnl, bl, wyr, wzr, rnr, br, h0, ryl0, rdyl,
-                                rzl, ryr0, rdyr, rzr, gl, yl, gr, yr)
+            fc = _pair_gap_diff(y, c, left, right, h0, work_l, work_r)
             if fc * fb < 0.0:
                 a, fa = b, fb
             else:
@@ -401,13 +455,13 @@ class SideSetup:
     rail_ylocal: np.ndarray
     gauge_point: tuple[float, float]
 
-    def wheel_arrays(self):
+    def arrays(self) -> SideArrays:
+        """This side as the numba kernels take it."""
         w = self.wheel
-        return (float(w.y[0]), float(w.y[1] - w.y[0]), w.y, w.z, w.ang, w.curv)
-
-    def rail_arrays(self):
-        return (self.rail_y0, self.rail_dy, self.rail_z, self.rail_ang, self.rail_curv,
-                self.rail_ylocal)
+        wheel = WheelGrid(float(w.y[0]), float(w.y[1] - w.y[0]), w.y, w.z, w.ang, w.curv)
+        rail = RailGrid(float(self.rail_y0), float(self.rail_dy), self.rail_z, self.rail_ang,
+                        self.rail_curv, self.rail_ylocal)
+        return SideArrays(wheel, rail, float(self.r_nom), float(self.b_w))
 
 
 def place_rail(rail: Profile, inclination: float, gauge: float,
@@ -462,21 +516,12 @@ def side_setup(wheel: Profile, rail: Profile, r_nom: float, back_to_back: float,
     return SideSetup(wheel, rail, r_nom, b_w, y0, dy, z, ang, curv, yl, gp)
 
 
-def _side_args(side: SideSetup):
-    wy0, dwy, wy, wz, wang, wcurv = side.wheel_arrays()
-    ry0, rdy, rz, rang, rcurv, ryl = side.rail_arrays()
-    return (wy0, dwy, wy, wz, wang, wcurv, side.r_nom, side.b_w, ry0, rdy, rz, rang, rcurv,
-            ryl)
-
-
 def nominal_height(left: SideSetup, right: SideSetup) -> float:
     """Centre height H0: mean of the heights at which each wheel touches at dy = droll = 0."""
     hs = []
     for sd in (left, right):
-        wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w, ry0, rdy, rz, *_ = _side_args(sd)
-        gaps = np.empty(wy.size)
-        ys = np.empty(wy.size)
-        hs.append(-_min_gap(0.0, 0.0, wy, wz, r_nom, b_w, 0.0, ry0, rdy, rz, gaps, ys))
+        arrays = sd.arrays()
+        hs.append(-_min_gap(0.0, 0.0, arrays, 0.0, gap_work(arrays)))
     return 0.5 * (hs[0] + hs[1])
 
 
@@ -487,13 +532,11 @@ def contact_points(side: SideSetup, h0: float, dy: float, droll: float, htab: np
     ``k_split``: tread/flange split index from :func:`split_index` (computed when omitted;
     pass it when calling in a loop, its search costs thousands of gap profiles).
     """
-    wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w, ry0, rdy, rz, rang, rcurv, ryl = _side_args(side)
+    arrays = side.arrays()
     out = np.zeros((N_POINTS, N_FIELDS))
-    gaps = np.empty(wy.size)
-    ys = np.empty(wy.size)
-    _contact_points(float(dy), float(droll), wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w, h0,
-                    ry0, rdy, rz, rang, rcurv, ryl, htab, e_star,
-                    split_index(side, h0) if k_split is None else k_split, gaps, ys, out)
+    _contact_points(float(dy), float(droll), arrays, h0, HertzInputs(htab, e_star),
+                    split_index(side, h0) if k_split is None else k_split, gap_work(arrays),
+                    out)
     return out
 
 
@@ -506,13 +549,14 @@ def flange_split(side: SideSetup, h0: float, dy_max: float = 0.025,
     the given rolls: the contact jumps across it, so tread and flange minima stay apart.
     Falls back to S = -22 mm (flange root of S1002) when no band of at least 1 mm exists.
     """
-    wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w, ry0, rdy, rz, rang, rcurv, ryl = _side_args(side)
-    gaps = np.empty(wy.size)
-    ys = np.empty(wy.size)
+    arrays = side.arrays()
+    wy = arrays.wheel.y
+    work = gap_work(arrays)
+    gaps = work.gaps
     visited = np.zeros(wy.size, dtype=bool)
     for phi in rolls:
         for dy in np.arange(-dy_max, dy_max + 1e-12, 5e-5):
-            _gap_profile(float(dy), float(phi), wy, wz, r_nom, b_w, h0, ry0, rdy, rz, gaps, ys)
+            _gap_profile(float(dy), float(phi), arrays, h0, work)
             if np.isfinite(gaps).any():
                 visited[int(np.argmin(gaps))] = True
     window = (wy >= -0.040) & (wy <= -0.008)
@@ -532,8 +576,7 @@ def flange_split(side: SideSetup, h0: float, dy_max: float = 0.025,
 
 def split_index(side: SideSetup, h0: float) -> int:
     """Index of the first tread-region point on the wheel grid (see :func:`flange_split`)."""
-    wy = side.wheel_arrays()[2]
-    return int(np.searchsorted(wy, flange_split(side, h0)))
+    return int(np.searchsorted(side.wheel.y, flange_split(side, h0)))
 
 
 def side_table(side: SideSetup, h0: float, dys: np.ndarray, rolls: np.ndarray,
@@ -541,7 +584,8 @@ def side_table(side: SideSetup, h0: float, dys: np.ndarray, rolls: np.ndarray,
                k_split: int | None = None) -> np.ndarray:
     """Table (n_dy, n_roll, N_POINTS, N_FIELDS) for one side (chunked for a progress bar);
     ``k_split`` as :func:`split_index` (computed when omitted)."""
-    wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w, ry0, rdy, rz, rang, rcurv, ryl = _side_args(side)
+    arrays = side.arrays()
+    hertz = HertzInputs(htab, e_star)
     if k_split is None:
         k_split = split_index(side, h0)
     table = np.zeros((dys.size, rolls.size, N_POINTS, N_FIELDS))
@@ -549,8 +593,7 @@ def side_table(side: SideSetup, h0: float, dys: np.ndarray, rolls: np.ndarray,
     for i0 in range(0, dys.size, chunk):
         sl = slice(i0, min(i0 + chunk, dys.size))
         sub = np.zeros((sl.stop - sl.start, rolls.size, N_POINTS, N_FIELDS))
-        _side_table(dys[sl], rolls, wy0, dwy, wy, wz, wang, wcurv, r_nom, b_w, h0,
-                    ry0, rdy, rz, rang, rcurv, ryl, htab, e_star, k_split, sub)
+        _side_table(dys[sl], rolls, arrays, h0, hertz, k_split, sub)
         table[sl] = sub
         if progress is not None:
             progress.update(sl.stop - sl.start)
@@ -602,10 +645,7 @@ def rigid_pair(left: SideSetup, right: SideSetup, h0: float, ys: np.ndarray,
     height of the wheelset centre above H0. ``k_left``, ``k_right``: the sides'
     :func:`split_index` (computed when omitted).
     """
-    L = _side_args(left)
-    R = _side_args(right)
-    phis = _rigid_roll(ys, L[2], L[3], L[6], L[7], R[2], R[3], R[6], R[7], h0,
-                       L[8], L[9], L[10], R[8], R[9], R[10], phi_max)
+    phis = _rigid_roll(ys, left.arrays(), right.arrays(), h0, phi_max)
     res = np.full((ys.size, N_RIGID), np.nan)
     res[:, R_Y] = ys
     res[:, R_ROLL] = phis
