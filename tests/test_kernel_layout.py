@@ -212,3 +212,39 @@ def test_integrate_steps_on_caller_arrays_equals_integrate() -> None:
     for a, b in ((x1, x2), (c1, c2), (m1, m2), (rec1, rec2)):
         np.testing.assert_array_equal(a, b)
     assert not np.array_equal(x1, sim.x)  # it moved
+
+
+def test_no_hand_numbered_index_families_below_the_env_layer() -> None:
+    """Every index family of the flat arrays of layers 0-4 is bound by name from a
+    ``named_layout.NamedLayout`` declaration: no module there assigns three or more
+    upper-case names of one prefix from integer literals (``X_A, X_B, X_C = 0, 1, 2``).
+    Allowed: the multiplicities of sim/layout.py and the damper mode codes (not offsets)."""
+    import ast
+    from collections import defaultdict
+
+    allowed = {("wagon_env/sim/layout.py", "N"), ("wagon_env/vehicle/pindex.py", "DAMPER")}
+    found = []
+    for path in sorted((REPO / "wagon_env").rglob("*.py")):
+        rel = path.relative_to(REPO).as_posix()
+        if rel.startswith(("wagon_env/envs/", "wagon_env/analysis/")):
+            continue
+        families: dict[str, list[str]] = defaultdict(list)
+        for node in ast.parse(path.read_text()).body:
+            if not isinstance(node, ast.Assign):
+                continue
+            for target in node.targets:
+                single = isinstance(target, ast.Name)
+                names = [target] if single else getattr(target, "elts", [])
+                values = [node.value] if single else getattr(node.value, "elts", None)
+                numbered = (isinstance(node.value, ast.Call)
+                            and getattr(node.value.func, "id", "") == "range")
+                for i, name in enumerate(names):
+                    if not (isinstance(name, ast.Name) and name.id.lstrip("_").isupper()):
+                        continue
+                    value = values[i] if values is not None and i < len(values) else None
+                    if numbered or (isinstance(value, ast.Constant)
+                                    and type(value.value) is int):
+                        families[name.id.lstrip("_").split("_")[0]].append(name.id)
+        found += [(rel, prefix, names) for prefix, names in families.items()
+                  if len(names) >= 3 and (rel, prefix) not in allowed]
+    assert found == [], f"hand-numbered index families (declare a NamedLayout): {found}"

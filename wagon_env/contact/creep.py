@@ -67,6 +67,11 @@ C_NKC, C_LKC0, C_DLKC = (CREEP_HEADER.index("n_kc"), CREEP_HEADER.index("lkc0"),
 C_OFF_KC, C_OFF_F = CREEP_HEADER.index("off_kc"), CREEP_HEADER.index("off_f")
 C_RXI, C_RPHI = CREEP_HEADER.index("r_xi"), CREEP_HEADER.index("r_phi")
 C_SIZE = CREEP_HEADER.size
+
+#: the ``out3`` of :func:`creep_forces` / :func:`creep_table_normalised`: the creep forces
+#: on the wheel (normalised by mu N, and mu N sqrt(ab) for the moment, in the latter)
+CREEP_FORCES = NamedLayout([Block("fx", 1, "N"), Block("fy", 1, "N"), Block("mz", 1, "N m")])
+CF_X, CF_Y, CF_MZ = CREEP_FORCES.index("fx"), CREEP_FORCES.index("fy"), CREEP_FORCES.index("mz")
 CREEP_VERSION = 2.0  # 2: forces stored as float32 pairs packed in the float64 array
 
 # unsigned offsets: numba indexes an array with an unsigned integer without the code that
@@ -479,8 +484,8 @@ def creep_table_lookup(creep, ft, ab, lab, xi_n, eta_n, phi_n):
 @njit(cache=True, error_model="numpy")
 def creep_table_normalised(creep, ab, xi_n, eta_n, phi_n, out3):
     """Normalised (Fx/muN, Fy/muN, Mz/(muN sqrt(ab))) from the table, 4-D multilinear."""
-    out3[0], out3[1], out3[2] = creep_table_lookup(creep, creep_force_nodes(creep), ab,
-                                                   np.log(ab), xi_n, eta_n, phi_n)
+    out3[CF_X], out3[CF_Y], out3[CF_MZ] = creep_table_lookup(
+        creep, creep_force_nodes(creep), ab, np.log(ab), xi_n, eta_n, phi_n)
 
 
 @njit(cache=True, error_model="numpy")
@@ -516,8 +521,8 @@ def creep_forces_at(creep, ft, a, b, normal_force, xi, eta, phi, mu, G, reductio
 @njit(cache=True, error_model="numpy")
 def creep_forces_k(creep, a, b, normal_force, xi, eta, phi, mu, G, reduction, out3):
     """As :func:`creep_forces` with an explicit Kalker reduction factor."""
-    out3[0], out3[1], out3[2] = creep_forces_at(creep, creep_force_nodes(creep), a, b,
-                                                normal_force, xi, eta, phi, mu, G, reduction)
+    out3[CF_X], out3[CF_Y], out3[CF_MZ] = creep_forces_at(
+        creep, creep_force_nodes(creep), a, b, normal_force, xi, eta, phi, mu, G, reduction)
 
 
 def table_axes(creep: np.ndarray) -> dict:

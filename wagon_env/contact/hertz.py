@@ -22,11 +22,22 @@ from __future__ import annotations
 import numpy as np
 
 from wagon_env.jit import njit
+from wagon_env.named_layout import Block, NamedLayout
 
 E_STEEL = 210.0e9  # Pa
 NU_STEEL = 0.28
 Q_MAX = 1.0e3  # largest tabulated curvature ratio B'/A'; beyond it the ratio is clamped
 _N_TAB = 2001
+
+#: header of the Hertz table; then f_long, ratio and K, ``n`` nodes each
+HERTZ_HEADER = NamedLayout([
+    Block("lnq0", 1, "-", description="ln(B'/A') of the first node"),
+    Block("dlnq", 1, "-", description="node step in ln(B'/A')"),
+    Block("n", 1, "-", description="number of nodes"),
+])
+HT_LNQ0, HT_DLNQ = HERTZ_HEADER.index("lnq0"), HERTZ_HEADER.index("dlnq")
+HT_N = HERTZ_HEADER.index("n")
+HT_DATA = HERTZ_HEADER.size  # f_long at HT_DATA, ratio at HT_DATA + n, K at HT_DATA + 2 n
 
 
 def build_hertz_table(n: int = _N_TAB, q_max: float = Q_MAX) -> np.ndarray:
@@ -58,7 +69,11 @@ def build_hertz_table(n: int = _N_TAB, q_max: float = Q_MAX) -> np.ndarray:
         f_long[i] = (np.pi / 4.0) ** (1.0 / 3.0) if m < 1e-10 else ((k - e) / m) ** (1.0 / 3.0)
         ratio[i] = np.sqrt(1.0 - m)
         kk[i] = k
-    return np.concatenate([[0.0, lnq[1] - lnq[0], float(n)], f_long, ratio, kk])
+    head = np.zeros(HT_DATA)
+    head[HT_LNQ0] = 0.0
+    head[HT_DLNQ] = lnq[1] - lnq[0]
+    head[HT_N] = float(n)
+    return np.concatenate([head, f_long, ratio, kk])
 
 
 @njit(cache=True, error_model="numpy")
@@ -68,7 +83,7 @@ def hertz_coefficients(tab, A, B, e_star):
     ``A``, ``B`` relative curvatures (1/m) in the rolling and lateral direction; both must be
     > 0 (the caller clamps conformal cases). ``e_star`` = E/(2(1-nu^2)) (Pa).
     """
-    n = int(tab[2])
+    n = int(tab[HT_N])
     if A <= B:
         small = A
         q = B / A
@@ -76,16 +91,19 @@ def hertz_coefficients(tab, A, B, e_star):
         small = B
         q = A / B
     lq = np.log(q)
-    u = (lq - tab[0]) / tab[1]
+    u = (lq - tab[HT_LNQ0]) / tab[HT_DLNQ]
     if u < 0.0:
         u = 0.0
     if u > n - 1.000001:
         u = n - 1.000001
     i = int(u)
     t = u - i
-    f = tab[3 + i] * (1.0 - t) + tab[3 + i + 1] * t
-    rat = tab[3 + n + i] * (1.0 - t) + tab[3 + n + i + 1] * t
-    kk = tab[3 + 2 * n + i] * (1.0 - t) + tab[3 + 2 * n + i + 1] * t
+    f0 = HT_DATA + i          # f_long of node i
+    r0 = HT_DATA + n + i      # ratio of node i
+    k0 = HT_DATA + 2 * n + i  # K of node i
+    f = tab[f0] * (1.0 - t) + tab[f0 + 1] * t
+    rat = tab[r0] * (1.0 - t) + tab[r0 + 1] * t
+    kk = tab[k0] * (1.0 - t) + tab[k0 + 1] * t
     c_long = f * (3.0 / (2.0 * np.pi * e_star * small)) ** (1.0 / 3.0)
     c_short = c_long * rat
     kh = (2.0 * np.pi * e_star * c_long / (3.0 * kk)) ** 1.5
