@@ -1,0 +1,36 @@
+"""agents/train_throughput.py without training: variant parsing, checkpoint discovery and the
+learning figure at equal env steps."""
+
+from __future__ import annotations
+
+import pytest
+
+from agents.train_throughput import checkpoint_steps, parse_variant, plot, plot_learning
+
+
+def test_variants_name_threads_config_and_overrides() -> None:
+    assert parse_variant("ppo=1") == ("ppo", 1, None, {})
+    assert parse_variant("fast=1:configs/agents/ppo_fast.yml") == (
+        "fast", 1, "configs/agents/ppo_fast.yml", {})
+    assert parse_variant('x=default:{"n_epochs": 3}') == ("x", 0, None, {"n_epochs": 3})
+    assert parse_variant('y=2:c.yml:{"batch_size": 64}') == ("y", 2, "c.yml", {"batch_size": 64})
+    with pytest.raises(ValueError, match="label=threads"):
+        parse_variant("nolabel")
+    with pytest.raises(ValueError, match="variant 'z=one'"):
+        parse_variant("z=one")
+
+
+def test_checkpoints_by_steps_and_the_learning_figure(tmp_path) -> None:
+    ck = tmp_path / "run" / "checkpoints"
+    ck.mkdir(parents=True)
+    for n in (32768, 16384):
+        (ck / f"rl_model_{n}_steps.zip").write_bytes(b"")
+    (ck / "rl_model_vecnormalize_16384_steps.pkl").write_bytes(b"")
+    assert [n for n, _ in checkpoint_steps(tmp_path / "run")] == [16384, 32768]
+    record = {"algo": "ppo", "preset": "laden_120", "seeds": [0, 1], "eval_episodes": 2,
+              "timesteps": 32768, "cores": 2, "cpu": "test",
+              "runs": [{"label": lab, "seed": s, "steps_per_s": rate,
+                        "curve": [[16384, -1200.0 + 10 * s], [32768, -1000.0 - 10 * s]]}
+                       for lab, rate in (("ppo", 500.0), ("fast", 1500.0)) for s in (0, 1)]}
+    assert plot_learning(record, tmp_path / "learning.png").stat().st_size > 5000
+    assert plot([record], tmp_path / "throughput.png").stat().st_size > 5000
