@@ -54,6 +54,8 @@ from wagon_env.store import ResultsStore
 SCENARIOS = ("laden_120_kx3ky3_low", "laden_160_kx3ky3_low", "empty_100_kx3ky3_low",
              "empty_140_kx3ky3_low", "test_100_kx3ky3_low")
 CURVE_SCENARIOS = ("laden_120_kx3ky3_low", "empty_100_kx3ky3_low")
+#: the budgets issue 26 asks the benchmark for [env steps]; a report without them says so
+ISSUE_BUDGETS = (1_000_000, 5_000_000)
 CELL_COLUMNS = ("key", "algo", "budget", "seed", "scenario", "episodes", "score",
                 "acc_filtered", "acc_filtered_passive", "acc", "acc_passive", "stopped",
                 "stopped_passive", "train_steps", "train_wall_s", "model", "finished_utc")
@@ -309,6 +311,7 @@ def report(campaign: Campaign, dest: str | Path, command: str = "") -> list[Path
     cells = _cell_scores(list(campaign.cells.rows().values()), campaign.scenarios)
     groups: dict[tuple[str, int], np.ndarray] = {}
     stops: dict[tuple[str, int], tuple[int, int, int]] = {}
+    walls: dict[tuple[str, int], float] = {}
     for a, b, _ in campaign.plan():
         seeds = {s: v for s, v in cells.get((a, b), {}).items()
                  if set(campaign.scenarios) <= set(v)}
@@ -320,6 +323,8 @@ def report(campaign: Campaign, dest: str | Path, command: str = "") -> list[Path
                              sum(int(v[sc]["stopped_passive"]) for v in seeds.values()
                                  for sc in campaign.scenarios),
                              len(seeds) * len(campaign.scenarios) * campaign.episodes)
+            walls[(a, b)] = float(np.mean([float(v[campaign.scenarios[0]]["train_wall_s"])
+                                           for v in seeds.values()]))
     missing = [(a, b, s) for a, b, s in campaign.plan()
                if s not in cells.get((a, b), {})
                or not set(campaign.scenarios) <= set(cells[(a, b)][s])]
@@ -336,19 +341,26 @@ def report(campaign: Campaign, dest: str | Path, command: str = "") -> list[Path
           + ", ".join(f"`{s}`" for s in campaign.scenarios)
           + f"; {campaign.episodes} held-out episodes per scenario. Budgets in env steps "
           "(10 ms each).", ""]
+    absent = [b for b in ISSUE_BUDGETS if b not in campaign.budgets]
+    if absent:
+        md += [f"**Partial: budget(s) {', '.join(budget_label(b) for b in campaign.budgets)} "
+               "only; the benchmark's budgets "
+               + ", ".join(budget_label(b) for b in ISSUE_BUDGETS)
+               + " are not in this table, so it compares nothing at them.**", ""]
     if command:
         md += ["Reproduce (the same command resumes and skips finished cells):", "",
                f"    {command}", ""]
     md += ["| algorithm | budget | seeds done | IQM score [95 % CI] | median | "
-           "stopped (policy / passive / episodes) |", "|---|---|---|---|---|---|"]
+           "stopped (policy / passive / episodes) | training wall per seed [min] |",
+           "|---|---|---|---|---|---|---|"]
     for (a, b), x in groups.items():
         val, lo, hi = stratified_bootstrap_ci(x)
         n_pol, n_ref, n_all = stops[(a, b)]
         md.append(f"| {a.upper()} | {budget_label(b)} | {x.shape[0]}/{len(campaign.seeds)} | "
                   f"{val:+.3f} [{lo:+.3f}, {hi:+.3f}] | {np.median(x):+.3f} | "
-                  f"{n_pol} / {n_ref} / {n_all} |")
+                  f"{n_pol} / {n_ref} / {n_all} | {walls[(a, b)] / 60:.1f} |")
     if not groups:
-        md.append("| - | - | 0 | no cell finished yet | - | - |")
+        md.append("| - | - | 0 | no cell finished yet | - | - | - |")
     md += ["", "Per scenario (mean score over the finished seeds):", "",
            "| algorithm | budget | " + " | ".join(campaign.scenarios) + " |",
            "|---|---|" + "---|" * len(campaign.scenarios)]
@@ -396,7 +408,7 @@ def plot_profiles(groups: Mapping[tuple[str, int], np.ndarray], png: Path) -> Pa
         ax.fill_between(taus, lo, hi, color=f"C{k}", alpha=0.2)
     ax.axvline(0.0, color="k", lw=0.8, ls="--", label="passive (score 0)")
     ax.set_xlabel("score tau: reduction of rms carbody lat. acc. 0.4-10 Hz vs passive [-]")
-    ax.set_ylabel("fraction of (seed, scenario) runs with score > tau")
+    ax.set_ylabel("fraction of (seed, scenario) runs\nwith score > tau")
     ax.set_title("performance profiles; bands: 95 % stratified-bootstrap CI", fontsize=9)
     return finish(fig, ax, png)
 
