@@ -132,9 +132,10 @@ def make_policy(spec: str, control_period: float = 0.01, normalize: bool = True)
     if spec in REGISTRY:
         return make_controller(spec, control_period=control_period)
     if spec.startswith(SUPERVISED_PREFIX):
-        from agents.supervisor import supervised_policy
+        from agents.supervisor import SupervisedPolicy, load_envelope
 
-        return supervised_policy(spec[len(SUPERVISED_PREFIX):], control_period, normalize)
+        inner = make_policy(spec[len(SUPERVISED_PREFIX):], control_period, normalize)
+        return SupervisedPolicy(inner, load_envelope(), control_period)
     grid = VISCOUS_GRID.fullmatch(spec)
     if grid:
         return ViscousPolicy(float(grid["cl"]) * 1e3, float(grid["cy"]) * 1e3)

@@ -2,9 +2,9 @@
 measured signals are outside a declared envelope (``configs/agents/supervisor.yml``).
 
 The supervised policy is one policy (spec ``supervised:<policy spec>``, e.g.
-``supervised:reference``), evaluated as such. Per wagon it keeps, in ``predict``'s
-``state`` (a cached policy carries nothing from one episode to the next; ``episode_start``
-resets it), per supervised observation entry the state of a band-pass filter (Butterworth,
+``supervised:reference``, built by ``agents.policy_specs.make_policy``), evaluated as such.
+Per wagon it keeps, in ``predict``'s ``state`` (a cached policy carries nothing from one
+episode to the next; ``episode_start`` resets it), per supervised observation entry the state of a band-pass filter (Butterworth,
 order 2 per edge, second-order sections at the control rate; no band: the raw signal) and
 the running mean square ``m`` of its output ``y`` (first-order lag of time constant ``tau``:
 ``m += (y^2 - m) dt / tau``, ``dt`` the control period), and whether it is on the fallback:
@@ -31,8 +31,7 @@ from agents.policies import SUPERVISED_PREFIX, batch_obs
 from wagon_env.config import config_path
 from wagon_env.yaml_load import read_yaml
 
-__all__ = ["SUPERVISED_PREFIX", "Envelope", "Signal", "SupervisedPolicy", "load_envelope",
-           "supervised_policy"]
+__all__ = ["SUPERVISED_PREFIX", "Envelope", "Signal", "SupervisedPolicy", "load_envelope"]
 #: the default envelope file (``configs/agents/supervisor.yml``)
 DEFAULT_CONFIG = "supervisor"
 #: Butterworth order per band edge of the supervised bands
@@ -211,13 +210,3 @@ class SupervisedPolicy:
         act = np.array(action, dtype=np.float32, copy=True).reshape(n, -1)
         act[sup["fallback"]] = 0.0
         return (act[0] if single else act), (inner_state, sup)
-
-
-def supervised_policy(inner_spec: str, control_period: float, normalize: bool = True,
-                      config: str | Path | None = None) -> SupervisedPolicy:
-    """``supervised:<inner_spec>`` as a policy (the inner one by
-    ``agents.policy_specs.make_policy``)."""
-    from agents.policy_specs import make_policy
-
-    inner = make_policy(inner_spec, control_period=control_period, normalize=normalize)
-    return SupervisedPolicy(inner, load_envelope(config), control_period)
