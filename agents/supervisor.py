@@ -4,8 +4,9 @@ measured signals are outside a declared envelope (``configs/agents/supervisor.ym
 The supervised policy is one policy (spec ``supervised:<policy spec>``, e.g.
 ``supervised:reference``, built by ``agents.policy_specs.make_policy``), evaluated as such.
 Per wagon it keeps, in ``predict``'s ``state`` (a cached policy carries nothing from one
-episode to the next; ``episode_start`` resets it), per supervised observation entry the state of a band-pass filter (Butterworth,
-order 2 per edge, second-order sections at the control rate; no band: the raw signal) and
+episode to the next; ``episode_start`` resets it), per supervised observation entry the
+state of a band-pass filter (Butterworth, order 2 per edge, second-order sections at the
+control rate; no band: the raw signal) and
 the running mean square ``m`` of its output ``y`` (first-order lag of time constant ``tau``:
 ``m += (y^2 - m) dt / tau``, ``dt`` the control period), and whether it is on the fallback:
 
