@@ -34,3 +34,13 @@ def test_checkpoints_by_steps_and_the_learning_figure(tmp_path) -> None:
                        for lab, rate in (("ppo", 500.0), ("fast", 1500.0)) for s in (0, 1)]}
     assert plot_learning(record, tmp_path / "learning.png").stat().st_size > 5000
     assert plot([record], tmp_path / "throughput.png").stat().st_size > 5000
+
+
+def test_fast_config_keeps_the_rollout_size_of_ppo_yml() -> None:
+    from agents.train import load_config
+
+    base, fast = load_config("ppo"), load_config("ppo", "configs/agents/ppo_fast.yml")
+    rollout = {c["n_envs"] * c["hyperparams"]["n_steps"] for c in (base, fast)}
+    assert rollout == {8192} and fast["n_envs"] == 64
+    assert rollout.pop() % fast["hyperparams"]["batch_size"] == 0  # whole minibatches
+    assert fast["normalize"] == base["normalize"]
