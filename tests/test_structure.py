@@ -111,12 +111,14 @@ def test_docs_observation_tables_are_the_generated_ones() -> None:
     """Every row of the generated sensor tables is in docs/model/env.md, and the sim-to-real
     noise and bias are those the sensor blocks declare."""
     from wagon_env.envs import realism
+    from wagon_env.envs.layouts import OBSERVATION_SETS
     from wagon_env.envs.observations import observation_table
 
     doc = (ROOT / "docs" / "model" / "env.md").read_text()
     assert observation_table("sensors") in doc
-    for row in observation_table("sensors_load").splitlines():
-        assert row in doc, row
+    for obs_set in OBSERVATION_SETS:
+        for row in observation_table(obs_set.name).splitlines():
+            assert row in doc, row
     for name, std in (("noise_std", realism.NOISE_STD), ("bias_std", realism.BIAS_STD)):
         declared = {b.name: getattr(b, name) for b in SENSORS_LOAD.blocks
                     if getattr(b, name) is not None}

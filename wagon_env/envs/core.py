@@ -91,7 +91,7 @@ class DampingCore:
         self.control_period = float(self.preset["control_period"])
         self.n_substeps = self.factory.substeps
         self.dt = self.factory.dt
-        self.observation = self.preset["observation"]  # set name: sensors, sensors_load, full
+        self.observation = self.preset["observation"]  # a name of layouts.OBSERVATION_SETS
         self.full = self.observation == "full"
         layout = observation_layout(self.observation)
         self.observation_names = layout.names
@@ -111,8 +111,8 @@ class DampingCore:
         self.geo, self.creep, self.track = List(), List(), List()
         self.commands = fused.Commands(np.zeros((n, ACTIONS.size)), np.zeros((n, ACTIONS.size)))
         self.task = fused.Task(
-            obs_mod.OBSERVATION_KINDS.index(self.observation), np.zeros((n, L.N_STATE)),
-            np.ones((n, L.N_STATE if self.full else d_obs)), low.astype(np.float64),
+            obs_mod.observation_kind(self.observation), np.zeros((n, L.N_STATE)),
+            np.ones((n, d_obs)), low.astype(np.float64),
             high.astype(np.float64), np.zeros((n, N_CONST)), self.model.vector,
             self.model.weights, np.ones(n), np.ones(n, dtype=np.int64))
         self.tally = fused.Tally(np.zeros(n, dtype=np.int64),
@@ -165,6 +165,10 @@ class DampingCore:
                       options: Sequence[Mapping[str, Any] | None]) -> list[dict[str, Any]]:
         """Draw and start a new episode for members ``ids`` (generators ``rngs``, reset
         options); returns their reset ``info`` dicts."""
+        if self.observation not in obs_mod.COMPILED_SETS:
+            raise ValueError(f"observation set {self.observation!r} was declared after the "
+                             "compiled observe was built: declare it in "
+                             "layouts.OBSERVATION_SETS")
         mode = self._mode
         mode[:] = fused.SKIP
         params_of = []

@@ -29,13 +29,12 @@ from wagon_env.config import (
     set_path,
 )
 from wagon_env.envs import realism
-from wagon_env.envs.layouts import OBSERVATION_LAYOUTS
+from wagon_env.envs.layouts import observation_names
 from wagon_env.envs.rewards import TERMS, WEIGHT_RANGE, reward_defaults, reward_settings
 from wagon_env.units import KMH_PER_M_S
 from wagon_env.vehicle.params import MAX_SPEED, check_speed
 
 DAMPER_MODES = ("active", "semi-active", "active+passive")
-OBSERVATIONS = tuple(OBSERVATION_LAYOUTS)  # sensors, sensors_load, full
 ACTION_BOUNDS = ("clip", "raise")
 DISTURBANCES = ("kick", "initial_state", "none")
 # kicks and irregularities must start ahead of the leading wheelset (at +a <= 7 m, the
@@ -194,7 +193,8 @@ def validate_preset(cfg: Mapping[str, Any]) -> dict[str, Any]:
     out: dict[str, Any] = {"name": cfg["name"], "description": cfg["description"]}
     out["damper_mode"] = check_choice("damper_mode", cfg["damper_mode"], DAMPER_MODES)
     out["control_period"] = check_range("control_period", cfg["control_period"], 1e-3, 1.0, "s")
-    out["observation"] = check_choice("observation", cfg["observation"], OBSERVATIONS)
+    out["observation"] = check_choice("observation", cfg["observation"],
+                                      observation_names())
     out["action_bounds"] = check_choice("action_bounds", cfg["action_bounds"], ACTION_BOUNDS)
 
     ep = cfg["episode"]

@@ -7,12 +7,12 @@ Preset block ``realism`` (validated by :func:`validate`, ranges drawn per episod
 
 - ``sensor_noise``: multiple of ``NOISE_STD`` (white noise per sample and channel, in the
   units of the ``SENSORS`` blocks); ``sensor_bias``: multiple of ``BIAS_STD`` (one constant
-  offset per channel and episode, drawn N(0, std)). Sensor observations (``sensors``,
-  ``sensors_load``) only.
+  offset per channel and episode, drawn N(0, std)). Observation sets whose blocks declare a
+  noise (``sensors``, ``sensors_load``; ``layouts.OBSERVATION_SETS``) only.
 - ``latency`` [s]: the observation the agent gets is the one measured ``latency`` earlier:
   ``m`` whole control periods and a fractional remainder ``f``, linearly interpolated
   between the samples ``m`` and ``m + 1`` back. The ``action`` block (the agent's own last
-  command) is not delayed.
+  command, a sensor with ``measured=False``) is not delayed.
 - ``actuator_rate_limit`` [1/s]: the command may change by at most ``rate * T`` per control
   period ``T`` (in units of F_max); ``actuator_bandwidth`` [Hz]: a first-order low-pass of
   corner frequency f_c on the command, ``u += (1 - exp(-2 pi f_c T)) (u_cmd - u)``, both on
@@ -34,18 +34,18 @@ from typing import Any
 import numpy as np
 
 from wagon_env.config import ConfigError, check_keys, check_range
-from wagon_env.envs.layouts import ACTIONS, LATERAL, SENSORS_LOAD, YAW, observation_layout
+from wagon_env.envs.layouts import ACTIONS, LATERAL, OBSERVATION_SETS, YAW, observation_set
 
 FAULT_MODES = ("zero", "stuck", "passive")
 
 #: white-noise std of one sample per sensor block, in the block's unit (x ``sensor_noise``;
-#: declared with the block, ``layouts.SENSORS_LOAD``)
-NOISE_STD: dict[str, float] = {b.name: b.noise_std for b in SENSORS_LOAD.blocks
-                               if b.noise_std is not None}
+#: declared with the block, ``layouts.OBSERVATION_SETS``); what the env uses is read from
+#: the blocks of the episode's set (:func:`_per_entry`), these are the tables of the docs
+NOISE_STD: dict[str, float] = {s.block.name: s.block.noise_std for o in OBSERVATION_SETS
+                               for s in o.sensors if s.block.noise_std is not None}
 #: std of the per-episode offset per sensor block, in the block's unit (x ``sensor_bias``)
-BIAS_STD: dict[str, float] = {b.name: b.bias_std for b in SENSORS_LOAD.blocks
-                              if b.bias_std is not None}
-assert set(NOISE_STD) == set(BIAS_STD) == {b.name for b in SENSORS_LOAD.blocks} - {"action"}
+BIAS_STD: dict[str, float] = {s.block.name: s.block.bias_std for o in OBSERVATION_SETS
+                              for s in o.sensors if s.block.bias_std is not None}
 
 DEFAULTS: dict[str, Any] = {
     "sensor_noise": 0.0,
@@ -122,9 +122,11 @@ def validate(cfg: Mapping[str, Any] | None, observation: str) -> dict[str, Any]:
         "passive_c_yaw": check_range("realism.fault.passive_c_yaw", fa["passive_c_yaw"], 0.0,
                                      1.0e7, "N s/m"),
     }
-    if observation == "full" and (out["sensor_noise"][1] > 0 or out["sensor_bias"][1] > 0):
+    if not observation_set(observation).noisy and (out["sensor_noise"][1] > 0
+                                                   or out["sensor_bias"][1] > 0):
+        noisy = [o.name for o in OBSERVATION_SETS if o.noisy]
         raise ConfigError("realism.sensor_noise / sensor_bias apply to the sensor "
-                          f"observations ('sensors', 'sensors_load'), not {observation!r}")
+                          f"observations ({', '.join(map(repr, noisy))}), not {observation!r}")
     return out
 
 
@@ -135,12 +137,14 @@ def enabled(spec: Mapping[str, Any]) -> bool:
             or spec["actuator_rate_limit"] is not None or spec["fault"]["probability"] > 0.0)
 
 
-def _per_entry(std: Mapping[str, float], observation: str) -> np.ndarray:
-    layout = observation_layout(observation)
+def _per_entry(field: str, observation: str) -> np.ndarray:
+    """The ``noise_std`` or ``bias_std`` every block of set ``observation`` declares, per
+    entry (0 where a block declares none)."""
+    layout = observation_set(observation).layout
     out = np.zeros(layout.size)
-    for name in layout.structure():
-        if name in std:
-            out[layout.slice(name)] = std[name]
+    for b in layout.blocks:
+        if getattr(b, field) is not None:
+            out[layout.slice(b.name)] = getattr(b, field)
     return out
 
 
@@ -159,10 +163,13 @@ class Realism:
                  observation: str, low: np.ndarray, high: np.ndarray) -> None:
         self.spec = spec
         self.T = float(control_period)
-        self.full = observation == "full"
+        obs_set = observation_set(observation)
+        self.noisy = obs_set.noisy
         self.low, self.high = low.astype(np.float64), high.astype(np.float64)
         self.keep = np.zeros(n_obs, dtype=bool)  # entries never delayed nor noisy
-        self.keep[observation_layout(observation).slice("action")] = True  # the own command
+        for s in obs_set.sensors:
+            if not s.measured:  # the own command
+                self.keep[obs_set.layout.slice(s.block.name)] = True
         lat_max = spec["latency"][1]
         self.depth = int(math.floor(lat_max / self.T + 1e-9)) + 2
         self.hist = np.zeros((n, self.depth, n_obs))
@@ -182,9 +189,9 @@ class Realism:
         self.c = np.zeros(ACTIONS.size)
         self.c[LATERAL] = spec["fault"]["passive_c_lateral"]
         self.c[YAW] = spec["fault"]["passive_c_yaw"]
-        if not self.full:
-            self.noise_entry = _per_entry(NOISE_STD, observation)
-            self.bias_entry = _per_entry(BIAS_STD, observation)
+        if self.noisy:
+            self.noise_entry = _per_entry("noise_std", observation)
+            self.bias_entry = _per_entry("bias_std", observation)
 
     def reset_slot(self, i: int, rng: np.random.Generator, inv_scale: np.ndarray
                    ) -> dict[str, Any]:
@@ -195,7 +202,7 @@ class Realism:
         self.rngs[i] = r
         noise, bias = _draw(r, s["sensor_noise"]), _draw(r, s["sensor_bias"])
         latency = _draw(r, s["latency"])
-        if not self.full:
+        if self.noisy:
             self.noise_std[i] = noise * self.noise_entry * inv_scale
             self.bias[i] = bias * r.standard_normal(inv_scale.size) * self.bias_entry * inv_scale
         delay = latency / self.T
