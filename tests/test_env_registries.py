@@ -1,24 +1,30 @@
-"""The env's task pieces are declared once: a throw-away observation set with a new sensor
-(added to the registry only) reaches the layout, the preset check, the observation space
-and bounds, the scaling, the sim-to-real noise and bias, the docs table and the compiled
-``observe``'s fill loop without any other edit."""
+"""The env's task pieces are declared once: a throw-away observation set with a new sensor,
+a throw-away termination and a throw-away info producer (each added to its registry only)
+reach everything that derives from the registry without any other edit: layout, preset
+check, spaces, scaling, noise, defaults, docs tables, and the fill / check loops of the
+compiled step (run here as Python over the table the patched registry gives: numba freezes
+the registry of the sources when it compiles, and caches by the sources)."""
 
 from __future__ import annotations
+
+import copy
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from wagon_env.envs import layouts, realism
+from wagon_env.envs import layouts, realism, rewards
 from wagon_env.envs import observations as obs_mod
 from wagon_env.envs.damping import WagonDampingEnv
 from wagon_env.envs.layouts import Block, ObservationSet, Sensor, put
-from wagon_env.envs.presets import load_preset
+from wagon_env.envs.presets import DEFAULTS, load_preset, validate_preset
 from wagon_env.jit import njit
 from wagon_env.sim import layout as L
 from wagon_env.sim import outputs as O
 from wagon_env.suspension.dampers import DA_FMAX
 from wagon_env.vehicle import pindex as p
 
+ROOT = Path(__file__).resolve().parents[1]
 SHORT = {"episode": {"duration": 0.05}}
 
 
@@ -97,3 +103,101 @@ def test_every_set_declares_its_fill_scale_and_bounds() -> None:
         layouts.observation_layout("nope")
     with pytest.raises(ValueError, match="exactly one"):
         Sensor(Block("b", 1, "m", None, ""), THROWAWAY.fill)
+
+
+# ------------------------------------------------------------------ terminations, info
+def test_docs_termination_and_info_tables_are_the_generated_ones() -> None:
+    from wagon_env.envs.fused import INFO_PRODUCERS
+    from wagon_env.envs.info import info_table
+    from wagon_env.envs.rewards import termination_table
+
+    doc = (ROOT / "docs" / "model" / "env.md").read_text()
+    assert termination_table() in doc
+    assert info_table(INFO_PRODUCERS) in doc
+
+
+def test_step_info_keys_are_the_declared_ones_in_order() -> None:
+    from wagon_env.envs.fused import INFO_NAMES, INFO_PRODUCERS
+    from wagon_env.envs.rewards import REASONS, TERMINATIONS
+
+    declared = [k for prod in INFO_PRODUCERS for k in prod.names]
+    env = WagonDampingEnv("laden_120", **SHORT)
+    env.reset(seed=0)
+    *_, info = env.step(np.zeros(L.N_DAMPER, dtype=np.float32))
+    assert list(info) == declared
+    assert list(INFO_NAMES) == [k for prod in INFO_PRODUCERS if not prod.text
+                                for k in prod.names]
+    assert REASONS == ("", *(t.name for t in TERMINATIONS)) and REASONS[-1] == "numerical"
+    assert env.unwrapped.core.task.settings.size == rewards.N_SETTINGS
+
+
+_LIMIT = rewards.N_SETTINGS  # the throw-away setting's place in the settings vector
+_SIGNAL = O.O_ACC_Y  # no other criterion reads it
+
+
+@njit
+def _acc_above(row, ds, c, s, yq_count, lift_count):
+    return row[_SIGNAL] > s[_LIMIT]
+
+
+def test_a_declared_termination_reaches_defaults_validation_docs_and_check(monkeypatch) -> None:
+    """A throw-away criterion (one ``Termination`` inserted before ``numerical``) gets its
+    preset default and range check, its row of the docs table and its code from the check
+    loop (``wagon_check`` run as Python over the table the registry gives)."""
+    from wagon_env.config import ConfigError
+    from wagon_env.envs.rewards import Setting, Termination
+
+    extra = Termination("throwaway", "test only: acc above the limit",
+                        (Setting("throwaway_limit", 1.0, 0.0, 10.0, "m"),), _acc_above)
+    terms = (*rewards.TERMINATIONS[:-1], extra, rewards.TERMINATIONS[-1])
+    monkeypatch.setattr(rewards, "TERMINATIONS", terms)
+    assert rewards.termination_defaults()["throwaway_limit"] == 1.0
+    assert load_preset("laden_120")["termination"]["throwaway_limit"] == 1.0
+    cfg = copy.deepcopy(DEFAULTS)  # the key tree of overrides is read at import
+    cfg["termination"] = {"throwaway_limit": 11.0}
+    with pytest.raises(ConfigError, match="termination.throwaway_limit"):
+        validate_preset(cfg)
+    assert "| `throwaway` | test only: acc above the limit | `throwaway_limit` 1 m |" in \
+        rewards.termination_table()
+    checks, codes = rewards.check_table(terms)
+    monkeypatch.setattr(rewards, "CHECKS", checks)
+    monkeypatch.setattr(rewards, "CHECK_CODES", codes)
+    row, c = np.zeros(O.N_OUT), np.zeros(rewards.N_CONST)
+    s = np.zeros(rewards.N_SETTINGS + 1)
+    s[rewards.S_TERMINATION["y_over_q_limit"]] = 0.8
+    s[rewards.S_TERMINATION["flange_climb_offset"]] = 0.015
+    s[-1] = 0.5
+    row[O.O_Q:O.O_Q + L.N_WHEEL] = 1.0  # above the (zero) lift threshold
+    counts = np.zeros(L.N_WHEEL, np.int64), np.zeros(L.N_WHEEL, np.int64)
+    assert rewards.wagon_check.py_func(row, 0.1, c, s, *counts) == rewards.NONE
+    row[_SIGNAL] = 1.0
+    assert rewards.wagon_check.py_func(row, 0.1, c, s, *counts) == len(terms) - 1
+
+
+@njit
+def _twice_speed_info(row, x, P, track, out):
+    out[0] = 2.0 * P[p.SPEED]
+
+
+def test_a_declared_info_producer_reaches_the_row_docs_and_fill(monkeypatch) -> None:
+    from wagon_env.envs import fused
+    from wagon_env.envs.info import InfoKey, InfoProducer, info_table
+
+    extra = InfoProducer("throwaway", (InfoKey("twice_speed", "m/s", "test only"),),
+                         _twice_speed_info, "tests/test_env_registries.py")
+    producers = (*fused.INFO_PRODUCERS, extra)
+    assert "| `twice_speed` | m/s | test only | `tests/test_env_registries.py` |" in \
+        info_table(producers)
+    fills, start, stop = fused.fill_table(producers)
+    assert stop[-1] == fused.N_INFO + 1 and start[-1] == fused.N_INFO
+    P = np.zeros(p.N_PARAMS)
+    P[p.SPEED], P[p.Q0], P[p.A] = 25.0, 1.0e5, 4.5
+    track = np.zeros((4, 12))  # not read: the table below leaves out the curving producer
+    monkeypatch.setattr(fused, "INFO_FILLS", (fills[0], fills[-1]))
+    monkeypatch.setattr(fused, "INFO_START", start[[0, -1]])
+    monkeypatch.setattr(fused, "INFO_STOP", stop[[0, -1]])
+    info = np.zeros(fused.N_INFO + 1)
+    fused.fill_info.py_func(np.ones(O.N_OUT), np.zeros(L.N_STATE), P, track, info)
+    assert info[-1] == 50.0 and info[fused.I_DIAG + 2] == 1.0 / 1.0e5  # q_min_ratio
+    with pytest.raises(ValueError, match="come after"):
+        fused.fill_table((*producers, fused.INFO_PRODUCERS[1]))

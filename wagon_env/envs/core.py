@@ -47,7 +47,7 @@ from wagon_env.vehicle.parts import memory_size
 #: info keys of a step, in order: the float figures before the texts, then the texts and the
 #: clip flag, then the diagnostics (the order the env always gave)
 INFO_HEAD = fused.INFO_NAMES[:fused.I_DIAG]
-INFO_TEXT = ("termination_reason", "failure", "action_clipped")
+INFO_TEXT = fused.INFO_TEXT  # termination_reason, failure, action_clipped
 INFO_DIAGNOSTICS = fused.INFO_NAMES[fused.I_DIAG:]
 
 

@@ -24,14 +24,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from wagon_env.envs.info import InfoKey, InfoProducer
 from wagon_env.jit import njit
 from wagon_env.sim.outputs import FIELDS
 from wagon_env.track.track import N_OUT as N_TRACK_OUT
 from wagon_env.track.track import OUT_KAPPA, track_at
+from wagon_env.vehicle import pindex as p
 
-CURVING_INFO = ("wear_w0", "wear_w1", "wear_w2", "wear_w3", "wear_lead_outer", "guiding_force",
-                "sum_y_lead", "sum_y_trail", "y_over_q_lead_outer", "yaw_lead",
-                "radial_yaw_lead", "yaw_rel_lead")
 _I_DIST = FIELDS["distance"][0]
 _I_YAW = FIELDS["ws_yaw"][0]  # leading wheelset
 _I_CB_YAW = FIELDS["cb_yaw"][0]
@@ -39,10 +38,12 @@ _I_Y, _I_Q, _I_EDISS = FIELDS["Y"][0], FIELDS["Q"][0], FIELDS["e_diss"][0]
 
 
 @njit(cache=True, error_model="numpy")
-def wagon_curving_info(row, track, a, out):
+def wagon_curving_info(row, x, P, track, out):
     """``CURVING_INFO`` of one wagon's output row into ``out`` (len(CURVING_INFO)): its
-    packed track array ``track``, ``a`` [m] half its wheelbase. The conventions of
-    ``sim/curving.py`` (outer side, outward Y, sum Y sign), applied to one sample."""
+    packed track array ``track``, ``a = P[A]`` [m] half its wheelbase. The conventions of
+    ``sim/curving.py`` (outer side, outward Y, sum Y sign), applied to one sample (an info
+    fill function, ``envs/info.py``)."""
+    a = P[p.A]
     buf = np.empty(N_TRACK_OUT)
     s = row[_I_DIST]
     track_at(track, s + 0.0, buf)
@@ -69,3 +70,21 @@ def wagon_curving_info(row, track, a, out):
     out[9] = row[_I_YAW]
     out[10] = radial_yaw
     out[11] = row[_I_YAW] - row[_I_CB_YAW] + radial_yaw
+
+
+#: the curving figures of ``info`` (the keys of the module doc)
+CURVING = InfoProducer("curving", (
+    *(InfoKey(f"wear_w{w}", "N", f"T*gamma of wheel {w} (2 wheelset + side, side 0 left), "
+              "Eq. 80 per metre run") for w in range(4)),
+    InfoKey("wear_lead_outer", "N", "T*gamma of the leading outer wheel"),
+    InfoKey("guiding_force", "N", "Y of the leading outer wheel, outward +"),
+    InfoKey("sum_y_lead", "N", "sum Y of the leading wheelset, towards the outside of the "
+            "curve +"),
+    InfoKey("sum_y_trail", "N", "sum Y of the trailing wheelset, towards the outside +"),
+    InfoKey("y_over_q_lead_outer", "-", "Y/Q of the leading outer wheel, Y outward +"),
+    InfoKey("yaw_lead", "rad", "the leading wheelset's yaw against the radial position"),
+    InfoKey("radial_yaw_lead", "rad", "yaw of a radial wheelset relative to the carbody, "
+            "a kappa (Eq. 82)"),
+    InfoKey("yaw_rel_lead", "rad", "the leading wheelset's yaw relative to the carbody"),
+), wagon_curving_info, "envs/curving_info.py")
+CURVING_INFO = CURVING.names

@@ -15,7 +15,9 @@ The call takes named bundles (numba named tuples of the (N, ...) arrays, built o
 ``sim.bundles.Recording``, :class:`Task`, :class:`Tally` and :class:`StepOutput`, and the
 wagons' contact tables and tracks as three numba typed lists beside them (a named tuple
 holding a typed list is typed in Python on every call, ~60 us; a list alone ~1 us). The
-per-wagon ``info`` figures are a float row in the order of :data:`INFO_NAMES`.
+per-wagon ``info`` figures are a float row in the order of :data:`INFO_NAMES`, declared by
+the info producers of :data:`INFO_PRODUCERS` (``envs/info.py``): a new figure is a producer
+with its fill function, one entry there.
 """
 
 from __future__ import annotations
@@ -23,19 +25,20 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from numba import prange
+from numba import literal_unroll, prange
 
 from wagon_env.contact.creep import creep_force_nodes
-from wagon_env.envs.curving_info import CURVING_INFO, wagon_curving_info
+from wagon_env.envs.curving_info import CURVING
+from wagon_env.envs.info import InfoKey, InfoProducer
 from wagon_env.envs.observations import WS_VY, observe
 from wagon_env.envs.rewards import (
-    DIAGNOSTICS,
+    DIAGNOSTIC_INFO,
     INFO_TERMS,
     NONE,
     NUMERICAL,
+    REWARD_TERMS,
     TERM_INDEX,
     wagon_check,
-    wagon_diagnostics,
     wagon_reward,
     wagon_terms,
 )
@@ -129,13 +132,61 @@ class StepOutput(NamedTuple):
     code: np.ndarray
 
 
+#: the keys of a step's ``info``, in the order of the dict: first those the step writes
+#: itself, then the producers with a fill function (run on every sample)
+INFO_PRODUCERS: tuple[InfoProducer, ...] = (
+    InfoProducer("reward", tuple(InfoKey(f"reward_{t.name}", "-", f"reward term `{t.name}`, "
+                                         "unweighted") for t in REWARD_TERMS),
+                 None, "envs/rewards.py"),
+    InfoProducer("clock", (InfoKey("time", "s", "simulated time"),
+                           InfoKey("distance", "m", "distance run"),
+                           InfoKey("speed", "m/s", "running speed")), None, "envs/fused.py"),
+    InfoProducer("status", (
+        InfoKey("termination_reason", "-", "a reason of the termination table, or \"\""),
+        InfoKey("failure", "-", "the message of a numerical failure, or \"\""),
+        InfoKey("action_clipped", "-", "whether the action had entries outside [-1, 1]")),
+        None, "envs/core.py", text=True),
+    DIAGNOSTIC_INFO,
+    CURVING,
+)
+_FLOAT = tuple(prod for prod in INFO_PRODUCERS if not prod.text)
 #: the float figures of a step's ``info``, in the order of a row of the ``info`` array
-INFO_NAMES = (*INFO_TERMS, "time", "distance", "speed", *DIAGNOSTICS, *CURVING_INFO)
+INFO_NAMES = tuple(k for prod in _FLOAT for k in prod.names)
+#: the text keys of ``info`` (written by the env, ``envs/core.py``)
+INFO_TEXT = tuple(k for prod in INFO_PRODUCERS if prod.text for k in prod.names)
 N_INFO = len(INFO_NAMES)
 I_TIME, I_DISTANCE, I_SPEED = (INFO_NAMES.index(k) for k in ("time", "distance", "speed"))
-I_DIAG = INFO_NAMES.index(DIAGNOSTICS[0])
-I_CURVING = INFO_NAMES.index(CURVING_INFO[0])
 N_TERMS = len(INFO_TERMS)
+assert INFO_NAMES[:N_TERMS] == INFO_TERMS
+
+
+def fill_table(producers: tuple[InfoProducer, ...]) -> tuple[tuple, np.ndarray, np.ndarray]:
+    """The dispatch table of :func:`fill_info`: the fill functions and the first and last + 1
+    column of each in the ``info`` row (the producers with a fill come last)."""
+    floats = [prod for prod in producers if not prod.text]
+    names = [k for prod in floats for k in prod.names]
+    filled = [prod for prod in floats if prod.fill is not None]
+    first = names.index(filled[0].names[0])
+    if [k for prod in filled for k in prod.names] != names[first:]:
+        raise ValueError("info producers with a fill function come after those without")
+    starts = np.array([names.index(prod.names[0]) for prod in filled], dtype=np.int64)
+    return (tuple(prod.fill for prod in filled), starts,
+            starts + np.array([len(prod.keys) for prod in filled], dtype=np.int64))
+
+
+#: the registry as :func:`fill_info` compiles it (numba freezes these globals)
+INFO_FILLS, INFO_START, INFO_STOP = fill_table(INFO_PRODUCERS)
+#: first column of the sample figures (NaN after a numerical failure)
+I_DIAG = int(INFO_START[0])
+
+
+@njit(cache=True, error_model="numpy")
+def fill_info(row, x, P, track, info):
+    """Every info producer's figures of one wagon's sample into its ``info`` row."""
+    j = 0
+    for fill in literal_unroll(INFO_FILLS):
+        fill(row, x, P, track, info[INFO_START[j]:INFO_STOP[j]])
+        j += 1
 I_TERMINATION = TERM_INDEX["termination"]
 _N_WS = L.N_WS
 _WS_VY = (int(WS_VY[0]), int(WS_VY[1]))
@@ -186,8 +237,7 @@ def _wagon(i, mode, timing, wagons, geo, creep, track, commands, recording, task
             wagon_terms(rowi, xi, task.const[i], task.settings, info[i, :N_TERMS])
             code[i] = wagon_check(rowi, task.ds[i], task.const[i], task.settings,
                                   tally.yq_count[i], tally.lift_count[i])
-            wagon_diagnostics(rowi, P[i, p.Q0], info[i, I_DIAG:I_CURVING])
-            wagon_curving_info(rowi, track[i], P[i, p.A], info[i, I_CURVING:])
+            fill_info(rowi, xi, P[i], track[i], info[i])
             observe(task.kind, rowi, xi, box_acc, task.x_static[i], task.inv_scale[i], P[i],
                     action[i], task.low, task.high, obs[i])
         if code[i] != NONE:  # stopping early never pays: the steps left are the cost

@@ -30,7 +30,14 @@ from wagon_env.config import (
 )
 from wagon_env.envs import realism
 from wagon_env.envs.layouts import observation_names
-from wagon_env.envs.rewards import TERMS, WEIGHT_RANGE, reward_defaults, reward_settings
+from wagon_env.envs.rewards import (
+    TERMS,
+    WEIGHT_RANGE,
+    reward_defaults,
+    reward_settings,
+    termination_defaults,
+    termination_settings,
+)
 from wagon_env.units import KMH_PER_M_S
 from wagon_env.vehicle.params import MAX_SPEED, check_speed
 
@@ -74,13 +81,7 @@ DEFAULTS: dict[str, Any] = {
                     "position": 20.0, "length": 20.0},
     "wagon_overrides": {},
     "reward": reward_defaults(),  # from the term declarations (envs/rewards.py)
-    "termination": {
-        "y_over_q_limit": 0.8,
-        "y_over_q_distance": 2.0,
-        "wheel_lift_fraction": 0.1,
-        "wheel_lift_distance": 0.0,
-        "flange_climb_offset": 0.015,
-    },
+    "termination": termination_defaults(),  # from the declarations (envs/rewards.py)
     # sim-to-real options, all off (envs/realism.py validates the block)
     "realism": copy.deepcopy(realism.DEFAULTS),
 }
@@ -268,19 +269,11 @@ def validate_preset(cfg: Mapping[str, Any]) -> dict[str, Any]:
                                  check_range(field, rw[st.key], st.low, st.high, st.unit))
 
     te = cfg["termination"]
-    _unknown("termination", te, DEFAULTS["termination"])
-    out["termination"] = {
-        "y_over_q_limit": check_range("termination.y_over_q_limit", te["y_over_q_limit"],
-                                      0.05, 5.0, "-"),
-        "y_over_q_distance": check_range("termination.y_over_q_distance",
-                                         te["y_over_q_distance"], 0.0, 100.0, "m"),
-        "wheel_lift_fraction": check_range("termination.wheel_lift_fraction",
-                                           te["wheel_lift_fraction"], 0.0, 0.99, "-"),
-        "wheel_lift_distance": check_range("termination.wheel_lift_distance",
-                                           te["wheel_lift_distance"], 0.0, 100.0, "m"),
-        "flange_climb_offset": check_range("termination.flange_climb_offset",
-                                           te["flange_climb_offset"], 0.001, 0.1, "m"),
-    }
+    _unknown("termination", te, termination_defaults())
+    te = {**termination_defaults(), **te}
+    out["termination"] = {st.key: check_range(f"termination.{st.key}", te[st.key], st.low,
+                                              st.high, st.unit)
+                          for st in termination_settings()}
     # sim-to-real block (one owner: envs/realism.py; its keys are strict with did-you-mean)
     out["realism"] = realism.validate(cfg["realism"], out["observation"])
     if not math.isfinite(out["control_period"]):  # pragma: no cover - check_range covers it

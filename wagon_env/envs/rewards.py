@@ -29,10 +29,15 @@ validation (``envs/presets.py``) and the table in docs/model/env.md derive from 
   saves cost.
 Each term except termination is clipped at ``term_clip`` so the reward stays bounded.
 
-Derailment criteria (checked on the same samples): Y/Q of any wheel (Y outward positive)
-above the limit (0.8, EN 14363) continuously over at least ``y_over_q_distance`` (2 m); a
-wheel load Q below ``wheel_lift_fraction`` x Q0 over ``wheel_lift_distance``; a wheel lateral
-offset from its rail beyond ``flange_climb_offset`` (flange climbing).
+Derailment criteria (checked on the same samples), each declared once in ``TERMINATIONS``
+(reason, criterion, the ``termination`` settings it reads, its njit check): Y/Q of any wheel
+(Y outward positive) above the limit (0.8, EN 14363) continuously over at least
+``y_over_q_distance`` (2 m); a wheel load Q below ``wheel_lift_fraction`` x Q0 over
+``wheel_lift_distance``; a wheel lateral offset from its rail beyond ``flange_climb_offset``
+(flange climbing); a numerical failure (set by the step). The ``REASONS`` codes, the preset
+defaults and validation of the ``termination`` block and the termination table of
+docs/model/env.md derive from the declarations; the running-safety figures of ``info``
+are the info producer ``DIAGNOSTIC_INFO``.
 """
 
 from __future__ import annotations
@@ -47,17 +52,13 @@ import numpy as np
 from numba import literal_unroll
 from numba.core.errors import NumbaExperimentalFeatureWarning
 
+from wagon_env.envs.info import InfoKey, InfoProducer
 from wagon_env.envs.observations import force_reference
 from wagon_env.jit import njit
 from wagon_env.sim import layout as L
 from wagon_env.sim import outputs as O
 from wagon_env.sim.curving import WEAR_REFERENCE
 from wagon_env.vehicle import pindex as p
-
-REASONS = ("", "y_over_q", "wheel_lift", "flange_climb", "numerical")
-NONE, Y_OVER_Q, WHEEL_LIFT, FLANGE_CLIMB, NUMERICAL = range(len(REASONS))
-#: running-safety figures of every sample (``RewardModel.diagnostics``), in ``info``
-DIAGNOSTICS = ("y_over_q_max", "sum_y_max", "q_min_ratio", "ws_y_max", "cb_acc_y_max")
 
 #: one wagon's term: ``compute(row, x, const, settings) -> float``, an njit function of its
 #: output row, its state, its ``C_*`` constants and the model's ``S_*`` settings vector
@@ -76,11 +77,7 @@ S_INV_WEAR = 2        # 1 / wear_reference [1/N]
 S_POWER = 3           # 1.0: effort in the power form, 0.0: the force form
 S_VREF = 4            # velocity_reference [m/s]
 S_CLIP = 5            # term_clip [-]
-S_YQ_LIMIT = 6        # termination.y_over_q_limit [-]
-S_YQ_DISTANCE = 7     # termination.y_over_q_distance [m]
-S_LIFT_DISTANCE = 8   # termination.wheel_lift_distance [m]
-S_CLIMB = 9           # termination.flange_climb_offset [m]
-N_SETTINGS = 10
+S_TERMINATION0 = 6    # then the ``termination`` settings, in declaration order (S_TERMINATION)
 _N_WS, _N_WHEEL, _N_DAMPER, _D0 = L.N_WS, L.N_WHEEL, L.N_DAMPER, L.D0
 (_RAIL_DY, _ACC_Y, _Y, _Q, _EDISS, _DAMP_F, _DAMP_V) = (
     O.O_RAIL_DY, O.O_ACC_Y, O.O_Y, O.O_Q, O.O_EDISS, O.O_DAMP_F, O.O_DAMP_V)
@@ -255,40 +252,140 @@ def wagon_reward(weights, terms):
     return -total
 
 
+#: one criterion: ``check(row, ds, const, settings, yq_count, lift_count) -> bool`` of one
+#: wagon's sample, ``ds`` the distance per control step; the counters (N_WHEEL,) count
+#: consecutive samples over a limit, in place
+CheckFunction = Callable[[np.ndarray, float, np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+                         bool]
+
+
+@dataclass(frozen=True)
+class Termination:
+    """A termination reason (``info["termination_reason"]``): the criterion in words, the
+    ``termination`` settings it reads and its check (None: set by the step, ``numerical``).
+    Declared in priority order: the first criterion that fires names the termination."""
+
+    name: str
+    criterion: str
+    settings: tuple[Setting, ...]
+    check: CheckFunction | None
+
+
+# A criterion that must hold over a distance D fires once the samples over the limit span D
+# of travel: (count - 1) ds >= D, ds the distance run per control step.
+@njit(cache=True, error_model="numpy", _nrt=False)
+def _y_over_q(row, ds, c, s, yq_count, lift_count):
+    span = ds * 1.000001
+    fired = False
+    for w in range(_N_WHEEL):
+        y = row[_Y + w] * (1.0 if w % 2 == 0 else -1.0)  # outputs.OUTWARD
+        yq_count[w] = yq_count[w] + 1 if y / max(row[_Q + w], 1.0) > s[_S_YQ_LIMIT] else 0
+        if yq_count[w] > 0 and (yq_count[w] - 1) * span >= s[_S_YQ_DISTANCE]:
+            fired = True
+    return fired
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def _wheel_lift(row, ds, c, s, yq_count, lift_count):
+    span = ds * 1.000001
+    fired = False
+    for w in range(_N_WHEEL):
+        lift_count[w] = lift_count[w] + 1 if row[_Q + w] < c[C_Q_LIFT] else 0
+        if lift_count[w] > 0 and (lift_count[w] - 1) * span >= s[_S_LIFT_DISTANCE]:
+            fired = True
+    return fired
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def _flange_climb(row, ds, c, s, yq_count, lift_count):
+    fired = False
+    for w in range(_N_WHEEL):
+        if abs(row[_RAIL_DY + w]) > s[_S_CLIMB]:
+            fired = True
+    return fired
+
+
+#: the termination reasons, in priority order (``numerical`` last: set by the step)
+TERMINATIONS: tuple[Termination, ...] = (
+    Termination("y_over_q", "Y/Q of a wheel (Y outward positive) above the limit over a "
+                "distance >= D: (samples over the limit - 1) x V T >= D (EN 14363: 0.8 over "
+                "2 m)", (Setting("y_over_q_limit", 0.8, 0.05, 5.0, "-"),
+                         Setting("y_over_q_distance", 2.0, 0.0, 100.0, "m")), _y_over_q),
+    Termination("wheel_lift", "Q < fraction x Q0 over a distance (0: one sample)",
+                (Setting("wheel_lift_fraction", 0.1, 0.0, 0.99, "-"),
+                 Setting("wheel_lift_distance", 0.0, 0.0, 100.0, "m")), _wheel_lift),
+    Termination("flange_climb", "a wheel more than the offset off its rail centre",
+                (Setting("flange_climb_offset", 0.015, 0.001, 0.1, "m"),), _flange_climb),
+    Termination("numerical", "`SimulationError` (non-finite state, wheel beyond the contact "
+                "range); the last finite observation is returned, `info[\"failure\"]` has the "
+                "message", (), None),
+)
+#: ``info["termination_reason"]`` by code: "" (none), then the declared reasons
+REASONS = ("", *(t.name for t in TERMINATIONS))
+NONE = 0
+Y_OVER_Q, WHEEL_LIFT, FLANGE_CLIMB, NUMERICAL = (
+    REASONS.index(k) for k in ("y_over_q", "wheel_lift", "flange_climb", "numerical"))
+
+
+def termination_settings() -> tuple[Setting, ...]:
+    """Every key of the preset's ``termination`` block, in declaration order."""
+    return tuple(st for t in TERMINATIONS for st in t.settings)
+
+
+def termination_defaults() -> dict[str, Any]:
+    """The preset's default ``termination`` block, from the declarations."""
+    return {st.key: st.default for st in termination_settings()}
+
+
+def _unit(v: Any, unit: str) -> str:
+    return f"{v:g}" if unit == "-" else f"{v:g} {unit}"
+
+
+def termination_table() -> str:
+    """Markdown table of the termination reasons (docs/model/env.md holds a copy, tested)."""
+    lines = ["| reason | criterion (on the end-of-period samples) | settings (default) |",
+             "|---|---|---|"]
+    for t in TERMINATIONS:
+        sets = ", ".join(f"`{st.key}` {_unit(st.default, st.unit)}" for st in t.settings)
+        lines.append(f"| `{t.name}` | {t.criterion} | {sets or '-'} |")
+    return "\n".join(lines)
+
+
+#: settings-vector index of every ``termination`` setting (what the checks read)
+S_TERMINATION = {st.key: S_TERMINATION0 + k for k, st in enumerate(termination_settings())}
+N_SETTINGS = S_TERMINATION0 + len(S_TERMINATION)
+_S_YQ_LIMIT, _S_YQ_DISTANCE = S_TERMINATION["y_over_q_limit"], S_TERMINATION["y_over_q_distance"]
+_S_LIFT_DISTANCE, _S_CLIMB = (S_TERMINATION["wheel_lift_distance"],
+                              S_TERMINATION["flange_climb_offset"])
+
+
+def check_table(terminations: tuple[Termination, ...]) -> tuple[tuple, np.ndarray]:
+    """The dispatch table of :func:`wagon_check`: the check functions and their codes."""
+    pairs = [(k + 1, t.check) for k, t in enumerate(terminations) if t.check is not None]
+    return tuple(c for _, c in pairs), np.array([k for k, _ in pairs], dtype=np.int64)
+
+
+#: the registry as :func:`wagon_check` compiles it (numba freezes these globals)
+CHECKS, CHECK_CODES = check_table(TERMINATIONS)
+
+
 @njit(cache=True, error_model="numpy", _nrt=False)  # no allocation: no refcounts
 def wagon_check(row, ds, c, s, yq_count, lift_count):
-    """Termination code (``REASONS`` index) of one wagon's sample; ``yq_count`` and
-    ``lift_count`` (N_WHEEL,) count the consecutive samples above the criteria (in place).
-
-    A criterion that must hold over a distance D fires once the samples over the limit
-    span D of travel: (count - 1) ds >= D, ds the distance run per control step.
-    """
-    span = ds * 1.000001
-    climb = lifted = nadal = False
-    for w in range(_N_WHEEL):
-        q = row[_Q + w]
-        y = row[_Y + w] * (1.0 if w % 2 == 0 else -1.0)  # outputs.OUTWARD
-        yq_count[w] = yq_count[w] + 1 if y / max(q, 1.0) > s[S_YQ_LIMIT] else 0
-        lift_count[w] = lift_count[w] + 1 if q < c[C_Q_LIFT] else 0
-        if abs(row[_RAIL_DY + w]) > s[S_CLIMB]:
-            climb = True
-        if lift_count[w] > 0 and (lift_count[w] - 1) * span >= s[S_LIFT_DISTANCE]:
-            lifted = True
-        if yq_count[w] > 0 and (yq_count[w] - 1) * span >= s[S_YQ_DISTANCE]:
-            nadal = True
-    if nadal:
-        return Y_OVER_Q
-    if lifted:
-        return WHEEL_LIFT
-    if climb:
-        return FLANGE_CLIMB
-    return NONE
+    """Termination code (``REASONS`` index) of one wagon's sample: every check runs (their
+    counters advance), the first that fires names the termination."""
+    code = NONE
+    j = 0
+    for check in literal_unroll(CHECKS):
+        if check(row, ds, c, s, yq_count, lift_count) and code == NONE:
+            code = CHECK_CODES[j]
+        j += 1
+    return code
 
 
 @njit(cache=True, error_model="numpy")
-def wagon_diagnostics(row, q0, out):
-    """``DIAGNOSTICS`` of one wagon's sample into ``out`` (len(DIAGNOSTICS)), ``q0`` [N] its
-    static wheel load."""
+def wagon_diagnostics(row, x, P, track, out):
+    """``DIAGNOSTICS`` of one wagon's sample into ``out`` (len(DIAGNOSTICS)); Q0 = P[Q0] [N]
+    its static wheel load (an info fill function, ``envs/info.py``)."""
     yq_max = sy_max = wsy_max = acc_max = -np.inf
     q_min = np.inf
     for w in range(_N_WHEEL):
@@ -299,7 +396,18 @@ def wagon_diagnostics(row, q0, out):
         sy_max = max(sy_max, abs(row[_Y + 2 * w] + row[_Y + 2 * w + 1]))
         wsy_max = max(wsy_max, abs(0.5 * (row[_RAIL_DY + 2 * w] + row[_RAIL_DY + 2 * w + 1])))
         acc_max = max(acc_max, abs(row[_ACC_Y + w]))
-    out[0], out[1], out[2], out[3], out[4] = yq_max, sy_max, q_min / q0, wsy_max, acc_max
+    out[0], out[1], out[2], out[3], out[4] = yq_max, sy_max, q_min / P[p.Q0], wsy_max, acc_max
+
+
+#: running-safety figures of every sample, in ``info``
+DIAGNOSTIC_INFO = InfoProducer("diagnostics", (
+    InfoKey("y_over_q_max", "-", "largest Y/Q of the four wheels (Y outward positive)"),
+    InfoKey("sum_y_max", "N", "largest abs(sum Y) of the two wheelsets"),
+    InfoKey("q_min_ratio", "-", "smallest wheel load over the static wheel load, Q_min / Q0"),
+    InfoKey("ws_y_max", "m", "largest abs wheelset lateral position relative to the track"),
+    InfoKey("cb_acc_y_max", "m/s^2", "largest abs carbody floor lateral acceleration"),
+), wagon_diagnostics, "envs/rewards.py")
+DIAGNOSTICS = DIAGNOSTIC_INFO.names
 
 
 class RewardModel:
@@ -320,10 +428,8 @@ class RewardModel:
         v[S_POWER] = 1.0 if reward["effort"] == "power" else 0.0
         v[S_VREF] = reward["velocity_reference"]
         v[S_CLIP] = self.clip
-        v[S_YQ_LIMIT] = termination["y_over_q_limit"]
-        v[S_YQ_DISTANCE] = termination["y_over_q_distance"]
-        v[S_LIFT_DISTANCE] = termination["wheel_lift_distance"]
-        v[S_CLIMB] = termination["flange_climb_offset"]
+        for key, k in S_TERMINATION.items():
+            v[k] = termination[key]
         #: the settings vector the njit functions read (``S_*``)
         self.vector = v
 
@@ -348,7 +454,8 @@ class RewardModel:
     def check(self, rows: np.ndarray, ds: np.ndarray, const: np.ndarray,
               yq_count: np.ndarray, lift_count: np.ndarray) -> np.ndarray:
         """(n,) termination codes (:func:`wagon_check` per row; the counts in place)."""
-        return np.array([wagon_check(rows[i], float(ds[i]), const[i], self.vector,
-                                     yq_count[i], lift_count[i])
-                         for i in range(rows.shape[0])], dtype=np.int64)
+        with compiling_terms():
+            return np.array([wagon_check(rows[i], float(ds[i]), const[i], self.vector,
+                                         yq_count[i], lift_count[i])
+                             for i in range(rows.shape[0])], dtype=np.int64)
 
