@@ -85,7 +85,8 @@ _N_WS, _N_WHEEL, _N_DAMPER, _D0 = L.N_WS, L.N_WHEEL, L.N_DAMPER, L.D0
 
 @dataclass(frozen=True)
 class Setting:
-    """A key of the preset's ``reward`` block: default and allowed range (or choices)."""
+    """A key of the preset's ``reward`` or ``termination`` block: default and allowed range
+    (or choices)."""
 
     key: str
     default: Any
