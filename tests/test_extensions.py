@@ -152,11 +152,26 @@ def test_every_target_group_is_in_the_catalogue() -> None:
         "wagon_env/analysis/validation/catalogue.py"}
 
 
-def test_element_row_lists_the_files_of_the_bump_stops() -> None:
-    """The files that hold the bump stops (their force law ``bumpstop_force``, their config
-    block ``stops``) are the element row's."""
-    pattern = re.compile(r"bumpstop_force|[\"']stops[\"']|^stops:", re.M)
+def _files_matching(pattern: str, skip: tuple[str, ...] = ()) -> set[str]:
+    regex = re.compile(pattern, re.M)
     sources = [*(ROOT / "wagon_env").rglob("*.py"), *(ROOT / "configs").rglob("*.yaml")]
-    derived = {_rel(f) for f in sources if pattern.search(f.read_text())}
-    row = next(k for k in ROWS if k.startswith("suspension element"))
-    assert ROWS[row][0] == derived
+    return {_rel(f) for f in sources if regex.search(f.read_text())
+            and not _rel(f).startswith(skip)}
+
+
+def test_element_rows_list_the_files_of_an_existing_element() -> None:
+    """The files that hold the bump stops (their force law ``bumpstop_force``, their config
+    block ``stops``) and the dampers (the functions of ``suspension/dampers.py``, their
+    blocks ``DLA0``/``DYA0`` of ``P``, their config blocks and outputs; the env and the
+    studies, which read the actuators, aside) are the element rows'."""
+    stops = _files_matching(r"bumpstop_force|[\"']stops[\"']|^stops:")
+    row = next(k for k in ROWS if k.startswith("suspension element (in"))
+    assert ROWS[row][0] == stops
+    src = (ROOT / "wagon_env" / "suspension" / "dampers.py").read_text()
+    calls = "|".join(re.findall(r"^def (\w+)", src, re.M))
+    dampers = _files_matching(rf"\b(?:{calls})\(|\bDLA0\b|\bDYA0\b|[\"']dampers[\"']|"
+                              r"^dampers:|\(\"damper_force\"",
+                              skip=("wagon_env/envs/", "wagon_env/analysis/"))
+    row = next(k for k in ROWS if k.startswith("suspension element with"))
+    files = {f.replace("<module>", "dampers") for f in ROWS[row][0]}
+    assert files - {"wagon_env/envs/layouts.py", "wagon_env/envs/presets.py"} == dampers
