@@ -33,12 +33,14 @@ def test_scratch_blocks_are_disjoint_and_cover_the_buffer() -> None:
     assert shapes == [S.BUFFER_SHAPES[k] for k in ("tbuf", "sbuf")]
 
 
-def test_consecutive_blocks_rejects_duplicates_and_empty_blocks() -> None:
-    assert S.consecutive_blocks(("a", 2), ("b", 3)) == {"a": (0, 2), "b": (2, 5)}
+def test_named_layout_rejects_duplicates_and_empty_blocks() -> None:
+    from wagon_env.named_layout import Block, NamedLayout
+
+    assert NamedLayout([Block("a", 2), Block("b", 3)]).spans() == {"a": (0, 2), "b": (2, 5)}
     with pytest.raises(ValueError, match="'a'"):
-        S.consecutive_blocks(("a", 2), ("a", 1))
+        NamedLayout([Block("a", 2), Block("a", 1)])
     with pytest.raises(ValueError, match="'b'"):
-        S.consecutive_blocks(("a", 2), ("b", 0))
+        NamedLayout([Block("a", 2), Block("b", 0)])
 
 
 def test_status_codes_are_distinct_and_named() -> None:
@@ -128,7 +130,7 @@ def test_horizontal_block_layout_is_disjoint() -> None:
     from wagon_env.suspension import horizontal as H
 
     spans = sorted([(H.HX_Q, H.HQ_SIZE), (H.HX_LOADS, H.HL_SIZE), (H.HX_OUT, H.HO_SIZE),
-                    (H.HX_D, 8), (H.HX_SC, 8), (H.HX_FX, 2)])
+                    (H.HX_D, H.N_ELEMENTS), (H.HX_SC, H.N_ELEMENTS), (H.HX_FX_L, 2)])
     for (a, na), (b, _) in zip(spans, spans[1:]):
         assert a + na == b, spans
     assert spans[-1][0] + spans[-1][1] == H.HX_SIZE
@@ -210,3 +212,39 @@ def test_integrate_steps_on_caller_arrays_equals_integrate() -> None:
     for a, b in ((x1, x2), (c1, c2), (m1, m2), (rec1, rec2)):
         np.testing.assert_array_equal(a, b)
     assert not np.array_equal(x1, sim.x)  # it moved
+
+
+def test_no_hand_numbered_index_families_below_the_env_layer() -> None:
+    """Every index family of the flat arrays of layers 0-4 is bound by name from a
+    ``named_layout.NamedLayout`` declaration: no module there assigns three or more
+    upper-case names of one prefix from integer literals (``X_A, X_B, X_C = 0, 1, 2``).
+    Allowed: the multiplicities of sim/layout.py and the damper mode codes (not offsets)."""
+    import ast
+    from collections import defaultdict
+
+    allowed = {("wagon_env/sim/layout.py", "N"), ("wagon_env/vehicle/pindex.py", "DAMPER")}
+    found = []
+    for path in sorted((REPO / "wagon_env").rglob("*.py")):
+        rel = path.relative_to(REPO).as_posix()
+        if rel.startswith(("wagon_env/envs/", "wagon_env/analysis/")):
+            continue
+        families: dict[str, list[str]] = defaultdict(list)
+        for node in ast.parse(path.read_text()).body:
+            if not isinstance(node, ast.Assign):
+                continue
+            for target in node.targets:
+                single = isinstance(target, ast.Name)
+                names = [target] if single else getattr(target, "elts", [])
+                values = [node.value] if single else getattr(node.value, "elts", None)
+                numbered = (isinstance(node.value, ast.Call)
+                            and getattr(node.value.func, "id", "") == "range")
+                for i, name in enumerate(names):
+                    if not (isinstance(name, ast.Name) and name.id.lstrip("_").isupper()):
+                        continue
+                    value = values[i] if values is not None and i < len(values) else None
+                    if numbered or (isinstance(value, ast.Constant)
+                                    and type(value.value) is int):
+                        families[name.id.lstrip("_").split("_")[0]].append(name.id)
+        found += [(rel, prefix, names) for prefix, names in families.items()
+                  if len(names) >= 3 and (rel, prefix) not in allowed]
+    assert found == [], f"hand-numbered index families (declare a NamedLayout): {found}"
