@@ -28,7 +28,7 @@ from pathlib import Path
 from typing import Any
 
 from wagon_env.analysis.identification_store import columns as _columns
-from wagon_env.analysis.identification_store import identify_store, read_rows
+from wagon_env.analysis.identification_store import identify_store, read_all, read_rows
 from wagon_env.executor import add_executor_arguments, executor_from_args
 
 
@@ -50,6 +50,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--spread", type=int, default=5,
                         help="points of the consistent set with ramps (--heldout; the "
                              "chosen point is one of them)")
+    parser.add_argument("--refine", action="store_true",
+                        help="refinement stage: keep the finished first sample of --out/"
+                             "identify.csv as it is and score the second Sobol sample of "
+                             "--refinement (a box around the near-consistent points); the "
+                             "declared rule then runs over both samples")
+    parser.add_argument("--refinement", default=None,
+                        help="the committed refinement declaration (default: configs/"
+                             "identification/refinement.yaml)")
     parser.add_argument("--no-progress", action="store_true")
     add_executor_arguments(parser)
 
@@ -83,17 +91,22 @@ def run(args: argparse.Namespace) -> int:
         if not 1 <= args.points <= len(points):
             raise ValueError(f"--points = {args.points}: must be 1..{len(points)}")
         points = points[:args.points]
+    out = Path(args.out)
+    base: dict[int, dict[str, Any]] = {}
+    refinement: dict[str, Any] = {}
+    if args.refine:
+        base, points, refinement = _refinement(args, decl, out, points)
     amplitude = decl.statement("secant_stiffness").amplitude or 0.0045
     for g in sorted({p["gauge"] for p in points}):  # tables built (or found) before the pool
         load_contact_model(ident.contact_for_gauge(g), progress=False)
     fp = model_fingerprint()
     keys = {ident.point_key(p, fp): i for i, p in enumerate(points)}
-    out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     csv_path = out / "identify.csv"
     columns = _columns(decl)
     store = identify_store(csv_path, decl)
     rows = {} if args.fresh else read_rows(store, keys)
+    rows.update(base)  # the first sample, as committed (--refine)
     todo: dict[float, list[tuple[int, dict[str, float]]]] = {}
     for i, p in enumerate(points):
         if i not in rows:
@@ -130,7 +143,7 @@ def run(args: argparse.Namespace) -> int:
         "closest_miss": choice.closest, "closest_point": _point(rows[choice.closest]),
         "spread_sample": ident.spread_sample([rows[i] for i in choice.consistent]),
         "wall_s_this_run": round(wall, 1), "executor": args.executor,
-        "workers": args.workers,
+        "workers": args.workers, **refinement,
     }
     atomic_write_text(out / "identify.json", json.dumps(summary, indent=2, default=float))
     figs = plot_all(done, decl, choice, out)
@@ -138,6 +151,30 @@ def run(args: argparse.Namespace) -> int:
           f"consistent: {len(choice.consistent)}; chosen: {choice.chosen}; wrote {csv_path}, "
           f"{out / 'identify.json'}, " + ", ".join(str(f) for f in figs))
     return 0
+
+
+def _refinement(args: argparse.Namespace, decl: Any, out: Path, points: list[dict[str, float]]
+                ) -> tuple[dict[int, dict[str, Any]], list[dict[str, float]], dict[str, Any]]:
+    """(rows of the finished first sample, first + refinement points, summary entries)."""
+    from wagon_env.analysis import identification as ident
+
+    ref = ident.load_refinement(args.refinement)
+    if args.points is not None:
+        raise ValueError("--points and --refine: the refinement needs the whole first sample")
+    first = read_all(out / "identify.csv", decl)
+    base = {int(r["index"]): r for r in first if int(r["index"]) < decl.points}
+    missing = decl.points - len(base)
+    if missing:
+        raise ValueError(f"{out / 'identify.csv'}: {missing} of the {decl.points} points of "
+                         f"the first sample are not scored; run wagon-env identify --out "
+                         f"{out} first")
+    ranges, gauges, near = ident.refinement_box(list(base.values()), decl, ref)
+    extra = ident.sobol_points(ranges, gauges, ref.points, ref.seed)
+    summary = {"refinement": str(ref.path), "first_sample": decl.points,
+               "refinement_points": ref.points, "near_consistent": near,
+               "refinement_box": {r.name: [r.low, r.high] for r in ranges},
+               "refinement_gauges": list(gauges)}
+    return base, [*points, *extra], summary
 
 
 def _point(row: Mapping[str, Any]) -> dict[str, Any]:

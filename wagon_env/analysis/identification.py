@@ -33,6 +33,8 @@ from typing import Any
 
 import numpy as np
 
+from wagon_env.units import KMH_PER_M_S
+
 #: the sampled link parameters (kx3 / ky3: k1, k2 per axlebox load [1/m], fd [-])
 LINK_PARAMS = ("kx_k1", "ky_k1", "kx_k2", "ky_k2", "kx_fd", "ky_fd")
 #: speeds of the linear sweep [km/h]; beyond the last the zero solution counts as stable
@@ -152,19 +154,96 @@ def load_declaration(path: str | Path | None = None) -> Declaration:
 def sample_points(decl: Declaration) -> list[dict[str, float]]:
     """The scrambled Sobol sample of the declared ranges (one extra dimension picks the
     gauge level); deterministic for the declared seed."""
+    return sobol_points(decl.ranges, decl.gauges, decl.points, decl.seed)
+
+
+def sobol_points(ranges: Sequence[Range], gauges: Sequence[float], n: int, seed: int
+                 ) -> list[dict[str, float]]:
+    """``n`` (a power of two) scrambled Sobol points over ``ranges`` (log or linear), one
+    extra dimension picking a level of ``gauges``."""
     from scipy.stats import qmc
 
-    d = len(decl.ranges) + 1
-    u = qmc.Sobol(d, scramble=True, seed=decl.seed).random_base2(int(math.log2(decl.points)))
+    d = len(ranges) + 1
+    u = qmc.Sobol(d, scramble=True, seed=seed).random_base2(int(math.log2(n)))
     out = []
     for row in u:
         pt: dict[str, float] = {}
-        for r, x in zip(decl.ranges, row[:-1], strict=True):
+        for r, x in zip(ranges, row[:-1], strict=True):
             pt[r.name] = (math.exp(math.log(r.low) + x * math.log(r.high / r.low)) if r.log
                           else r.low + x * (r.high - r.low))
-        pt["gauge"] = decl.gauges[min(int(row[-1] * len(decl.gauges)), len(decl.gauges) - 1)]
+        pt["gauge"] = gauges[min(int(row[-1] * len(gauges)), len(gauges) - 1)]
         out.append(pt)
     return out
+
+
+REFINEMENT = "refinement"
+
+
+@dataclass(frozen=True)
+class Refinement:
+    """The committed refinement rule (``configs/identification/refinement.yaml``): a second
+    Sobol sample in a box around the near-consistent points of the first study."""
+
+    path: Path
+    near_error: float
+    widen: float
+    points: int
+    seed: int
+    heldout_points: int
+    held_out: tuple[Mapping[str, Any], ...]
+
+
+def load_refinement(path: str | Path | None = None) -> Refinement:
+    """Read and check the refinement declaration."""
+    from wagon_env.config import config_path
+    from wagon_env.yaml_load import read_yaml
+
+    p = Path(path) if path is not None else config_path(REFINEMENT, folder="identification")
+    raw = read_yaml(p, "identification refinement")
+    r = raw.get("refine") or {}
+    where = f"{p}: refine"
+    near, widen = _float(r, "near_error", where), _float(r, "widen", where)
+    if near <= 0 or not 0 <= widen <= 1:
+        raise ValueError(f"{where}: need near_error > 0 (got {near}) and 0 <= widen <= 1 "
+                         f"(got {widen})")
+    n = int(r.get("points", 256))
+    if n < 1 or n & (n - 1):
+        raise ValueError(f"{where}.points = {n}: must be a power of two (Sobol)")
+    k = int(r.get("heldout_points", 6))
+    if k < 1:
+        raise ValueError(f"{where}.heldout_points = {k}: must be >= 1")
+    return Refinement(p, near, widen, n, int(r.get("seed", 0)), k,
+                      tuple(raw.get("held_out") or []))
+
+
+def refinement_box(rows: Sequence[Mapping[str, Any]], decl: Declaration, ref: Refinement
+                   ) -> tuple[tuple[Range, ...], tuple[float, ...], list[int]]:
+    """(ranges, gauge levels, indices of the near-consistent rows) of the refinement box:
+    per parameter the near points' [min, max] widened by ``ref.widen`` x the declared
+    width (in the declared scale), clipped to the declared range; the near points' gauges."""
+    near = [r for r in rows if float(r["worst_error"]) <= ref.near_error]
+    if not near:
+        raise ValueError(f"no point with worst normalised error <= {ref.near_error} "
+                         f"({ref.path}): nothing to refine around")
+    out = []
+    for d in decl.ranges:
+        f = math.log if d.log else float
+        x = [f(float(r[d.name])) for r in near]
+        lo, hi = f(d.low), f(d.high)
+        pad = ref.widen * (hi - lo)
+        a, b = max(lo, min(x) - pad), min(hi, max(x) + pad)
+        back = math.exp if d.log else float
+        out.append(Range(d.name, back(a), back(b), d.log))
+    gauges = tuple(g for g in decl.gauges if any(abs(float(r["gauge"]) - g) < 1e-9
+                                                for r in near))
+    return tuple(out), gauges, [int(r["index"]) for r in near]
+
+
+def refine_points(rows: Sequence[Mapping[str, Any]], decl: Declaration, ref: Refinement
+                  ) -> list[dict[str, float]]:
+    """The refinement sample (``ref.points`` Sobol points in ``refinement_box``)."""
+    ranges, gauges, _ = refinement_box(rows, decl, ref)
+    return sobol_points(ranges, gauges, ref.points, ref.seed)
 
 
 def contact_for_gauge(gauge: float) -> str:
@@ -219,13 +298,13 @@ def score_task(task: ScoreTask) -> list[dict[str, Any]]:
     for index, point in task.points:
         t0 = time.perf_counter()
         set_link_parameters(builder.sim.P, point)
-        sweep = stability_sweep(task.config, SWEEP_KMH / 3.6, builder=builder)
+        sweep = stability_sweep(task.config, SWEEP_KMH / KMH_PER_M_S, builder=builder)
         k1y, k2y, fdy = point["ky_k1"], point["ky_k2"], point["ky_fd"]
         k_s = f_box * linear.secant_stiffness(max(k1y, k2y), k2y, fdy, task.amplitude)
         mode = sweep.critical_mode
         rows.append({
             "index": index, **point,
-            "vlin_empty_kmh": sweep.critical_speed * 3.6,
+            "vlin_empty_kmh": sweep.critical_speed * KMH_PER_M_S,
             "vlin_mode": mode.name if mode is not None else "",
             "vlin_mode_hz": mode.frequency if mode is not None else math.nan,
             "secant_n_per_m": k_s,
@@ -249,7 +328,8 @@ def linear_critical_speed(point: Mapping[str, float] | None, config: str) -> flo
     builder = LinearModelBuilder(config, over)
     if point is not None:
         set_link_parameters(builder.sim.P, point)
-    v = stability_sweep(config, SWEEP_KMH / 3.6, builder=builder).critical_speed * 3.6
+    sweep = stability_sweep(config, SWEEP_KMH / KMH_PER_M_S, builder=builder)
+    v = sweep.critical_speed * KMH_PER_M_S
     return v if math.isfinite(v) else math.inf
 
 
@@ -351,6 +431,7 @@ def suspension_variant(point: Mapping[str, float], base: str = "suspension") -> 
 
 __all__ = ["Choice", "Declaration", "LINK_PARAMS", "Range", "SWEEP_KMH", "ScoreTask",
            "Statement", "choose", "contact_for_gauge", "linear_critical_speed",
-           "load_declaration", "point_key",
+           "Refinement", "load_declaration", "load_refinement", "point_key",
+           "refine_points", "refinement_box", "sobol_points",
            "sample_points", "score_task", "scored", "set_link_parameters", "spread_sample",
            "statement_values", "suspension_variant"]

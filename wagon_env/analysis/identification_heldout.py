@@ -24,20 +24,8 @@ import numpy as np
 
 from wagon_env.analysis import identification as ident
 from wagon_env.analysis import identification_ramps as ir
-from wagon_env.analysis.identification_store import identify_store, parse_row
-
-
-def read_all(path: Path, decl: ident.Declaration) -> list[dict[str, Any]]:
-    """Every row of a study's identify.csv (numbers as floats, flags as bools); rows of
-    another model version are kept and read too (the study is the committed result)."""
-    if not path.exists():
-        raise ValueError(f"{path}: no identify.csv; run wagon-env identify --out "
-                         f"{path.parent} first")
-    by_index = {}
-    for r in identify_store(path, decl).rows().values():
-        row = parse_row(r)
-        by_index[row["index"]] = row  # the store keeps file order: the latest row wins
-    return [by_index[i] for i in sorted(by_index)]
+from wagon_env.analysis.identification_store import read_all
+from wagon_env.units import KMH_PER_M_S
 
 
 def pick_points(rows: Sequence[Mapping[str, Any]], choice: ident.Choice, n: int
@@ -117,7 +105,7 @@ def run_heldout(args: argparse.Namespace) -> int:
     fig = plot_ramps(ramps, [e[0] for e in entries], out / "identify_ramps.png")
     from wagon_env.analysis.identification_gauge import plot_gauge_sensitivity
 
-    nlin = {g: ramps[c.name].critical_speed * 3.6 for g, c in gauge_cases.items()
+    nlin = {g: ramps[c.name].critical_speed * KMH_PER_M_S for g, c in gauge_cases.items()
             if c.name in ramps}
     nlin[first["gauge"]] = report["points"][1]["measures"].get("vnlin_empty", math.nan)
     gfig = plot_gauge_sensitivity(first, decl.gauges, nlin, out / "identify_gauge.png")
@@ -200,9 +188,9 @@ def plot_ramps(ramps: Mapping[str, Any], labels: Sequence[str], path: Path) -> P
                 if not sel.any():
                     continue
                 lab = f"{'down' if marker == '+' else 'up'}: {cls}"
-                row[0].plot(r.speed[sel] * 3.6, r.ws_amp[sel] * 1e3, marker, color=col,
+                row[0].plot(r.speed[sel] * KMH_PER_M_S, r.ws_amp[sel] * 1e3, marker, color=col,
                             ms=4, ls="none", mfc="none", label=lab)
-                row[1].plot(r.speed[sel] * 3.6, r.freq[sel], marker, color=col, ms=4,
+                row[1].plot(r.speed[sel] * KMH_PER_M_S, r.freq[sel], marker, color=col, ms=4,
                             ls="none", mfc="none")
         row[0].set_ylabel(f"{label}\nws amplitude [mm]")
         row[1].set_ylabel("dominating frequency [Hz]")

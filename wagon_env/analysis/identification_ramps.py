@@ -22,6 +22,7 @@ import numpy as np
 from wagon_env.analysis.identification import contact_for_gauge, suspension_variant
 from wagon_env.analysis.limit_cycle import KMH, RampCase, RampResult, ramp_settings
 from wagon_env.analysis.validation.helpers import select
+from wagon_env.units import KMH_PER_M_S
 
 #: ramp protocol of the thesis (sec. 5 introduction) [km/h]
 VMIN_KMH, VMAX_KMH, STEP_KMH = 50.0, 160.0, 1.0
@@ -90,7 +91,7 @@ def run_cases(cases: Sequence[RampCase], folder: Path, workers: int = 2,
 
     def speed_done(i: int, v: float) -> None:
         bar.update(1)
-        bar.set_postfix_str(f"{todo[i].name} {v * 3.6:.0f} km/h")
+        bar.set_postfix_str(f"{todo[i].name} {v * KMH_PER_M_S:.0f} km/h")
 
     def finished(i: int, r: RampResult) -> None:
         r.save_csv(folder / f"{todo[i].name}.csv")

@@ -60,3 +60,14 @@ def read_rows(store: Any, keys: Mapping[str, int]) -> dict[int, dict[str, Any]]:
     return out
 
 
+def read_all(path: Path, decl: Any) -> list[dict[str, Any]]:
+    """Every row of a study's identify.csv (numbers as floats, flags as bools); rows of
+    another model version are kept and read too (the study is the committed result)."""
+    if not path.exists():
+        raise ValueError(f"{path}: no identify.csv; run wagon-env identify --out "
+                         f"{path.parent} first")
+    by_index = {}
+    for r in identify_store(path, decl).rows().values():
+        row = parse_row(r)
+        by_index[row["index"]] = row  # the store keeps file order: the latest row wins
+    return [by_index[i] for i in sorted(by_index)]
