@@ -155,3 +155,133 @@ def test_the_identification_declaration_is_no_model_input(tmp_path, monkeypatch)
     assert model_fingerprint() == fp
     wagon.write_text("b: 2\n")
     assert model_fingerprint() != fp
+
+
+def test_the_refinement_was_declared_before_its_code():
+    """git history: refinement.yaml (rule + the two modal held-out measures) is committed
+    before the refinement code (``refinement_box``) exists."""
+    decl_log = subprocess.run(["git", "log", "--format=%H", "--reverse", "--",
+                               "configs/identification/refinement.yaml"],
+                              capture_output=True, text=True, check=False)
+    code = subprocess.run(["git", "log", "--format=%H", "--reverse", "-S", "def refinement_box",
+                           "--", "wagon_env/analysis/identification.py"],
+                          capture_output=True, text=True, check=False)
+    if decl_log.returncode or not decl_log.stdout.strip() or not code.stdout.strip():
+        pytest.skip("no git history here")
+    first_decl, first_code = decl_log.stdout.split()[0], code.stdout.split()[0]
+    assert first_decl != first_code
+    assert subprocess.run(["git", "merge-base", "--is-ancestor", first_decl, first_code],
+                          check=False).returncode == 0
+
+
+def test_refinement_box_spans_the_near_points_widened_and_clipped(decl):
+    ref = ident.load_refinement()
+    near = [{**_row(index=0, gauge=1.433), "kx_k1": 7.0, "ky_k1": 30.0, "worst_error": 1.0},
+            {**_row(index=1, gauge=1.433), "kx_k1": 9.0, "ky_k1": 40.0, "worst_error": 1.9}]
+    far = {**_row(index=2), "kx_k1": 100.0, "gauge": 1.437, "worst_error": 5.0}
+    ranges, gauges, idx = ident.refinement_box([*near, far], decl, ref)
+    box = {r.name: r for r in ranges}
+    assert idx == [0, 1] and gauges == (1.433,)
+    k1 = decl.ranges[0]
+    pad = ref.widen * math.log(k1.high / k1.low)
+    assert box["kx_k1"].low == pytest.approx(max(k1.low, 7.0 * math.exp(-pad)))
+    assert box["kx_k1"].high == pytest.approx(9.0 * math.exp(pad))
+    assert box["ky_k1"].low < 30.0 and box["ky_k1"].high > 40.0
+    for r, d in zip(ranges, decl.ranges, strict=True):  # never outside the declared space
+        assert d.low <= r.low < r.high <= d.high
+    pts = ident.sobol_points(ranges, gauges, 16, ref.seed)
+    assert all(box["kx_k1"].low <= p["kx_k1"] <= box["kx_k1"].high for p in pts)
+    assert {p["gauge"] for p in pts} == {1.433}
+    with pytest.raises(ValueError, match="nothing to refine"):
+        ident.refinement_box([far], decl, ref)
+
+
+def test_the_refinement_keeps_every_calibration_band(decl):
+    """The refinement declaration changes the sample, never a band: it holds no
+    calibration entry, and its held-out entries replace the loose ones by id."""
+    from wagon_env.yaml_load import read_yaml
+
+    raw = read_yaml(ident.load_refinement().path)
+    assert "calibration" not in raw
+    merged = ir.merged_held_out(decl.held_out, ident.load_refinement().held_out)
+    by = {h["id"]: h for h in merged}
+    assert by["lower_sway_73_78"]["band"] == [80.0, 100.0]
+    assert ir.held_out_bands(merged)["rigid_in_phase"] == ((0.0, 45.0), (90.0, 180.0))
+    assert len(merged) == len(decl.held_out)
+
+
+def _phased(speeds, y2, yc, psi, phi, attractor="carbody"):
+    """A synthetic ramp whose first harmonics are the complex amplitudes given (leading
+    wheelset 4 mm, phase 0)."""
+    r = ramp("x", speeds, 4.0, 2.3)
+    n = len(r)
+
+    def put(amp, ph, z):
+        r.phases[amp] = np.full(n, abs(z))
+        if ph:
+            r.phases[ph] = np.full(n, np.angle(z))
+    r.phases["ws_h1"] = np.full(n, 4e-3)
+    put("ws_h1_trailing", "ws_phase_trailing", y2)
+    put("cb_y_h1", "cb_y_phase", yc)
+    put("cb_yaw_h1", "cb_yaw_phase", psi)
+    put("cb_roll_h1", "cb_roll_phase", phi)
+    r.attractor = [attractor] * n
+    return r
+
+
+def test_lower_sway_needs_sway_over_yaw_a_roll_centre_above_the_cog_and_phase():
+    a = 2.25
+    speeds = [73.0, 74.0, 75.0, 78.0, 90.0]
+    # lateral 3 mm in phase with the wheelsets, roll in phase with it: the displacement
+    # y_c - z phi vanishes at z = 3e-3 / 1e-3 = 3 m above the CoG
+    low = _phased(speeds, 4e-3, 3e-3, 0.1e-3, 1e-3)
+    m = ir.sway_modes(low, a)
+    assert m["z_rc"] == pytest.approx(3.0) and list(m["mode"]) == ["lower sway"] * 5
+    assert ir.lower_sway_share(low, a) == 100.0
+    upper = _phased(speeds, 4e-3, 3e-3, 0.1e-3, -1e-3)  # roll against: centre 3 m below
+    assert set(ir.sway_modes(upper, a)["mode"]) == {"upper sway"}
+    assert ir.lower_sway_share(upper, a) == 0.0
+    yaw = _phased(speeds, -4e-3, 0.5e-3, 1e-3, 1e-3)  # a |psi| = 2.25 mm > 0.5 mm
+    assert set(ir.sway_modes(yaw, a)["mode"]) == {"yaw"}
+    quiet = _phased(speeds, 4e-3, 3e-3, 0.1e-3, 1e-3, attractor="none")
+    assert math.isnan(ir.lower_sway_share(quiet, a))
+
+
+def test_wheelset_phase_is_the_median_over_the_oscillating_speeds():
+    r = _phased([100.0, 110.0, 120.0], 4e-3 * np.exp(2.5j), 1e-3, 1e-3, 1e-3)
+    assert ir.wheelset_phase_deg(r) == pytest.approx(np.degrees(2.5))
+    r.attractor = ["none"] * 3
+    assert math.isnan(ir.wheelset_phase_deg(r))
+    bands = {"rigid_in_phase": ((0.0, 45.0), (90.0, 180.0))}
+    assert ir.verdicts({"rigid_in_phase": (20.0, 150.0)}, bands)["rigid_in_phase"]
+    assert not ir.verdicts({"rigid_in_phase": (20.0, 60.0)}, bands)["rigid_in_phase"]
+    assert not ir.verdicts({"rigid_in_phase": (math.nan, 150.0)}, bands)["rigid_in_phase"]
+
+
+def test_harmonic_recovers_amplitude_and_phase_of_a_window_of_non_whole_periods():
+    from wagon_env.analysis.signals import harmonic
+
+    fs, f = 200.0, 2.37
+    t = np.arange(int(3.3 * fs)) / fs
+    x = 0.004 * np.cos(2 * np.pi * f * t + 0.7) + 0.001
+    h = harmonic(x, fs, f)
+    assert abs(h) == pytest.approx(0.004, rel=1e-9) and np.angle(h) == pytest.approx(0.7)
+    assert math.isnan(abs(harmonic(x, fs, math.nan)))
+
+
+def test_ramp_csv_keeps_the_phases_and_reads_older_files_as_nan():
+    from wagon_env.analysis.limit_cycle import PHASES, RampResult
+
+    r = _phased([80.0, 90.0], 4e-3 * np.exp(0.3j), 1e-3, 1e-3, 1e-3)
+    back = RampResult.from_csv(r.to_csv())
+    assert np.allclose(back.phases["ws_phase_trailing"], 0.3, atol=1e-5)
+    old = "\n".join(line for line in r.to_csv().splitlines())
+    head, *rest = [x for x in old.splitlines() if not x.startswith("#")]
+    cols = head.split(",")
+    keep = [i for i, c in enumerate(cols) if not c.endswith(("_deg", "_mrad", "h1_mm",
+                                                             "h1_trailing_mm"))]
+    lines = [",".join(c for i, c in enumerate(row.split(",")) if i in keep)
+             for row in [head, *rest]]
+    older = RampResult.from_csv("\n".join(lines))
+    assert set(older.phases) == set(PHASES)
+    assert all(np.isnan(v).all() for v in older.phases.values())

@@ -305,7 +305,16 @@ entries:
       arcs. Checked for issue 23: the tool library's public corpora (docs, pages, code;
       queries "BV50 50E3", "EN 13674-1 50E3 head radii", "SJ50 BV50 Trafikverket") hold the
       EN 13674-1 catalogue entries but no profile drawing or table naming BV50 = 50E3 or the
-      arc end points, so neither is confirmed from a public source here. The model's lambda_e
-      at 3 mm is 0.158 at 1435 mm against the thesis' 0.12 (target lambda_e_3mm).
+      arc end points, so neither is confirmed from a public source here. Searched again
+      (2026-12-23, `search` tool, corpora code and pages, queries "BV50 rail profile",
+      "50E3 rail head radius 300 80 13", "UIC 50 rail"): no BV50 drawing and no 50E3 head
+      radii. Found only a vendor page listing "U.I.C.50" with head width 70 mm, height
+      152 mm, foot 125 mm, web 15 mm, 50.46 kg/m (railroad-fastener.com, "What does UIC
+      stand for in rail?"; no head radii; the constructed 50E3 head is 70.0 mm wide 14 mm
+      below its crown) and
+      the Australian AS 1085 50 kg rail's drawing (R300 crown, specialisedforce.com.au
+      catalogue p. 312), another section. The correspondence and the radii stay unconfirmed.
+      The model's lambda_e at 3 mm is 0.158 at 1435 mm against the thesis' 0.12 (target
+      lambda_e_3mm).
     range: null
     status: estimate

@@ -47,9 +47,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="held-out stage: read the finished identify.csv (no scoring) and "
                              "run the thesis' ramps at the chosen point, a spread sample of "
                              "the consistent set and today's default")
-    parser.add_argument("--spread", type=int, default=5,
+    parser.add_argument("--spread", type=int, default=None,
                         help="points of the consistent set with ramps (--heldout; the "
-                             "chosen point is one of them)")
+                             "chosen point is one of them; default: the refinement "
+                             "declaration's heldout_points, else 5)")
     parser.add_argument("--refine", action="store_true",
                         help="refinement stage: keep the finished first sample of --out/"
                              "identify.csv as it is and score the second Sobol sample of "

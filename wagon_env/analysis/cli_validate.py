@@ -15,12 +15,14 @@ sweeps take seconds to minutes and are always recomputed. Figures go to
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import time
 from pathlib import Path
 
 from wagon_env.analysis.limit_cycle import ConvergenceCriterion
 from wagon_env.analysis.validation.targets_ontrack import SEEDS as V_SEEDS
+from wagon_env.units import KMH_PER_M_S
 
 #: speeds of the linear stability sweeps of the report [km/h] (the model accepts <= 400)
 STABILITY_SPEEDS_KMH = [float(v) for v in range(20, 401, 5)]
@@ -92,10 +94,10 @@ def run(args: argparse.Namespace) -> int:
     ontrack, ontrack_res = run_ontrack_seeds((1,) if quick else V_SEEDS)
     dt_rows = dt_rms_rows(duration=2.0 if quick else 8.0)
     speeds = STABILITY_SPEEDS_KMH[::4] if quick else STABILITY_SPEEDS_KMH
-    sweeps = {c: stability_sweep(c, [v / 3.6 for v in speeds]) for c in ("kbps_empty",
+    sweeps = {c: stability_sweep(c, [v / KMH_PER_M_S for v in speeds]) for c in ("kbps_empty",
                                                                          "kbps_laden")}
     stability = {c: s.critical_speed for c, s in sweeps.items()}
-    stability["vmax"] = speeds[-1] / 3.6
+    stability["vmax"] = speeds[-1] / KMH_PER_M_S
     hints: dict[str, str] = {}
     facts = [V.contact_facts(c) for c in V.conicity_combinations()]
     empty_hc = [ramps[n] for n in V.with_twins(["empty_hc_down"], ramps) if n in ramps]
@@ -141,8 +143,11 @@ def run(args: argparse.Namespace) -> int:
         E.plot_existence(scan_rows, vdir / "existence_laden.png")
 
     # ------------------------------------------------------------ report
+    held = out / "identification" / "identify_heldout.json"
+    heldout = json.loads(held.read_text(encoding="utf-8")) if held.is_file() else None
     text = report(targets, ramps, curves, ontrack, dt_rows, step, quick,
-                  model_fingerprint(), time.perf_counter() - t0, scan_rows, stats, sweeps)
+                  model_fingerprint(), time.perf_counter() - t0, scan_rows, stats, sweeps,
+                  heldout)
     atomic_write_text(out / "VALIDATION.md", text)
     atomic_write_text(vdir / "targets.csv", targets_csv(targets))
     from wagon_env.analysis.validation.targets import tally

@@ -25,6 +25,7 @@ import numpy as np
 from wagon_env.analysis import identification as ident
 from wagon_env.analysis import identification_ramps as ir
 from wagon_env.analysis.identification_store import read_all
+from wagon_env.analysis.validation.report import cell_text, identification_section
 from wagon_env.units import KMH_PER_M_S
 
 
@@ -65,12 +66,16 @@ def run_heldout(args: argparse.Namespace) -> int:
     if not rows:
         raise ValueError(f"{out / 'identify.csv'} holds no rows")
     choice = ident.choose(rows, decl)
-    picked, how = pick_points(rows, choice, max(1, args.spread))
+    ref = _refinement(args)
+    held_out = decl.held_out if ref is None else ir.merged_held_out(decl.held_out,
+                                                                    ref.held_out)
+    n = args.spread if args.spread is not None else (ref.heldout_points if ref else 5)
+    picked, how = pick_points(rows, choice, max(1, n))
     by = {int(r["index"]): r for r in rows}
     labels = {i: ("chosen" if i == choice.chosen else f"p{i}") for i in picked}
     cases = ir.point_cases(ir.DEFAULT_POINT, None, out, laden=True)
     for i in picked:
-        cases += ir.point_cases(labels[i], _point(by[i]), out, laden=i == picked[0])
+        cases += ir.point_cases(labels[i], _point(by[i]), out, laden=True)
     first = _point(by[picked[0]])
     gauge_cases = {g: ir.point_cases(f"gauge{round(g * 1e3)}", {**first, "gauge": g}, out)[0]
                    for g in decl.gauges if g != first["gauge"]}
@@ -78,8 +83,11 @@ def run_heldout(args: argparse.Namespace) -> int:
     workers = args.workers or 2
     ramps = ir.run_cases(cases, out / "ramps", workers=workers,
                          progress=not args.no_progress)
-    bands = ir.held_out_bands(decl.held_out)
-    report: dict[str, Any] = {"declaration": str(decl.path), "picked": how,
+    bands = ir.held_out_bands(held_out)
+    report: dict[str, Any] = {"declaration": str(decl.path),
+                              "refinement": None if ref is None else str(ref.path),
+                              "first_sample": decl.points, "scored": len(rows),
+                              "picked": how,
                               "chosen": choice.chosen, "consistent": len(choice.consistent),
                               "points": []}
     entries = [(ir.DEFAULT_POINT, None)] + [(labels[i], by[i]) for i in picked]
@@ -90,7 +98,7 @@ def run_heldout(args: argparse.Namespace) -> int:
                    else float(row["vlin_empty_kmh"]) if math.isfinite(row["vlin_empty_kmh"])
                    else math.inf)
         m = ir.measures(ramps, label, gauge, v_empty)
-        if f"{label}_laden_down" in ramps:  # the chosen point and the default: laden too
+        if f"{label}_laden_down" in ramps:
             m["vlin_laden"] = ident.linear_critical_speed(point, "kbps_laden")
             m.update(ir.curving_measures(point, out))
         v = ir.verdicts(m, bands)
@@ -99,10 +107,16 @@ def run_heldout(args: argparse.Namespace) -> int:
             "label": label, "index": None if row is None else int(row["index"]),
             "parameters": point, "consistent": None if row is None else bool(row["consistent"]),
             "measures": m, "verdicts": v, "met": sum(judged), "judged": len(judged)})
+    report["ranges"] = prediction_bands(report, bands)
+    report["calibration"] = calibration_ranges(rows, choice, decl)
     atomic_write_text(out / "identify_heldout.json",
                       json.dumps(report, indent=2, default=_json_default))
     atomic_write_text(out / "identify_heldout.md", markdown(report, bands))
     fig = plot_ramps(ramps, [e[0] for e in entries], out / "identify_ramps.png")
+    from wagon_env.analysis.identification_modes import plot_modes
+
+    mfig = plot_modes(ramps, [e[0] for e in entries], out / "identify_modes.png")
+    print(f"wrote {mfig}")
     from wagon_env.analysis.identification_gauge import plot_gauge_sensitivity
 
     nlin = {g: ramps[c.name].critical_speed * KMH_PER_M_S for g, c in gauge_cases.items()
@@ -119,24 +133,83 @@ def run_heldout(args: argparse.Namespace) -> int:
     return 0
 
 
+def _refinement(args: argparse.Namespace) -> ident.Refinement | None:
+    """The refinement declaration (its held-out measures), None where there is none."""
+    path = getattr(args, "refinement", None)
+    try:
+        return ident.load_refinement(path)
+    except FileNotFoundError:
+        if path is not None:
+            raise
+        return None
+
+
+def _finite(v: Any) -> list[float]:
+    xs = v if isinstance(v, tuple | list) else [v]
+    return [float(x) for x in xs if isinstance(x, int | float) and not isinstance(x, bool)
+            and math.isfinite(float(x))]
+
+
+def prediction_bands(report: Mapping[str, Any], bands: Mapping[str, Any]
+                     ) -> dict[str, dict[str, Any]]:
+    """Per held-out measure: the value at the chosen point (the first point after today's
+    default), the [min, max] over the consistent points with ramps (a range measure: over
+    both its ends; a two-measure statement: per measure), how many of them meet it, and
+    today's default."""
+    pts = report["points"]
+    default = pts[0]
+    chosen = pts[1] if len(pts) > 1 else None
+    members = [p for p in pts[1:] if p.get("consistent")]
+    out: dict[str, dict[str, Any]] = {}
+    for k in [*bands, *ir.HELD_OUT_FLAGS]:
+        if k == "up_ramp_zero_kept":
+            continue
+        vals = [p["measures"].get(k) for p in members]
+        entry: dict[str, Any] = {
+            "band": bands.get(k), "default": default["measures"].get(k),
+            "default_met": default["verdicts"].get(k),
+            "chosen": None if chosen is None else chosen["measures"].get(k),
+            "chosen_met": None if chosen is None else chosen["verdicts"].get(k),
+            "members": len(members),
+            "met": sum(bool(p["verdicts"].get(k)) for p in members),
+            "judged": sum(p["verdicts"].get(k) is not None for p in members)}
+        if k in ir.HELD_OUT_FLAGS:
+            entry["range"] = None
+        elif isinstance(bands.get(k), tuple) and isinstance(bands[k][0], tuple):
+            per = [[_finite(v[j]) if isinstance(v, tuple | list) else [] for v in vals]
+                   for j in range(len(bands[k]))]
+            entry["range"] = [_span([x for xs in col for x in xs]) for col in per]
+        else:
+            entry["range"] = _span([x for v in vals for x in _finite(v)])
+        out[k] = entry
+    return out
+
+
+def calibration_ranges(rows: Sequence[Mapping[str, Any]], choice: ident.Choice,
+                       decl: ident.Declaration) -> dict[str, dict[str, Any]]:
+    """Per calibration statement: band, value at the chosen point and [min, max] over the
+    whole consistent set (scored for every point; no ramps needed)."""
+    by = {int(r["index"]): r for r in rows}
+    members = [by[i] for i in choice.consistent]
+    out = {}
+    for st in decl.calibration:
+        vals = [float(r[f"{st.id}_value"]) for r in members]
+        out[st.id] = {"band": [st.low, st.high], "unit": st.unit, "target": st.value,
+                      "chosen": (None if choice.chosen is None
+                                 else float(by[choice.chosen][f"{st.id}_value"])),
+                      "range": _span([v for v in vals if math.isfinite(v)]),
+                      "members": len(members)}
+    return out
+
+
+def _span(xs: Sequence[float]) -> list[float] | None:
+    return [min(xs), max(xs)] if xs else None
+
+
 def _json_default(x: Any) -> Any:
     if isinstance(x, np.generic):
         return x.item()
     return str(x)
-
-
-def _fmt(v: Any) -> str:
-    if v is None:
-        return "-"
-    if isinstance(v, bool):
-        return "yes" if v else "no"
-    if isinstance(v, tuple | list):
-        return "-".join(_fmt(x) for x in v)
-    if isinstance(v, float):
-        if v == math.inf:
-            return "stable to 300"
-        return "-" if not math.isfinite(v) else f"{v:.3g}"
-    return str(v).replace("|", "\\|")  # a markdown table cell
 
 
 def markdown(report: Mapping[str, Any], bands: Mapping[str, tuple[float, float]]) -> str:
@@ -152,16 +225,18 @@ def markdown(report: Mapping[str, Any], bands: Mapping[str, tuple[float, float]]
         for p in pts:
             v, ok = p["measures"].get(k), p["verdicts"].get(k)
             mark = "" if ok is None else (" (met)" if ok else " (**not met**)")
-            cells.append(_fmt(v) + mark)
+            cells.append(cell_text(v) + mark)
         band = bands.get(k)
-        lines.append(f"| {k} | {_fmt(band) if band else 'flag'} | " + " | ".join(cells) + " |")
+        lines.append(f"| {k} | {cell_text(band) if band else 'flag'} | " + " | ".join(cells) + " |")
     for k in ("down_sequence", "up_sequence", "laden_sequence", "vlin_empty", "vlin_laden",
               "up_ramp_zero_kept", "lambda_e_1mm", "curve_q_outer_text",
               "curve_mu_direction_text", "curve_ediss_text"):
         lines.append(f"| {k} (diagnostic) | - | "
-                     + " | ".join(_fmt(p["measures"].get(k)) for p in pts) + " |")
+                     + " | ".join(cell_text(p["measures"].get(k)) for p in pts) + " |")
     lines.append("| **held-out met** | | " + " | ".join(
         f"**{p['met']} of {p['judged']}**" for p in pts) + " |")
+    if "ranges" in report:
+        lines += ["", *identification_section(report)]
     return "\n".join(lines) + "\n"
 
 

@@ -49,9 +49,17 @@ def point_overrides(point: Mapping[str, float] | None, folder: Path) -> dict[str
             "contact.combination": contact_for_gauge(float(point["gauge"]))}
 
 
+#: the rigid-carbody twin of the laden down-ramp (sec. 5.4; configs/identification/
+#: refinement.yaml, rigid_in_phase: only the carbody is made rigid)
+RIGID = {"carbody.flexible": False}
+#: speeds of the lower-sway statement [km/h] (sec. 5.1: "between 73 and 78 km/h")
+LOWER_SWAY_KMH = (73.0, 78.0)
+
+
 def point_cases(label: str, point: Mapping[str, float] | None, folder: Path,
                 laden: bool = False) -> list[RampCase]:
-    """The ramps of one point: empty down from 160 and up from 50 km/h (+ laden down)."""
+    """The ramps of one point: empty down from 160 and up from 50 km/h (+ laden down with
+    the flexible and the rigid carbody)."""
     over = point_overrides(point, folder / "suspension")
     down = ramp_settings("down", VMIN_KMH, VMAX_KMH, STEP_KMH)
     up = ramp_settings("up", VMIN_KMH, VMAX_KMH, STEP_KMH)
@@ -60,6 +68,8 @@ def point_cases(label: str, point: Mapping[str, float] | None, folder: Path,
     if laden:
         cases.append(RampCase(f"{label}_laden_down", "kbps_laden", over, "down",
                               "tangent_kick", down))
+        cases.append(RampCase(f"{label}_laden_rigid_down", "kbps_laden", {**over, **RIGID},
+                              "down", "tangent_kick", down))
     return cases
 
 
@@ -173,6 +183,7 @@ def measures(ramps: Mapping[str, RampResult], label: str, gauge: float,
             m["carbody_top_kmh"] = float(v.max())
         cfg = load_config("kbps_empty")
         a, r0 = float(cfg["geometry"]["semi_wheelbase"]), float(cfg["geometry"]["wheel_radius"])
+        m["lower_sway_73_78"] = lower_sway_share(down, a)
         _, _, q = klingel_ratios(down, lam, a, r0)
         m["klingel_empty"] = float(np.mean(q)) * 100 if q.size else math.nan
     up = ramps.get(f"{label}_empty_up")
@@ -193,7 +204,72 @@ def measures(ramps: Mapping[str, RampResult], label: str, gauge: float,
         m["klingel_laden"] = float(np.mean(q)) * 100 if q.size else math.nan
         m["laden_no_flange"] = not laden.where("flange").any()
         m["laden_sequence"] = " > ".join(runs(laden.attractor))
+    rigid = ramps.get(f"{label}_laden_rigid_down")
+    if laden is not None and rigid is not None:
+        m["rigid_in_phase"] = (wheelset_phase_deg(rigid), wheelset_phase_deg(laden))
     return m
+
+
+def _oscillating(r: RampResult) -> np.ndarray:
+    return np.array([c not in ("none", "failed") for c in r.attractor], dtype=bool)
+
+
+def _h1(r: RampResult, amp: str, phase: str | None) -> np.ndarray:
+    """Complex first harmonic per speed (phase relative to the leading wheelset)."""
+    a = r.phases[amp]
+    return a * np.exp(1j * r.phases[phase]) if phase else a.astype(complex)
+
+
+def sway_modes(r: RampResult, semi_wheelbase: float) -> dict[str, np.ndarray]:
+    """Per speed of ``r``: the carbody's modal content in its limit cycle
+    (configs/identification/refinement.yaml, lower_sway_73_78): sway over yaw |Yc| / (a
+    |Psi|), the roll centre's height above the carbody mass centre z_rc = Re(Yc conj(Phi))
+    / |Phi|^2 [m] (lateral displacement at height z: y_c - z phi), the phase of the carbody
+    lateral displacement against the wheelsets' mean arg(Yc / (Y1 + Y2)) [rad], and the
+    mode: 'lower sway', 'upper sway', 'yaw' or '' (no oscillation);
+    'lower sway, against the wheelsets' when its lateral phase is not the wheelsets'."""
+    y1 = _h1(r, "ws_h1", None)
+    y2 = _h1(r, "ws_h1_trailing", "ws_phase_trailing")
+    yc = _h1(r, "cb_y_h1", "cb_y_phase")
+    psi = _h1(r, "cb_yaw_h1", "cb_yaw_phase")
+    phi = _h1(r, "cb_roll_h1", "cb_roll_phase")
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.abs(yc) / (semi_wheelbase * np.abs(psi))
+        z_rc = np.real(yc * np.conj(phi)) / np.abs(phi) ** 2
+        phase = np.angle(yc / (y1 + y2))
+    osc = _oscillating(r) & np.isfinite(ratio) & np.isfinite(z_rc)
+    mode = np.array([_mode(o, q, z, p) for o, q, z, p in zip(osc, ratio, z_rc, phase,
+                                                             strict=True)])
+    return {"sway_over_yaw": ratio, "z_rc": z_rc, "cb_phase": phase, "mode": mode}
+
+
+def _mode(oscillating: bool, sway_over_yaw: float, z_rc: float, phase: float) -> str:
+    if not oscillating:
+        return ""
+    if not sway_over_yaw > 1.0:
+        return "yaw"
+    if z_rc <= 0.0:
+        return "upper sway"
+    return "lower sway" if abs(phase) < math.pi / 2 else "lower sway, against the wheelsets"
+
+
+def lower_sway_share(r: RampResult, semi_wheelbase: float,
+                     window_kmh: tuple[float, float] = LOWER_SWAY_KMH) -> float:
+    """Share [%] of the oscillating speeds of ``window_kmh`` whose carbody motion is lower
+    sway (``sway_modes``); NaN when none oscillates there."""
+    v = np.round(r.speed / KMH, 3)
+    sel = (v >= window_kmh[0]) & (v <= window_kmh[1]) & _oscillating(r)
+    if not sel.any():
+        return math.nan
+    return 100.0 * float(np.mean(sway_modes(r, semi_wheelbase)["mode"][sel] == "lower sway"))
+
+
+def wheelset_phase_deg(r: RampResult) -> float:
+    """Median over the oscillating speeds of |arg(Y2 / Y1)| [deg], the phase between the
+    trailing and the leading wheelset's lateral displacement; NaN without oscillation."""
+    ph = np.abs(r.phases["ws_phase_trailing"][_oscillating(r)])
+    ph = ph[np.isfinite(ph)]
+    return float(np.degrees(np.median(ph))) if ph.size else math.nan
 
 
 def _is_thesis_sequence(seq: Sequence[str]) -> bool:
@@ -232,14 +308,27 @@ def curving_measures(point: Mapping[str, float] | None, folder: Path) -> dict[st
     return m
 
 
-def held_out_bands(held_out: Sequence[Mapping[str, Any]]) -> dict[str, tuple[float, float]]:
-    """Declared numeric bands of the held-out statements (id -> (low, high))."""
-    out = {}
+def held_out_bands(held_out: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
+    """Declared numeric bands of the held-out statements (id -> (low, high)); a statement
+    of two measures (rigid_in_phase) -> ((low, high), (low, high)) of its two bands."""
+    out: dict[str, Any] = {}
     for h in held_out:
         band = h.get("band")
         if isinstance(band, list) and len(band) == 2:
             out[str(h["id"])] = (float(band[0]), float(band[1]))
+        elif "band_rigid" in h and "band_flexible" in h:
+            out[str(h["id"])] = tuple((float(b[0]), float(b[1]))
+                                      for b in (h["band_rigid"], h["band_flexible"]))
     return out
+
+
+def merged_held_out(held_out: Sequence[Mapping[str, Any]],
+                    later: Sequence[Mapping[str, Any]]) -> list[Mapping[str, Any]]:
+    """The held-out declarations with ``later`` entries (refinement.yaml) replacing those
+    of the same id and adding new ones."""
+    by = {str(h["id"]): h for h in later}
+    out = [by.pop(str(h["id"]), h) for h in held_out]
+    return out + list(by.values())
 
 
 def verdicts(m: Mapping[str, Any], bands: Mapping[str, tuple[float, float]]
@@ -248,10 +337,15 @@ def verdicts(m: Mapping[str, Any], bands: Mapping[str, tuple[float, float]]
     measure is met when both its ends lie inside the band. ``up_ramp_zero_kept`` repeats
     the calibration statement vlin_empty and is not judged."""
     out: dict[str, bool | None] = {}
-    for k, (lo, hi) in bands.items():
+    for k, band in bands.items():
         if k == "up_ramp_zero_kept":
             continue
         v = m.get(k)
+        if v is not None and isinstance(band[0], tuple):  # one band per measure
+            out[k] = all(math.isfinite(x) and lo <= x <= hi
+                         for x, (lo, hi) in zip(v, band, strict=True))
+            continue
+        lo, hi = band if not isinstance(band[0], tuple) else (math.nan, math.nan)
         if v is None:
             out[k] = None
         elif isinstance(v, tuple):

@@ -34,6 +34,7 @@ from wagon_env.analysis.signals import (
     PERCENTILE,
     dominant_frequency,
     half_peak_to_peak,
+    harmonic,
     outward_percentile,
 )
 from wagon_env.config import config_roots
@@ -178,6 +179,22 @@ COLUMNS: list[tuple[str, str, float]] = [  # (attribute, CSV header, factor SI -
     ("flange_share", "flange_share", 1.0),
     ("t_sim", "t_sim_s", 1.0),
 ]
+#: the limit cycle's first harmonics at the leading wheelset's dominating frequency ws_freq
+#: (``signals.harmonic``): amplitudes, and phases relative to the leading wheelset's
+#: lateral displacement (radians inside, degrees in the CSV); NaN without an oscillation.
+#: Optional in a CSV (ramps written before they existed read as NaN).
+PHASE_COLUMNS: list[tuple[str, str, float]] = [
+    ("ws_h1", "ws_h1_mm", 1e3),
+    ("ws_h1_trailing", "ws_h1_trailing_mm", 1e3),
+    ("ws_phase_trailing", "ws_phase_trailing_deg", 180.0 / math.pi),
+    ("cb_y_h1", "cb_y_h1_mm", 1e3),
+    ("cb_y_phase", "cb_y_phase_deg", 180.0 / math.pi),
+    ("cb_yaw_h1", "cb_yaw_h1_mrad", 1e3),
+    ("cb_yaw_phase", "cb_yaw_phase_deg", 180.0 / math.pi),
+    ("cb_roll_h1", "cb_roll_h1_mrad", 1e3),
+    ("cb_roll_phase", "cb_roll_phase_deg", 180.0 / math.pi),
+]
+PHASES = tuple(a for a, _, _ in PHASE_COLUMNS)
 
 
 @dataclass
@@ -203,8 +220,11 @@ class RampResult:
     failure: str = ""
     key: str = ""
     wall_time: float = 0.0
+    phases: dict[str, np.ndarray] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
+        nan = np.full(self.speed.shape, math.nan)
+        self.phases = {k: np.asarray(self.phases.get(k, nan), dtype=float) for k in PHASES}
         if not self.attractor:
             self.reclassify()
 
@@ -234,9 +254,11 @@ class RampResult:
                 "overrides": self.overrides, "key": self.key, "failure": self.failure,
                 "wall_time": round(self.wall_time, 2), "percentile": PERCENTILE}
         buf.write("# meta: " + json.dumps(meta, sort_keys=True) + "\n")
-        buf.write(",".join([h for _, h, _ in COLUMNS] + ["status", "attractor"]) + "\n")
+        heads = [h for _, h, _ in COLUMNS + PHASE_COLUMNS]
+        buf.write(",".join(heads + ["status", "attractor"]) + "\n")
         for i in range(len(self)):
             vals = [f"{getattr(self, a)[i] * f:.6g}" for a, _, f in COLUMNS]
+            vals += [f"{self.phases[a][i] * f:.6g}" for a, _, f in PHASE_COLUMNS]
             buf.write(",".join(vals + [self.status[i], self.attractor[i]]) + "\n")
         return buf.getvalue()
 
@@ -267,7 +289,9 @@ class RampResult:
             if head not in cols:
                 raise ValueError(f"ramp CSV lacks column {head!r}")
             arrays[attr] = np.array([float(r[cols[head]]) for r in rows]) / fac
-        return cls(name=meta.get("name", "?"), direction=meta.get("direction", "?"),
+        phases = {attr: np.array([float(r[cols[head]]) for r in rows]) / fac
+                  for attr, head, fac in PHASE_COLUMNS if head in cols}
+        return cls(phases=phases, name=meta.get("name", "?"), direction=meta.get("direction", "?"),
                    config=meta.get("config", "?"), overrides=meta.get("overrides", {}),
                    status=[r[cols["status"]] for r in rows],
                    attractor=[r[cols["attractor"]] for r in rows],
@@ -294,6 +318,24 @@ class SpeedPoint:
     flange_share: float
     t_sim: float
     status: str
+    phases: dict[str, float] = field(default_factory=dict)
+
+
+def limit_cycle_phases(rows: Any, fs: float, freq: float) -> dict[str, float]:
+    """First harmonics at ``freq`` [Hz] of the wheelsets' and the carbody's lateral motion
+    (``PHASE_COLUMNS``): amplitudes and phases relative to the leading wheelset."""
+    ws_y = rows["ws_y"]
+    ref = harmonic(ws_y[:, 0], fs, freq)
+    out = {"ws_h1": abs(ref)}
+    for name, x in (("ws", ws_y[:, 1]), ("cb_y", rows["cb_y"]), ("cb_yaw", rows["cb_yaw"]),
+                    ("cb_roll", rows["cb_roll"])):
+        h = harmonic(np.ravel(x), fs, freq)
+        amp = "ws_h1_trailing" if name == "ws" else f"{name}_h1"
+        out[amp] = abs(h)
+        ok = abs(ref) > 0.0 and math.isfinite(abs(h))
+        out["ws_phase_trailing" if name == "ws" else f"{name}_phase"] = (
+            float(np.angle(h / ref)) if ok else math.nan)
+    return {k: float(v) for k, v in out.items()}
 
 
 def measure_window(rows: Any, speed: float, fs: float, t_sim: float, status: str) -> SpeedPoint:
@@ -306,13 +348,14 @@ def measure_window(rows: Any, speed: float, fs: float, t_sim: float, status: str
     share = float(np.mean(in_flange)) if in_flange.size else 0.0
     acc_amp = half_peak_to_peak(acc[:, 0])
     ws_amp = half_peak_to_peak(ws_y[:, 0])
+    ws_freq = dominant_frequency(ws_y[:, 0], fs) if ws_amp > FREQ_MIN_WS else math.nan
     return SpeedPoint(
         speed=speed, ws_amp=ws_amp, ws_amp_trailing=half_peak_to_peak(ws_y[:, 1]),
         acc_amp=acc_amp, acc_amp_trailing=half_peak_to_peak(acc[:, 1]),
         y11r=outward_percentile(y_out),
         freq=dominant_frequency(acc[:, 0], fs) if acc_amp > FREQ_MIN_ACC else math.nan,
-        ws_freq=dominant_frequency(ws_y[:, 0], fs) if ws_amp > FREQ_MIN_WS else math.nan,
-        flange_share=share, t_sim=t_sim, status=status)
+        ws_freq=ws_freq, flange_share=share, t_sim=t_sim, status=status,
+        phases=limit_cycle_phases(rows, fs, ws_freq))
 
 
 def _take_record(sim: Any) -> Any:
@@ -443,8 +486,11 @@ def run_ramp(case: RampCase, progress: Callable[[float], None] | None = None) ->
             progress(float(v))
     arr = {k: np.array([getattr(p, k) for p in points], dtype=float)
            for k, _, _ in COLUMNS}
+    phases = {k: np.array([p.phases.get(k, math.nan) for p in points], dtype=float)
+              for k in PHASES}
     return RampResult(name=case.name, direction=case.direction, config=case.config,
                       overrides=dict(case.overrides), status=[p.status for p in points],
+                      phases=phases,
                       failure=failure, key=case_key(case),
                       wall_time=time.perf_counter() - t0, **arr)
 

@@ -104,3 +104,17 @@ def welch_dominant_frequency(x: np.ndarray, fs: float, band: tuple[float, float]
         if den < 0.0:
             delta = max(-0.5, min(0.5, 0.5 * (a - c) / den))
     return float(f[k] + delta * (f[1] - f[0]))
+
+
+def harmonic(x: np.ndarray, fs: float, freq: float) -> complex:
+    """Complex amplitude A e^{i phi} of the ``freq`` Hz component of ``x`` (sampled at ``fs``
+    Hz): least-squares fit of ``c + a cos(wt) + b sin(wt)``, so that x ~ Re(A e^{iwt}) with
+    A = a - i b. Used for the phase between signals of one limit cycle (the window need not
+    hold whole periods). NaN for a non-finite frequency or signal, or fewer than 8 samples."""
+    x = np.asarray(x, dtype=float)
+    if not (math.isfinite(freq) and freq > 0.0) or x.size < 8 or not np.all(np.isfinite(x)):
+        return complex(math.nan, math.nan)
+    w = 2.0 * math.pi * freq * np.arange(x.size) / fs
+    basis = np.column_stack([np.ones_like(w), np.cos(w), np.sin(w)])
+    (_, a, b), *_ = np.linalg.lstsq(basis, x, rcond=None)
+    return complex(a, -b)

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import datetime as _dt
 import math
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -51,32 +52,109 @@ def _md(s: str) -> str:
     return s.replace("|", "\\|")
 
 
-#: issue 23: the identification of the link suspension, its calibration set and its held-out
-#: statements on the thesis' own ramp protocol (docs/identification/README.md)
-IDENTIFICATION_SECTION = [
-    "> **Identification of the link suspension (issue 23).** The calibration set (Table 4 as "
-    "given, the 0.53 MN/m secant stiffness, the 2.8 Hz yaw eigenfrequency, the zero attractor "
-    "'up to around 100 km/h') is declared in `configs/identification/calibration.yaml` "
-    "(commit 49ceb22) and used by `wagon-env identify`; statements in it are calibration, "
-    "never validation. On the thesis' protocol (down from 160 km/h, up from 50 km/h, 1 km/h; "
-    "no 140 km/h ramp) the held-out statements are met **6 of 19** by today's default and "
-    "**5 of 19** by the one consistent point of the study (which reproduces the 160 km/h "
-    "sequence flange-to-flange > carbody hunting > rest and v_lin 105 km/h, at 1433 mm); "
-    "this whole table run with the identified variant meets 13 of the 33 statements that "
-    "are held-out for both models (its v_lin row is calibration), today's default 15: the "
-    "default is kept. Per statement: calibration or held-out, value at the chosen point "
-    "and range over the chosen point and its 4 nearest misses: "
-    "[docs/identification/README.md](identification/README.md). In the table below the ramp "
-    "targets are scored on the thesis' protocol too; the 140 km/h ramps appear only as "
-    "labelled diagnostics, targets 5 and 15 of the earlier tables are one row (empty_vlin) "
-    "and the load effect (a difference of two rows) is shown as *derived*, not counted.",
-    ""]
+#: labels of the identification's statements (configs/identification/*.yaml ids)
+IDENT_LABELS = {
+    "table4_kx_k1": "Table 4 longitudinal k1/Fbox [1/m]",
+    "table4_kx_k2": "Table 4 longitudinal k2/Fbox [1/m]",
+    "table4_ky_fd": "Table 4 lateral Fd/Fbox [-]",
+    "secant_stiffness": "secant stiffness K_s at 4.5 mm [N/m]",
+    "yaw_eigenfrequency": "carbody yaw eigenfrequency [Hz]",
+    "vlin_empty": "empty v_lin, zero attractor 'up to around 100 km/h' [km/h]",
+    "ramp160_sequence": "160 km/h ramp: flange > carbody hunting > rest",
+    "vnlin_empty": "empty v_nlin, down from 160 [km/h]",
+    "flange_lower_end": "lower end of the flange branch [km/h]",
+    "carbody_frequency": "carbody-hunting frequency 80-160 km/h [Hz]",
+    "f80_f160": "f80/f160 [-]",
+    "carbody_amplitude": "carbody-hunting ws amplitude 80-160 km/h [mm]",
+    "max_amplitude_speed": "speed of the largest ws amplitude [km/h]",
+    "lower_sway_73_78": "lower sway dominating at 73-78 km/h [% of speeds]",
+    "up_ramp_flange": "up-ramp flange-to-flange at 130-160 km/h [%]",
+    "klingel_empty": "Q_Klingel empty [%]",
+    "klingel_laden": "Q_Klingel laden [%]",
+    "vnlin_laden": "laden v_nlin [km/h]",
+    "lambda_e_3mm": "lambda_e at 3 mm [-]",
+    "r400_longitudinal_displacement": "R400 kx5/ky1 longitudinal displacement [mm]",
+    "r400_energy_ideal": "R400 kx5/ky1 energy, ideal track [Nm/m]",
+    "r400_energy_qn1": "R400 kx5/ky1 energy, QN1 [Nm/m]",
+    "rigid_in_phase": "laden wheelset phase rigid / flexible carbody [deg]",
+    "laden_no_flange": "laden: no flange-to-flange below 160 km/h",
+    "curve_q_outer": "R400 outer-wheel Q/Q0 (mu 0.4)",
+    "curve_mu_direction": "R400 mu 0.3 -> 0.4: yaw, Y and E increase",
+    "curve_ediss": "R400 energy ratio QN1/ideal, kx5/ky1",
+}
+
+
+def cell_text(v: Any) -> str:
+    """Text of one table cell: numbers to 3 digits, ranges as low-high, flags yes/no."""
+    if v is None:
+        return "-"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, list | tuple):
+        return " / ".join(cell_text(x) for x in v) if v and isinstance(v[0], list | tuple) \
+            else "-".join(cell_text(x) for x in v)
+    if isinstance(v, float | int):
+        if v == math.inf:
+            return "stable to 300"
+        return "-" if not math.isfinite(v) else f"{v:.3g}"
+    return _md(str(v))
+
+
+def _verdict(ok: Any) -> str:
+    return "" if ok is None else (" (met)" if ok else " (**not met**)")
+
+
+def identification_section(heldout: Mapping[str, Any] | None) -> list[str]:
+    """The identification's prediction bands (issue 23 item 3), generated from
+    ``identification/identify_heldout.json`` (``wagon-env identify --heldout``): per
+    statement calibration or held-out, the value at the chosen point and the range over the
+    consistent points that ran it."""
+    if not heldout or "ranges" not in heldout:
+        return ["> The identification's held-out stage has not been run into "
+                "`identification/identify_heldout.json`; see "
+                "[docs/identification/README.md](identification/README.md).", ""]
+    pts = heldout["points"]
+    chosen = pts[1] if len(pts) > 1 else {}
+    members = [p for p in pts[1:] if p.get("consistent")]
+    cal = heldout.get("calibration", {})
+    n_cons = heldout.get("consistent", 0)
+    head = (f"**Identification of the link suspension (issue 23).** "
+            f"{heldout.get('scored', '?')} points scored ({heldout.get('first_sample', '?')} "
+            f"of the first sample + the refinement), **{n_cons} consistent**; chosen point "
+            f"#{heldout.get('chosen')} (the declared rule). Held-out ramps (thesis protocol: "
+            f"down from 160 km/h, up from 50 km/h, 1 km/h; laden down-ramps with flexible "
+            f"and rigid carbody; R400 curving) ran at {len(members)} consistent points "
+            f"({_md(heldout.get('picked', ''))}) and at today's default. Calibration "
+            f"statements are never validation; their range is over all {n_cons} consistent "
+            f"points. Held-out met: today's default **{pts[0]['met']} of {pts[0]['judged']}**, "
+            f"chosen point **{chosen.get('met', '-')} of {chosen.get('judged', '-')}**. "
+            f"Declarations: `configs/identification/calibration.yaml`, "
+            f"`configs/identification/refinement.yaml`; details: "
+            f"[docs/identification/README.md](identification/README.md).")
+    L = ["## Identification: calibration, held-out and the range over the consistent set", "",
+         head, "",
+         f"| statement | kind | band | today's default | chosen #{heldout.get('chosen')} | "
+         f"range over the consistent points | met at |", "|---|---|---|---|---|---|---|"]
+    for k, c in cal.items():
+        L.append(f"| {IDENT_LABELS.get(k, k)} | calibration | {cell_text(c['band'])} | - | "
+                 f"{cell_text(c['chosen'])} | {cell_text(c['range'])} ({c['members']} points) | "
+                 f"(not counted) |")
+    for k, e in heldout["ranges"].items():
+        rng = "flag" if e["range"] is None else cell_text(e["range"])
+        L.append(f"| {IDENT_LABELS.get(k, k)} | held-out | "
+                 f"{cell_text(e['band']) if e['band'] else 'flag'} | "
+                 f"{cell_text(e['default'])}{_verdict(e['default_met'])} | "
+                 f"{cell_text(e['chosen'])}{_verdict(e['chosen_met'])} | {rng} | "
+                 f"{e['met']} of {e['judged']} |")
+    L.append("")
+    return L
 
 
 def report(targets: list, ramps: dict, curves: dict, ontrack: dict, dt_rows: list,
            step: float, quick: bool, fingerprint: str,
            wall: float, scan_rows: list | None = None,
-           stats: dict[str, int] | None = None, sweeps: dict | None = None) -> str:
+           stats: dict[str, int] | None = None, sweeps: dict | None = None,
+           heldout: Mapping[str, Any] | None = None) -> str:
     """Markdown text of docs/VALIDATION.md."""
     from wagon_env.analysis.validation.targets import tally
 
@@ -102,7 +180,11 @@ def report(targets: list, ramps: dict, curves: dict, ontrack: dict, dt_rows: lis
         L += ["> **STEP SIZE NOT CONVERGED.** Halving dt changes the results (see the "
               "step-size section): every other number below depends on dt and is not a "
               "property of the model yet.", ""]
-    L += IDENTIFICATION_SECTION
+    L += identification_section(heldout)
+    L += ["In the table below the ramp targets are scored on the thesis' protocol; the "
+          "140 km/h ramps appear only as labelled diagnostics, targets 5 and 15 of the "
+          "earlier tables are one row (empty_vlin) and the load effect (a difference of two "
+          "rows) is shown as *derived*, not counted. The table is today's default model.", ""]
     tl = tally(targets)
     L += [f"**{tl.independent_met} of {tl.independent} independent targets met.** "
           f"Consistency checks: {tl.consistency_met} of {tl.consistency} passed. "
