@@ -278,7 +278,7 @@ def plot_ramps(ramps: Mapping[str, Any], labels: Sequence[str], path: Path) -> P
     fig.suptitle("empty wagon, thesis protocol: '+' down from 160 km/h, 'o' up from 50 km/h, "
                  "1 km/h steps (Fig. 25: flange-to-flange above 120, carbody hunting down to "
                  "73 km/h)", fontsize=10)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0.0, 0.0, 1.0, 1.0 - 0.25 / len(labels)))
     path = atomic_savefig(fig, path, dpi=90)
     plt.close(fig)
     return path

@@ -72,7 +72,11 @@ def plot_modes(ramps: Mapping[str, Any], labels: Sequence[str], path: Path) -> P
     for ax in axes:
         ax.grid(alpha=0.3)
         ax.set_xlim(45, 165)
-        ax.legend(fontsize=6, ncol=3, loc="upper right")
+    axes[0].legend(fontsize=6, ncol=4, loc="upper right", title="point (open: oscillating, "
+                   "filled: lower sway)", title_fontsize=6)
+    axes[1].text(0.01, 0.02, "> 1: sway dominates the carbody yaw", transform=axes[1].transAxes,
+                 fontsize=7)
+    axes[2].legend(fontsize=6, ncol=3, loc="center right")
     fig.tight_layout()
     path = atomic_savefig(fig, path, dpi=90)
     plt.close(fig)

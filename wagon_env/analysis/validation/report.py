@@ -77,6 +77,7 @@ IDENT_LABELS = {
     "r400_energy_ideal": "R400 kx5/ky1 energy, ideal track [Nm/m]",
     "r400_energy_qn1": "R400 kx5/ky1 energy, QN1 [Nm/m]",
     "rigid_in_phase": "laden wheelset phase rigid / flexible carbody [deg]",
+    "klingel_laden_previous": "Q_Klingel of the previous model [%] (no such model here)",
     "laden_no_flange": "laden: no flange-to-flange below 160 km/h",
     "curve_q_outer": "R400 outer-wheel Q/Q0 (mu 0.4)",
     "curve_mu_direction": "R400 mu 0.3 -> 0.4: yaw, Y and E increase",
@@ -90,6 +91,10 @@ def cell_text(v: Any) -> str:
         return "-"
     if isinstance(v, bool):
         return "yes" if v else "no"
+    if isinstance(v, list | tuple) and not any(
+            isinstance(x, list | tuple) or (isinstance(x, float | int) and math.isfinite(x))
+            for x in v):
+        return "-"  # a range without a finite end: not measured
     if isinstance(v, list | tuple):
         return " / ".join(cell_text(x) for x in v) if v and isinstance(v[0], list | tuple) \
             else "-".join(cell_text(x) for x in v)
@@ -140,12 +145,18 @@ def identification_section(heldout: Mapping[str, Any] | None) -> list[str]:
                  f"{cell_text(c['chosen'])} | {cell_text(c['range'])} ({c['members']} points) | "
                  f"(not counted) |")
     for k, e in heldout["ranges"].items():
-        rng = "flag" if e["range"] is None else cell_text(e["range"])
+        band = e["band"]
+        two = bool(band) and isinstance(band[0], list | tuple)  # one band per measure
+
+        def value(v: Any, two: bool = two) -> str:
+            return " / ".join(cell_text(x) for x in v) if two and v is not None \
+                else cell_text(v)
+        rng = "flag" if not band else cell_text(e["range"])
         L.append(f"| {IDENT_LABELS.get(k, k)} | held-out | "
-                 f"{cell_text(e['band']) if e['band'] else 'flag'} | "
-                 f"{cell_text(e['default'])}{_verdict(e['default_met'])} | "
-                 f"{cell_text(e['chosen'])}{_verdict(e['chosen_met'])} | {rng} | "
-                 f"{e['met']} of {e['judged']} |")
+                 f"{cell_text(band) if band else 'flag'} | "
+                 f"{value(e['default'])}{_verdict(e['default_met'])} | "
+                 f"{value(e['chosen'])}{_verdict(e['chosen_met'])} | {rng} | "
+                 + (f"{e['met']} of {e['judged']} |" if e["judged"] else "not measured |"))
     L.append("")
     return L
 
