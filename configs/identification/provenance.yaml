@@ -30,7 +30,7 @@ entries:
     status: re-reading
     variants:
       table4_literal: "configs/suspension_table4_literal.yaml: kx3 k1 = 13.18 (the text as written)"
-      identified: "configs/suspension_identified.yaml (kbps_*_identified): 6.178, the chosen point of wagon-env identify (docs/identification); not the default: 5 of 19 held-out statements met against 6 of 19"
+      identified: "configs/suspension_identified.yaml (kbps_*_identified): 6.178, point #640 of wagon-env identify, the first study's chosen point and one of the 46 consistent points after the refinement (docs/identification); not the default: 5 of 21 held-out statements met against 6 of 21 (the refined chosen point #1303 likewise)"
   - id: kx3_k2
     parameter: longitudinal pendulum stiffness k2/Fbox of kx3
     config: suspension
@@ -43,7 +43,7 @@ entries:
     range: [4.13, 6.89]
     status: fixed
     variants:
-      identified: "configs/suspension_identified.yaml (kbps_*_identified): 5.272, the chosen point of wagon-env identify (docs/identification); not the default: 5 of 19 held-out statements met against 6 of 19"
+      identified: "configs/suspension_identified.yaml (kbps_*_identified): 5.272, point #640 of wagon-env identify, the first study's chosen point and one of the 46 consistent points after the refinement (docs/identification); not the default: 5 of 21 held-out statements met against 6 of 21 (the refined chosen point #1303 likewise)"
   - id: kx3_fd
     parameter: longitudinal break-out force Fd/Fbox of kx3
     config: suspension
@@ -59,7 +59,7 @@ entries:
     range: [0.025, 0.085]
     status: calibrated
     variants:
-      identified: "configs/suspension_identified.yaml (kbps_*_identified): 0.05167, the chosen point of wagon-env identify (docs/identification); not the default: 5 of 19 held-out statements met against 6 of 19"
+      identified: "configs/suspension_identified.yaml (kbps_*_identified): 0.05167, point #640 of wagon-env identify, the first study's chosen point and one of the 46 consistent points after the refinement (docs/identification); not the default: 5 of 21 held-out statements met against 6 of 21 (the refined chosen point #1303 likewise)"
   - id: ky3_k1
     parameter: lateral initial stiffness k1/Fbox of the average case ky3
     config: suspension
@@ -75,7 +75,7 @@ entries:
     range: [10.0, 80.0]
     status: estimate
     variants:
-      identified: "configs/suspension_identified.yaml (kbps_*_identified): 42.75, the chosen point of wagon-env identify (docs/identification); not the default: 5 of 19 held-out statements met against 6 of 19"
+      identified: "configs/suspension_identified.yaml (kbps_*_identified): 42.75, point #640 of wagon-env identify, the first study's chosen point and one of the 46 consistent points after the refinement (docs/identification); not the default: 5 of 21 held-out statements met against 6 of 21 (the refined chosen point #1303 likewise)"
   - id: ky3_k2
     parameter: lateral pendulum stiffness k2/Fbox of ky3
     config: suspension
@@ -92,7 +92,7 @@ entries:
     range: [5.92, 7.19]
     status: derived
     variants:
-      identified: "configs/suspension_identified.yaml (kbps_*_identified): 6.943, the chosen point of wagon-env identify (docs/identification); not the default: 5 of 19 held-out statements met against 6 of 19"
+      identified: "configs/suspension_identified.yaml (kbps_*_identified): 6.943, point #640 of wagon-env identify, the first study's chosen point and one of the 46 consistent points after the refinement (docs/identification); not the default: 5 of 21 held-out statements met against 6 of 21 (the refined chosen point #1303 likewise)"
   - id: ky3_fd
     parameter: lateral break-out force Fd/Fbox of ky3
     config: suspension
@@ -108,7 +108,7 @@ entries:
     range: [0.045, 0.11]
     status: estimate
     variants:
-      identified: "configs/suspension_identified.yaml (kbps_*_identified): 0.08864, the chosen point of wagon-env identify (docs/identification); not the default: 5 of 19 held-out statements met against 6 of 19"
+      identified: "configs/suspension_identified.yaml (kbps_*_identified): 0.08864, point #640 of wagon-env identify, the first study's chosen point and one of the 46 consistent points after the refinement (docs/identification); not the default: 5 of 21 held-out statements met against 6 of 21 (the refined chosen point #1303 likewise)"
   - id: link_case_spread
     parameter: the other cases kx1, kx2, kx4, kx5, ky1, ky2, ky4, ky5
     config: suspension
