@@ -10,6 +10,9 @@ are unchanged. Curving, the on-track runs, the step-size RMS runs and the linear
 sweeps take seconds to minutes and are always recomputed. Figures go to
 ``<out>/validation/*.png``; the targets are declared in
 ``analysis.validation.targets_*``, the report is written by ``analysis.validation.report``.
+The identification's table (calibration / held-out, value at the chosen point, range over the
+consistent set) is read from ``<out>/identification/identify_heldout.json`` (written by
+``wagon-env identify --heldout``) when it is there.
 """
 
 from __future__ import annotations
