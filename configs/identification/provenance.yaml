@@ -30,7 +30,7 @@ entries:
     status: re-reading
     variants:
       table4_literal: "configs/suspension_table4_literal.yaml: kx3 k1 = 13.18 (the text as written)"
-      identified: "configs/suspension_identified.yaml (kbps_*_identified): 6.178, the chosen point of wagon-env identify (docs/identification); not the default: 5 of 19 held-out statements met against 6 of 19"
+      identified: "configs/suspension_identified.yaml (kbps_*_identified): 6.178, point #640 of wagon-env identify, the first study's chosen point and one of the 46 consistent points after the refinement (docs/identification); not the default: 5 of 21 held-out statements met against 6 of 21 (the refined chosen point #1303 likewise)"
   - id: kx3_k2
     parameter: longitudinal pendulum stiffness k2/Fbox of kx3
     config: suspension
@@ -43,7 +43,7 @@ entries:
     range: [4.13, 6.89]
     status: fixed
     variants:
-      identified: "configs/suspension_identified.yaml (kbps_*_identified): 5.272, the chosen point of wagon-env identify (docs/identification); not the default: 5 of 19 held-out statements met against 6 of 19"
+      identified: "configs/suspension_identified.yaml (kbps_*_identified): 5.272, point #640 of wagon-env identify, the first study's chosen point and one of the 46 consistent points after the refinement (docs/identification); not the default: 5 of 21 held-out statements met against 6 of 21 (the refined chosen point #1303 likewise)"
   - id: kx3_fd
     parameter: longitudinal break-out force Fd/Fbox of kx3
     config: suspension
@@ -59,7 +59,7 @@ entries:
     range: [0.025, 0.085]
     status: calibrated
     variants:
-      identified: "configs/suspension_identified.yaml (kbps_*_identified): 0.05167, the chosen point of wagon-env identify (docs/identification); not the default: 5 of 19 held-out statements met against 6 of 19"
+      identified: "configs/suspension_identified.yaml (kbps_*_identified): 0.05167, point #640 of wagon-env identify, the first study's chosen point and one of the 46 consistent points after the refinement (docs/identification); not the default: 5 of 21 held-out statements met against 6 of 21 (the refined chosen point #1303 likewise)"
   - id: ky3_k1
     parameter: lateral initial stiffness k1/Fbox of the average case ky3
     config: suspension
@@ -75,7 +75,7 @@ entries:
     range: [10.0, 80.0]
     status: estimate
     variants:
-      identified: "configs/suspension_identified.yaml (kbps_*_identified): 42.75, the chosen point of wagon-env identify (docs/identification); not the default: 5 of 19 held-out statements met against 6 of 19"
+      identified: "configs/suspension_identified.yaml (kbps_*_identified): 42.75, point #640 of wagon-env identify, the first study's chosen point and one of the 46 consistent points after the refinement (docs/identification); not the default: 5 of 21 held-out statements met against 6 of 21 (the refined chosen point #1303 likewise)"
   - id: ky3_k2
     parameter: lateral pendulum stiffness k2/Fbox of ky3
     config: suspension
@@ -92,7 +92,7 @@ entries:
     range: [5.92, 7.19]
     status: derived
     variants:
-      identified: "configs/suspension_identified.yaml (kbps_*_identified): 6.943, the chosen point of wagon-env identify (docs/identification); not the default: 5 of 19 held-out statements met against 6 of 19"
+      identified: "configs/suspension_identified.yaml (kbps_*_identified): 6.943, point #640 of wagon-env identify, the first study's chosen point and one of the 46 consistent points after the refinement (docs/identification); not the default: 5 of 21 held-out statements met against 6 of 21 (the refined chosen point #1303 likewise)"
   - id: ky3_fd
     parameter: lateral break-out force Fd/Fbox of ky3
     config: suspension
@@ -108,7 +108,7 @@ entries:
     range: [0.045, 0.11]
     status: estimate
     variants:
-      identified: "configs/suspension_identified.yaml (kbps_*_identified): 0.08864, the chosen point of wagon-env identify (docs/identification); not the default: 5 of 19 held-out statements met against 6 of 19"
+      identified: "configs/suspension_identified.yaml (kbps_*_identified): 0.08864, point #640 of wagon-env identify, the first study's chosen point and one of the 46 consistent points after the refinement (docs/identification); not the default: 5 of 21 held-out statements met against 6 of 21 (the refined chosen point #1303 likewise)"
   - id: link_case_spread
     parameter: the other cases kx1, kx2, kx4, kx5, ky1, ky2, ky4, ky5
     config: suspension
@@ -305,7 +305,16 @@ entries:
       arcs. Checked for issue 23: the tool library's public corpora (docs, pages, code;
       queries "BV50 50E3", "EN 13674-1 50E3 head radii", "SJ50 BV50 Trafikverket") hold the
       EN 13674-1 catalogue entries but no profile drawing or table naming BV50 = 50E3 or the
-      arc end points, so neither is confirmed from a public source here. The model's lambda_e
-      at 3 mm is 0.158 at 1435 mm against the thesis' 0.12 (target lambda_e_3mm).
+      arc end points, so neither is confirmed from a public source here. Searched again
+      (2026-12-23, `search` tool, corpora code and pages, queries "BV50 rail profile",
+      "50E3 rail head radius 300 80 13", "UIC 50 rail"): no BV50 drawing and no 50E3 head
+      radii. Found only a vendor page listing "U.I.C.50" with head width 70 mm, height
+      152 mm, foot 125 mm, web 15 mm, 50.46 kg/m (railroad-fastener.com, "What does UIC
+      stand for in rail?"; no head radii; the constructed 50E3 head is 70.0 mm wide 14 mm
+      below its crown) and
+      the Australian AS 1085 50 kg rail's drawing (R300 crown, specialisedforce.com.au
+      catalogue p. 312), another section. The correspondence and the radii stay unconfirmed.
+      The model's lambda_e at 3 mm is 0.158 at 1435 mm against the thesis' 0.12 (target
+      lambda_e_3mm).
     range: null
     status: estimate
