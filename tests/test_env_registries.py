@@ -1,7 +1,7 @@
-"""The env's task pieces are declared once: a throw-away observation set with a new sensor,
-a throw-away termination and a throw-away info producer (each added to its registry only)
-reach everything that derives from the registry without any other edit: layout, preset
-check, spaces, scaling, noise, defaults, docs tables, and the fill / check loops of the
+"""The env's task pieces are declared once: a throw-away reward term, observation set with a
+new sensor, termination and info producer (each added to its registry only) reach
+everything that derives from the registry without any other edit: layout, preset check,
+spaces, scaling, noise, defaults, docs tables, and the fill / check / term loops of the
 compiled step (run here as Python over the table the patched registry gives: numba freezes
 the registry of the sources when it compiles, and caches by the sources)."""
 
@@ -201,3 +201,32 @@ def test_a_declared_info_producer_reaches_the_row_docs_and_fill(monkeypatch) -> 
     assert info[-1] == 50.0 and info[fused.I_DIAG + 2] == 1.0 / 1.0e5  # q_min_ratio
     with pytest.raises(ValueError, match="come after"):
         fused.fill_table((*producers, fused.INFO_PRODUCERS[1]))
+
+
+@njit
+def _speed_term(row, x, c, s):
+    return 2.0 * row[_SIGNAL]
+
+
+def test_a_declared_reward_term_reaches_defaults_docs_and_the_term_loop(monkeypatch) -> None:
+    """A throw-away term (one ``RewardTerm`` before ``termination``) gets its default weight
+    and setting, its row of the docs table and its column from ``wagon_terms`` (run as
+    Python over the registry's functions)."""
+    from wagon_env.envs.rewards import RewardTerm, Setting
+
+    extra = RewardTerm("throwaway", 0.5, "test only: twice the acc", "none", _speed_term,
+                       (Setting("throwaway_reference", 1.0, 0.1, 10.0, "m"),))
+    terms = (*rewards.REWARD_TERMS[:-1], extra, rewards.REWARD_TERMS[-1])
+    monkeypatch.setattr(rewards, "REWARD_TERMS", terms)
+    defaults = rewards.reward_defaults()
+    assert defaults["weights"]["throwaway"] == 0.5 and defaults["throwaway_reference"] == 1.0
+    assert "| throwaway | test only: twice the acc | none | 0.5 | `throwaway_reference` |" in \
+        rewards.terms_table()
+    monkeypatch.setattr(rewards, "TERM_FUNCTIONS", tuple(t.compute for t in terms if t.compute))
+    monkeypatch.setattr(rewards, "COMPUTED", tuple(k for k, t in enumerate(terms) if t.compute))
+    row, s = np.zeros(O.N_OUT), np.zeros(rewards.N_SETTINGS)
+    row[_SIGNAL], s[rewards.S_CLIP] = 3.0, 100.0
+    out = np.full(len(terms), np.nan)
+    with rewards.compiling_terms():
+        rewards.wagon_terms.py_func(row, np.zeros(L.N_STATE), np.ones(rewards.N_CONST), s, out)
+    assert out[len(terms) - 2] == 6.0 and out[-1] == 0.0  # the new term; termination: 0
