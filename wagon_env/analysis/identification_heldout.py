@@ -236,7 +236,7 @@ def markdown(report: Mapping[str, Any], bands: Mapping[str, tuple[float, float]]
     lines.append("| **held-out met** | | " + " | ".join(
         f"**{p['met']} of {p['judged']}**" for p in pts) + " |")
     if "ranges" in report:
-        lines += ["", *identification_section(report)]
+        lines += ["", *identification_section(report, readme="README.md")]
     return "\n".join(lines) + "\n"
 
 

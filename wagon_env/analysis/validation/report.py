@@ -109,15 +109,17 @@ def _verdict(ok: Any) -> str:
     return "" if ok is None else (" (met)" if ok else " (**not met**)")
 
 
-def identification_section(heldout: Mapping[str, Any] | None) -> list[str]:
+def identification_section(heldout: Mapping[str, Any] | None,
+                           readme: str = "identification/README.md") -> list[str]:
     """The identification's prediction bands (issue 23 item 3), generated from
     ``identification/identify_heldout.json`` (``wagon-env identify --heldout``): per
     statement calibration or held-out, the value at the chosen point and the range over the
-    consistent points that ran it."""
+    consistent points that ran it. ``readme``: the link to docs/identification/README.md
+    relative to the file the section goes into."""
     if not heldout or "ranges" not in heldout:
         return ["> The identification's held-out stage has not been run into "
                 "`identification/identify_heldout.json`; see "
-                "[docs/identification/README.md](identification/README.md).", ""]
+                f"[docs/identification/README.md]({readme}).", ""]
     pts = heldout["points"]
     chosen = pts[1] if len(pts) > 1 else {}
     members = [p for p in pts[1:] if p.get("consistent")]
@@ -135,7 +137,7 @@ def identification_section(heldout: Mapping[str, Any] | None) -> list[str]:
             f"chosen point **{chosen.get('met', '-')} of {chosen.get('judged', '-')}**. "
             f"Declarations: `configs/identification/calibration.yaml`, "
             f"`configs/identification/refinement.yaml`; details: "
-            f"[docs/identification/README.md](identification/README.md).")
+            f"[docs/identification/README.md]({readme}).")
     L = ["## Identification: calibration, held-out and the range over the consistent set", "",
          head, "",
          f"| statement | kind | band | today's default | chosen #{heldout.get('chosen')} | "
