@@ -186,8 +186,8 @@ class DampingCore:
                 params["realism"] = self.real.reset_slot(i, rng, self.task.inv_scale[i])
                 obs[i] = self.real.observe(np.array([i]), obs[i:i + 1])[0]
             self.episodes[i] = params
-            infos.append({"episode_params": dict(params), "time": float(w.clock[i, 0]),
-                          "distance": float(w.clock[i, 1]), "speed": float(params["speed"]),
+            infos.append({"episode_params": dict(params), "time": float(w.clock[i, L.C_TIME]),
+                          "distance": float(w.clock[i, L.C_DIST]), "speed": float(params["speed"]),
                           "max_steps": int(self.task.max_steps[i])})
         return infos
 

@@ -56,7 +56,7 @@ from wagon_env.sim.batch import (
     measure_one,
 )
 from wagon_env.sim.bundles import Recording, Scratch, Tables
-from wagon_env.sim.kernel import integrate_steps
+from wagon_env.sim.kernel import N_RK_STAGES, integrate_steps
 from wagon_env.track.track import N_OUT as N_TK
 from wagon_env.vehicle import pindex as p
 
@@ -203,7 +203,7 @@ def _wagon(i, mode, timing, wagons, geo, creep, track, commands, recording, task
     obs, info, reward, code = out.obs, out.info, out.reward, out.code
     cmd, action = commands.cmd, commands.action
     wk = wagons.work[i]  # the wagon's buffers (sim/batch.py WORK_BLOCKS)
-    stages = wk[W_STAGES:W_STAGES + 5 * _N_STATE].reshape((5, _N_STATE))
+    stages = wk[W_STAGES:W_STAGES + N_RK_STAGES * _N_STATE].reshape((N_RK_STAGES, _N_STATE))
     rec_row = wk[W_REC_ROW:W_REC_ROW + _N_OUT]
     xdot = wk[W_XDOT:W_XDOT + _N_STATE]
     scratch = Scratch(wk[W_TBUF:W_TBUF + _N_TB * N_TK].reshape((_N_TB, N_TK)),
@@ -228,7 +228,8 @@ def _wagon(i, mode, timing, wagons, geo, creep, track, commands, recording, task
                 info[i, j] = np.nan if j >= I_DIAG else 0.0
             code[i] = NUMERICAL
         else:
-            measure_one(xi, clock[i, 0], clock[i, 1], P[i], mem[i], tables, cmd[i], rowi, xdot,
+            t_i, s_i = clock[i, L.C_TIME], clock[i, L.C_DIST]
+            measure_one(xi, t_i, s_i, P[i], mem[i], tables, cmd[i], rowi, xdot,
                         scratch)
             for w in range(_N_WS):
                 v = xi[_WS_VY[w]]
@@ -245,12 +246,13 @@ def _wagon(i, mode, timing, wagons, geo, creep, track, commands, recording, task
         reward[i] = wagon_reward(task.weights, info[i, :N_TERMS])
     else:  # MEASURE: the reset sample (command and box accelerations zero)
         status[i] = 0
-        measure_one(xi, clock[i, 0], clock[i, 1], P[i], mem[i], tables, cmd[i], rowi, xdot,
+        t_i, s_i = clock[i, L.C_TIME], clock[i, L.C_DIST]
+        measure_one(xi, t_i, s_i, P[i], mem[i], tables, cmd[i], rowi, xdot,
                     scratch)
         observe(task.kind, rowi, xi, box_acc, task.x_static[i], task.inv_scale[i], P[i],
                 action[i], task.low, task.high, obs[i])
-    info[i, I_TIME] = clock[i, 0]
-    info[i, I_DISTANCE] = clock[i, 1]
+    info[i, I_TIME] = clock[i, L.C_TIME]
+    info[i, I_DISTANCE] = clock[i, L.C_DIST]
     info[i, I_SPEED] = P[i, p.SPEED]
 
 
