@@ -10,11 +10,15 @@ are unchanged. Curving, the on-track runs, the step-size RMS runs and the linear
 sweeps take seconds to minutes and are always recomputed. Figures go to
 ``<out>/validation/*.png``; the targets are declared in
 ``analysis.validation.targets_*``, the report is written by ``analysis.validation.report``.
+The identification's table (calibration / held-out, value at the chosen point, range over the
+consistent set) is read from ``<out>/identification/identify_heldout.json`` (written by
+``wagon-env identify --heldout``) when it is there.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import time
 from pathlib import Path
@@ -142,8 +146,11 @@ def run(args: argparse.Namespace) -> int:
         E.plot_existence(scan_rows, vdir / "existence_laden.png")
 
     # ------------------------------------------------------------ report
+    held = out / "identification" / "identify_heldout.json"
+    heldout = json.loads(held.read_text(encoding="utf-8")) if held.is_file() else None
     text = report(targets, ramps, curves, ontrack, dt_rows, step, quick,
-                  model_fingerprint(), time.perf_counter() - t0, scan_rows, stats, sweeps)
+                  model_fingerprint(), time.perf_counter() - t0, scan_rows, stats, sweeps,
+                  heldout)
     atomic_write_text(out / "VALIDATION.md", text)
     atomic_write_text(vdir / "targets.csv", targets_csv(targets))
     from wagon_env.analysis.validation.targets import tally
