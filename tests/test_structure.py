@@ -329,3 +329,23 @@ def test_every_module_is_named_in_the_architecture() -> None:
         if f"`{path.name}`" not in where:
             missing.append(name)
     assert not missing, f"docs/ARCHITECTURE.md does not name {missing}"
+
+
+_BARE_KMH = re.compile(r"(?<![\w.])3\.6(?![\d\w])\s*[*/]|[*/]\s*3\.6(?![\d\w])")
+
+
+def test_speed_conversions_use_the_one_km_h_constant() -> None:
+    """Every km/h conversion goes through ``units.KMH_PER_M_S`` (docstring examples excepted)."""
+    hits = []
+    for path in sorted([*(ROOT / "wagon_env").rglob("*.py"), *(ROOT / "agents").rglob("*.py")]):
+        if path.name == "units.py":
+            continue
+        for n, line in enumerate(path.read_text().splitlines(), 1):
+            if _BARE_KMH.search(line) and not line.lstrip().startswith(">>>"):
+                hits.append(f"{path.relative_to(ROOT)}:{n}: {line.strip()}")
+    assert not hits, "bare 3.6 km/h conversions:\n" + "\n".join(hits)
+
+
+def test_bare_km_h_pattern_catches_a_conversion() -> None:
+    assert _BARE_KMH.search("v = speed * 3.6") and _BARE_KMH.search("v / 3.6")
+    assert not _BARE_KMH.search("figsize=(6.4, 3.6)") and not _BARE_KMH.search("x * 3.65")
