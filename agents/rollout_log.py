@@ -1,7 +1,9 @@
 """TensorBoard logging of the reward terms and the physical metrics, once per rollout.
 
 :class:`RolloutLogCallback` (an SB3 callback) reads every step's ``info`` of every wagon and
-records at the end of each rollout (PPO: ``n_steps`` per env; SAC/TD3: each collection):
+records at the end of each rollout (PPO: ``n_steps`` per env; SAC/TD3: each collection).
+On the batched adapter (``wagon_env.envs.sb3``, lean infos) it reads the step's values of all
+wagons as arrays (``step_info``), elsewhere the per-wagon info dicts:
 
 - ``reward/<term>``: the mean of ``info["reward_<term>"]`` for every term of the registry
   (``wagon_env.envs.rewards.TERMS``) and ``reward/weighted_<term>`` (times its weight);
@@ -15,6 +17,8 @@ records at the end of each rollout (PPO: ``n_steps`` per env; SAC/TD3: each coll
 from __future__ import annotations
 
 from collections import Counter
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any
 
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
@@ -41,6 +45,16 @@ class RolloutLogCallback(BaseCallback):
     def _on_step(self) -> bool:
         infos = self.locals.get("infos", ())
         dones = self.locals.get("dones", np.zeros(len(infos), dtype=bool))
+        env = self.training_env.unwrapped if self.training_env is not None else None
+        if callable(getattr(env, "step_info", None)):
+            self.add_arrays(env.step_info, infos, dones)
+        else:
+            self.add_infos(infos, dones)
+        return True
+
+    def add_infos(self, infos: Sequence[Mapping[str, Any]], dones: np.ndarray) -> None:
+        """Accumulate one step from per-wagon info dicts (a wagon without the reward terms
+        in its info is skipped)."""
         for info, done in zip(infos, dones):
             if "reward_" + TERMS[0] not in info:
                 continue
@@ -55,7 +69,24 @@ class RolloutLogCallback(BaseCallback):
             self.samples += 1
             if done:
                 self.ended[info.get("termination_reason") or "none"] += 1
-        return True
+
+    def add_arrays(self, step_info: Callable[[str], np.ndarray],
+                   infos: Sequence[Mapping[str, Any]], dones: np.ndarray) -> None:
+        """Accumulate one step of every wagon from ``step_info(key)`` (the key's values of
+        all wagons); the ended episodes' reasons from their info dicts."""
+        for t in TERMS:
+            self.sums[t] += float(np.sum(step_info("reward_" + t)))
+        acc = np.asarray(step_info("cb_acc_y_max"), dtype=float)
+        ok = np.isfinite(acc)
+        if ok.any():
+            a = acc[ok]
+            self.acc_sq += float(a @ a)
+            self.yq_max = max(self.yq_max, float(np.max(step_info("y_over_q_max")[ok])))
+            self.sum_y_max = max(self.sum_y_max, float(np.max(step_info("sum_y_max")[ok])))
+            self.q_min = min(self.q_min, float(np.min(step_info("q_min_ratio")[ok])))
+        self.samples += acc.size
+        for i in np.flatnonzero(dones):
+            self.ended[infos[i].get("termination_reason") or "none"] += 1
 
     def _on_rollout_end(self) -> None:
         if self.samples == 0:
