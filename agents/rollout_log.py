@@ -45,7 +45,7 @@ class RolloutLogCallback(BaseCallback):
     def _on_step(self) -> bool:
         infos = self.locals.get("infos", ())
         dones = self.locals.get("dones", np.zeros(len(infos), dtype=bool))
-        env = self.training_env.unwrapped if self.training_env is not None else None
+        env = self.training_env.unwrapped
         if callable(getattr(env, "step_info", None)):
             self.add_arrays(env.step_info, infos, dones)
         else:
