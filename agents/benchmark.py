@@ -344,9 +344,9 @@ def report(campaign: Campaign, dest: str | Path, command: str = "") -> list[Path
     absent = [b for b in ISSUE_BUDGETS if b not in campaign.budgets]
     if absent:
         md += [f"**Partial: budget(s) {', '.join(budget_label(b) for b in campaign.budgets)} "
-               "only; the benchmark's budgets "
-               + ", ".join(budget_label(b) for b in ISSUE_BUDGETS)
-               + " are not in this table, so it compares nothing at them.**", ""]
+               "only; the benchmark's budget(s) "
+               + ", ".join(budget_label(b) for b in absent)
+               + " not in this table, so it compares nothing there.**", ""]
     if command:
         md += ["Reproduce (the same command resumes and skips finished cells):", "",
                f"    {command}", ""]

@@ -107,7 +107,8 @@ def test_campaign_trains_resumes_skips_and_reports(tmp_path) -> None:
     wider = _campaign(tmp_path / "bench", [0, 1, 2])
     paths = bm.report(wider, tmp_path / "report", "python -m agents.benchmark run ...")
     md = (tmp_path / "report" / "benchmark.md").read_text()
-    assert "| PPO | 256 | 1/3 |" in md and "**Partial: budget(s) 256 only" in md
+    assert "| PPO | 256 | 1/3 |" in md
+    assert "**Partial: budget(s) 256 only; the benchmark's budget(s) 1M, 5M not in" in md
     assert "Missing cells (algorithm, budget, seed): ppo 256 1, ppo 256 2." in md
     assert {p.name for p in paths} == {"benchmark.md", "benchmark_profiles.png",
                                        "benchmark_curves.png"}
