@@ -131,6 +131,7 @@ def test_a_vecnormalize_that_is_not_a_pickle_names_the_file(bare_model):
 
 
 def test_rllib_training_values_are_range_checked_before_ray(capsys):
+    pytest.importorskip("ray", reason="the RLlib extra is not installed (README install)")
     assert main(["train", "--framework", "rllib", "--hyperparams", '{"lambda_": 1.5}']) == 2
     assert "training: lambda_ = 1.5 is outside the allowed range [0, 1]" in (
         capsys.readouterr().err)
