@@ -3,6 +3,10 @@
     python -m agents.benchmark run --algos ppo,sac,td3 --budgets 1e6,5e6 --seeds 5
     python -m agents.benchmark run --algos ppo --budgets 2e5 --seeds 3 --out runs/benchmark
     python -m agents.benchmark report --out runs/benchmark --report docs/results
+    python -m agents.benchmark run --algos ppo,sac,td3 --budgets 65536,1e6 \
+        --algo-budgets sac=65536 --algo-budgets td3=65536 --seeds 5
+
+``--algo-budgets algo=b1,b2`` gives one algorithm its own budgets (default ``--budgets``).
 
 Each cell trains ``agents.train.train(algo, seed=k, timesteps=budget)`` under
 ``<out>/<algo>_<budget>/seed<k>/`` (its config ``--config algo=path`` or
@@ -25,9 +29,10 @@ every row kept, keyed by a hash of the cell's inputs): a cell whose rows are the
 skipped, so the campaign can be spread over sessions and machines sharing ``--out``.
 ``report`` (also run at the end of ``run``) writes ``benchmark.md``,
 ``benchmark_profiles.png`` and ``benchmark_curves.png`` under ``--report`` from whatever
-cells are done: per (algorithm, budget) the interquartile mean of the scores over seeds and
-scenarios with its 95 % stratified-bootstrap interval (``agents.benchmark_stats``), the
-performance profiles, the learning curves over seeds with bands, and the missing cells.
+cells are done (rows looked up by the campaign's own keys): per (algorithm, budget) the
+interquartile mean of the scores over seeds and scenarios with its 95 % stratified-bootstrap
+interval (``agents.benchmark_stats``), the performance profiles, the learning curves over
+seeds with bands, and the missing cells.
 """
 
 from __future__ import annotations
@@ -44,10 +49,9 @@ from typing import Any
 import numpy as np
 
 from agents.benchmark_stats import performance_profile, stratified_bootstrap_ci
-from agents.figures import finish, runs_band
 from agents.scenarios import COMFORT_METRIC
 from wagon_env.cli import run_module
-from wagon_env.io import atomic_write_text
+from wagon_env.io import atomic_savefig, atomic_write_text
 from wagon_env.store import ResultsStore
 
 #: the standard evaluation scenarios of the benchmark: laden target, laden fast, empty, test
@@ -100,7 +104,8 @@ class Campaign:
                  hyperparams: Mapping[str, Mapping[str, Any]] | None = None,
                  n_envs: int | None = None, env_kwargs: Mapping[str, Any] | None = None,
                  eval_env_kwargs: Mapping[str, Any] | None = None,
-                 torch_threads: int = 1) -> None:
+                 torch_threads: int = 1,
+                 algo_budgets: Mapping[str, Sequence[int]] | None = None) -> None:
         from agents.train import ALGOS
 
         for a in algos:
@@ -120,9 +125,14 @@ class Campaign:
         self.n_envs, self.env_kwargs = n_envs, dict(env_kwargs or {})
         self.eval_env_kwargs = dict(eval_env_kwargs or {})
         self.torch_threads = torch_threads
+        self.algo_budgets = {a: list(b) for a, b in (algo_budgets or {}).items()}
+        for a in self.algo_budgets:
+            if a not in self.algos:
+                raise ValueError(f"--algo-budgets: {a!r} is not one of --algos "
+                                 f"({', '.join(self.algos)})")
         for a in self.algos:
             n = self.n_envs_of(a)
-            for b in self.budgets:
+            for b in self.budgets_of(a):
                 if b % n:
                     raise ValueError(f"--budgets: {b} env steps of {a} is not a multiple of its "
                                      f"n_envs = {n} (e.g. {b // n * n or n} or {(b // n + 1) * n})")
@@ -131,6 +141,10 @@ class Campaign:
                                    what="benchmark curves")
 
     # ------------------------------------------------------------------ identities
+    def budgets_of(self, algo: str) -> list[int]:
+        """The budgets ``algo`` runs at: its ``--algo-budgets`` entry, else ``--budgets``."""
+        return self.algo_budgets.get(algo, self.budgets)
+
     def n_envs_of(self, algo: str) -> int:
         """The batched envs a cell of ``algo`` trains on (``n_envs`` or its config's)."""
         from agents.train import load_config
@@ -160,8 +174,12 @@ class Campaign:
         return _hash({"train": self.training_key(algo, budget, seed), "steps": steps,
                       "scenarios": self.curve_scenarios, "episodes": self.curve_episodes})
 
+    def plan_groups(self) -> list[tuple[str, int]]:
+        """The planned (algo, budget) pairs, in the campaign's order."""
+        return list(dict.fromkeys((a, b) for a, b, _ in self.plan()))
+
     def plan(self) -> list[tuple[str, int, int]]:
-        return [(a, b, s) for a in self.algos for b in self.budgets for s in self.seeds]
+        return [(a, b, s) for a in self.algos for b in self.budgets_of(a) for s in self.seeds]
 
     def done(self, algo: str, budget: int, seed: int) -> bool:
         rows = self.cells.rows()
@@ -292,15 +310,46 @@ def latest_checkpoint(run_dir: Path) -> tuple[int, Path] | None:
 
 
 # ---------------------------------------------------------------------- report
-def _cell_scores(rows: Sequence[Mapping[str, str]], scenarios: Sequence[str]
+def _cell_scores(campaign: Campaign
                  ) -> dict[tuple[str, int], dict[int, dict[str, Mapping[str, str]]]]:
-    """(algo, budget) -> seed -> scenario -> row."""
+    """(algo, budget) -> seed -> scenario -> row, for the campaign's planned cells only: a
+    row is looked up by its key (the cell's inputs, config text included), so rows of the
+    same (algo, budget, seed) trained with another config or evaluated otherwise in the
+    same store are not mixed in."""
+    rows = campaign.cells.rows()
     out: dict[tuple[str, int], dict[int, dict[str, Mapping[str, str]]]] = {}
-    for r in rows:
-        if r["scenario"] in scenarios:
-            out.setdefault((r["algo"], int(r["budget"])), {}).setdefault(
-                int(r["seed"]), {})[r["scenario"]] = r
+    for a, b, s in campaign.plan():
+        for sc in campaign.scenarios:
+            r = rows.get(campaign.cell_key(a, b, s, sc))
+            if r is not None:
+                out.setdefault((a, b), {}).setdefault(s, {})[sc] = r
     return out
+
+
+def _curve_scores(campaign: Campaign) -> dict[tuple[str, int], dict[int, dict[int, float]]]:
+    """(algo, budget) -> seed -> env steps -> validation score, for the planned cells only
+    (each row's key checked against the campaign's inputs, as in :func:`_cell_scores`)."""
+    planned = set(campaign.plan())
+    by: dict[tuple[str, int], dict[int, dict[int, float]]] = {}
+    for r in campaign.curves.rows().values():
+        a, b, s, n = r["algo"], int(r["budget"]), int(r["seed"]), int(r["steps"])
+        if (a, b, s) in planned and r["key"] == campaign.curve_key(a, b, s, n):
+            by.setdefault((a, b), {}).setdefault(s, {})[n] = float(r["score"])
+    return by
+
+
+def partial_note(campaign: Campaign) -> str:
+    """The sentence saying which of the issue's budgets each algorithm lacks ("" if none)."""
+    lacks = {a: [b for b in ISSUE_BUDGETS if b not in campaign.budgets_of(a)]
+             for a in campaign.algos}
+    if not any(lacks.values()):
+        return ""
+    parts = [f"{a.upper()} at {', '.join(budget_label(b) for b in campaign.budgets_of(a))}"
+             + (f" (not {', '.join(budget_label(b) for b in lacks[a])})" if lacks[a] else "")
+             for a in campaign.algos]
+    return ("**Partial: the benchmark's budgets are "
+            + ", ".join(budget_label(b) for b in ISSUE_BUDGETS) + "; this campaign runs "
+            + "; ".join(parts) + ". A budget an algorithm lacks compares nothing there.**")
 
 
 def report(campaign: Campaign, dest: str | Path, command: str = "") -> list[Path]:
@@ -308,7 +357,7 @@ def report(campaign: Campaign, dest: str | Path, command: str = "") -> list[Path
     ``dest`` from the finished cells of ``campaign`` (a seed counts once every scenario of
     the campaign has its row)."""
     dest = Path(dest)
-    cells = _cell_scores(list(campaign.cells.rows().values()), campaign.scenarios)
+    cells = _cell_scores(campaign)
     groups: dict[tuple[str, int], np.ndarray] = {}
     stops: dict[tuple[str, int], tuple[int, int, int]] = {}
     walls: dict[tuple[str, int], float] = {}
@@ -341,12 +390,9 @@ def report(campaign: Campaign, dest: str | Path, command: str = "") -> list[Path
           + ", ".join(f"`{s}`" for s in campaign.scenarios)
           + f"; {campaign.episodes} held-out episodes per scenario. Budgets in env steps "
           "(10 ms each).", ""]
-    absent = [b for b in ISSUE_BUDGETS if b not in campaign.budgets]
-    if absent:
-        md += [f"**Partial: budget(s) {', '.join(budget_label(b) for b in campaign.budgets)} "
-               "only; the benchmark's budget(s) "
-               + ", ".join(budget_label(b) for b in absent)
-               + " not in this table, so it compares nothing there.**", ""]
+    note = partial_note(campaign)
+    if note:
+        md += [note, ""]
     if command:
         md += ["Reproduce (the same command resumes and skips finished cells):", "",
                f"    {command}", ""]
@@ -391,6 +437,28 @@ def _label(a: str, b: int, n: int) -> str:
     return f"{a.upper()} {budget_label(b)} ({n} seeds)"
 
 
+_LINESTYLES = ("-", "--", ":", "-.")
+
+
+def _styles(keys: Sequence[tuple[str, int]]) -> dict[tuple[str, int], dict[str, str]]:
+    """One colour per algorithm and one line style per budget (the same in both figures)."""
+    algos = list(dict.fromkeys(a for a, _ in keys))
+    budgets = sorted({b for _, b in keys})
+    return {(a, b): {"color": f"C{algos.index(a)}",
+                     "ls": _LINESTYLES[budgets.index(b) % len(_LINESTYLES)]} for a, b in keys}
+
+
+def _save(fig: Any, ax: Any, png: Path) -> Path:
+    """Legend outside the axes (it hides no curve), tight layout, written atomically."""
+    import matplotlib.pyplot as plt
+
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    fig.tight_layout()
+    out = atomic_savefig(fig, png, dpi=90)
+    plt.close(fig)
+    return out
+
+
 def plot_profiles(groups: Mapping[tuple[str, int], np.ndarray], png: Path) -> Path:
     """Performance profiles: fraction of (seed, scenario) scores above tau, with bands."""
     import matplotlib
@@ -400,46 +468,51 @@ def plot_profiles(groups: Mapping[tuple[str, int], np.ndarray], png: Path) -> Pa
 
     lo_all = min(float(x.min()) for x in groups.values())
     hi_all = max(float(x.max()) for x in groups.values())
-    taus = np.linspace(min(lo_all, 0.0) - 0.05, max(hi_all, 0.0) + 0.05, 61)
-    fig, ax = plt.subplots(figsize=(6.4, 3.8))
-    for k, ((a, b), x) in enumerate(groups.items()):
+    taus = np.linspace(min(lo_all, 0.0) - 0.05, max(hi_all, 0.0) + 0.05, 121)
+    style = _styles(list(groups))
+    fig, ax = plt.subplots(figsize=(8.0, 3.8))
+    for (a, b), x in groups.items():
         frac, lo, hi = performance_profile(x, taus)
-        ax.plot(taus, frac, color=f"C{k}", label=_label(a, b, x.shape[0]))
-        ax.fill_between(taus, lo, hi, color=f"C{k}", alpha=0.2)
+        ax.plot(taus, frac, **style[(a, b)], label=_label(a, b, x.shape[0]))
+        ax.fill_between(taus, lo, hi, color=style[(a, b)]["color"], alpha=0.15)
     ax.axvline(0.0, color="k", lw=0.8, ls="--", label="passive (score 0)")
     ax.set_xlabel("score tau: reduction of rms carbody lat. acc. 0.4-10 Hz vs passive [-]")
-    ax.set_ylabel("fraction of (seed, scenario) runs\nwith score > tau")
-    ax.set_title("performance profiles; bands: 95 % stratified-bootstrap CI", fontsize=9)
-    return finish(fig, ax, png)
+    ax.set_ylabel("fraction of (seed, scenario) runs\nwith score > tau [-]")
+    ax.set_ylim(-0.03, 1.03)
+    ax.set_title("performance profiles; bands: 95 % stratified-bootstrap CI over seeds",
+                 fontsize=9)
+    return _save(fig, ax, png)
 
 
 def plot_curves(campaign: Campaign, png: Path) -> Path | None:
-    """Validation score of the checkpoints against env steps, mean over seeds, min-max band;
-    None without any scored checkpoint."""
+    """Validation score of the checkpoints against env steps (log axis: the budgets span
+    decades), mean over seeds, min-max band; None without any scored checkpoint."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    rows = list(campaign.curves.rows().values())
-    by: dict[tuple[str, int], dict[int, dict[int, float]]] = {}
-    for r in rows:
-        by.setdefault((r["algo"], int(r["budget"])), {}).setdefault(
-            int(r["seed"]), {})[int(r["steps"])] = float(r["score"])
+    by = _curve_scores(campaign)
     if not by:
         return None
-    fig, ax = plt.subplots(figsize=(6.4, 3.8))
-    for k, ((a, b), seeds) in enumerate(sorted(by.items())):
+    style = _styles([k for k in campaign.plan_groups() if k in by])
+    fig, ax = plt.subplots(figsize=(8.0, 3.8))
+    for (a, b) in style:
+        seeds = by[(a, b)]
         steps = sorted(set.intersection(*(set(v) for v in seeds.values())))
         if not steps:
             continue
         y = np.array([[v[n] for n in steps] for v in seeds.values()])
-        runs_band(ax, steps, y, f"C{k}", _label(a, b, len(y)))
+        ax.plot(steps, y.mean(axis=0), marker="o", ms=3, **style[(a, b)],
+                label=_label(a, b, len(y)))
+        ax.fill_between(steps, y.min(axis=0), y.max(axis=0), color=style[(a, b)]["color"],
+                        alpha=0.15)
     ax.axhline(1.0, color="k", lw=0.8, ls="--", label="passive (score 1)")
-    ax.set_xlabel("env steps (10 ms each)")
-    ax.set_ylabel("validation score vs passive [-], lower is better")
-    ax.set_title("learning curves over seeds; line: mean, band: min-max", fontsize=9)
-    return finish(fig, ax, png)
+    ax.set_xscale("log")
+    ax.set_xlabel("env steps (10 ms each), log scale")
+    ax.set_ylabel("validation score vs passive [-]\nlower is better")
+    ax.set_title("learning curves over seeds; line: mean, band: min-max over seeds", fontsize=9)
+    return _save(fig, ax, png)
 
 
 # ---------------------------------------------------------------------- CLI
@@ -447,6 +520,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("action", choices=("run", "report"))
     parser.add_argument("--algos", default="ppo,sac,td3", help="comma-separated algorithms")
     parser.add_argument("--budgets", default="1e6,5e6", help="comma-separated env-step budgets")
+    parser.add_argument("--algo-budgets", action="append", default=[],
+                        help="algo=b1,b2: the budgets of one algorithm instead of --budgets "
+                        "(repeatable), e.g. sac=65536 beside --budgets 65536,1e6 for PPO")
     parser.add_argument("--seeds", type=int, default=5, help="seeds 0..N-1")
     parser.add_argument("--first-seed", type=int, default=0)
     parser.add_argument("--out", default="runs/benchmark", help="cells, stores, checkpoints")
@@ -472,12 +548,19 @@ def campaign_from_args(args: argparse.Namespace) -> Campaign:
             raise ValueError(f"--config {item!r}: expected algo=path of an existing file")
         configs[algo] = path
     budgets = [parse_budget(b) for b in args.budgets.split(",") if b.strip()]
+    algo_budgets = {}
+    for item in args.algo_budgets:
+        algo, sep, text = item.partition("=")
+        if not sep or not text.strip():
+            raise ValueError(f"--algo-budgets {item!r}: expected algo=budget[,budget...], "
+                             "e.g. sac=65536")
+        algo_budgets[algo.strip()] = [parse_budget(b) for b in text.split(",") if b.strip()]
     return Campaign(args.out, [a.strip() for a in args.algos.split(",") if a.strip()], budgets,
                     list(range(args.first_seed, args.first_seed + args.seeds)),
                     preset=args.preset, scenarios=args.scenarios, episodes=args.episodes,
                     curve_scenarios=args.curve_scenarios, curve_episodes=args.curve_episodes,
                     curve_points=args.curve_points, configs=configs,
-                    torch_threads=args.torch_threads)
+                    torch_threads=args.torch_threads, algo_budgets=algo_budgets)
 
 
 def command_line(args: argparse.Namespace) -> str:
@@ -489,6 +572,7 @@ def command_line(args: argparse.Namespace) -> str:
              f"--curve-episodes {args.curve_episodes}", f"--curve-points {args.curve_points}"]
     if args.first_seed:
         parts.append(f"--first-seed {args.first_seed}")
+    parts += [f"--algo-budgets {b}" for b in args.algo_budgets]
     parts += [f"--config {c}" for c in args.config]
     return " ".join(parts)
 

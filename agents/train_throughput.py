@@ -6,7 +6,9 @@ steps, same seed), and the deterministic evaluation return each trained model re
     python -m agents.train_throughput --timesteps 98304 --seeds 0 1 --curve-freq 16384 \
         --variant ppo=1 --variant ppo_fast=1:configs/agents/ppo_fast.yml
 
-Each variant is ``label=torch_threads[:config.yml][:json hyperparameter overrides]``;
+Each variant is ``label[@algo]=torch_threads[:config.yml][:json hyperparameter overrides]``
+(``@algo``: that variant's algorithm instead of ``--algo``, so that e.g. SAC and TD3 configs
+run side by side: ``--variant sac_fast@sac=1:configs/agents/sac_fast.yml``);
 ``default`` means torch's own thread count (``--torch-threads 0``: ``wagon-env train`` before
 that option); the config (default: ``configs/agents/<algo>.yml``) sets ``n_envs`` too. Every
 variant runs once per seed of ``--seeds`` and repeat. With ``--curve-freq N`` each run saves
@@ -73,6 +75,18 @@ def parse_variant(text: str) -> tuple[str, int, str | None, dict[str, Any]]:
     return label, n, config or None, hyper
 
 
+def variant_algo(label: str, default: str) -> tuple[str, str]:
+    """(label, algorithm) of a variant label ``name[@algo]``, ``default`` without ``@``."""
+    from agents.train import ALGOS
+
+    name, sep, algo = label.partition("@")
+    algo = algo if sep else default
+    if not name or algo not in ALGOS:
+        raise ValueError(f"variant label {label!r}: expected name[@algo] with algo one of "
+                         f"{', '.join(ALGOS)}")
+    return name, algo
+
+
 def checkpoint_steps(run_dir: Path) -> list[tuple[int, Path]]:
     """(env steps, model zip) of a run's CheckpointCallback files, by steps."""
     found = []
@@ -110,7 +124,8 @@ def measure(variants: list[str], preset: str, timesteps: int, repeats: int, seed
     import torch
 
     torch.set_num_threads(1)  # the evaluations here; before torch runs anything
-    parsed = [parse_variant(v) for v in variants]  # a bad variant fails before any run
+    parsed = [(*variant_algo(label, algo), threads, config, hyper)  # a bad one fails here
+              for label, threads, config, hyper in map(parse_variant, variants)]
     seeds = list(seeds or [seed])
     runs: list[dict[str, Any]] = []
     record = {"cpu": cpu_model(), "cores": os.cpu_count(), "preset": preset, "algo": algo,
@@ -119,9 +134,9 @@ def measure(variants: list[str], preset: str, timesteps: int, repeats: int, seed
               "numba_threads": os.environ.get("NUMBA_NUM_THREADS", "default"), "runs": runs}
     for r in range(repeats):
         for s in seeds:
-            for label, threads, config, hyper in parsed:
+            for label, run_algo, threads, config, hyper in parsed:
                 run_dir = out / f"{label}_s{s}_{r}"
-                cmd = [sys.executable, "-m", "agents.train", "--algo", algo, "--preset",
+                cmd = [sys.executable, "-m", "agents.train", "--algo", run_algo, "--preset",
                        preset, "--timesteps", str(timesteps), "--seed", str(s),
                        "--eval-freq", "0", "--checkpoint-freq", str(curve_freq),
                        "--no-progress", "--torch-threads", str(threads), "--out", str(run_dir)]
@@ -133,7 +148,7 @@ def measure(variants: list[str], preset: str, timesteps: int, repeats: int, seed
                 t0 = time.perf_counter()
                 subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
                 wall = time.perf_counter() - t0
-                row = {"label": label, "repeat": r, "seed": s,
+                row = {"label": label, "algo": run_algo, "repeat": r, "seed": s,
                        "torch_threads": threads or "default", "config": config,
                        "hyperparams": hyper, "wall_s": wall, "steps_per_s": timesteps / wall,
                        "load_before": load0, "load_after": os.getloadavg()[0]}
@@ -150,6 +165,12 @@ def measure(variants: list[str], preset: str, timesteps: int, repeats: int, seed
     if any(r.get("curve") for r in runs):
         plot_learning(record, out / "learning.png")
     return record
+
+
+def _algos(record: dict[str, Any]) -> str:
+    """The record's algorithms, upper case (its runs' own, else the record's ``algo``)."""
+    names = dict.fromkeys(r.get("algo", record["algo"]) for r in record["runs"])
+    return " / ".join(a.upper() for a in names or [record["algo"]])
 
 
 def plot_learning(record: dict[str, Any], png: Path) -> Path:
@@ -176,7 +197,7 @@ def plot_learning(record: dict[str, Any], png: Path) -> Path:
                   f"{lab}: mean of {len(curves)} runs, band min-max ({rate:.0f} steps/s)")
     ax.set_xlabel("env steps (10 ms each)")
     ax.set_ylabel(f"evaluation return, {record['eval_episodes']} episodes")
-    ax.set_title(f"{record['algo'].upper()} on {record['preset']}: learning at equal env steps"
+    ax.set_title(f"{_algos(record)} on {record['preset']}: learning at equal env steps"
                  f" (seeds {', '.join(map(str, record['seeds']))})", fontsize=9)
     return finish(fig, ax, png)
 
@@ -196,7 +217,7 @@ def plot(records: list[dict[str, Any]], png: Path) -> Path:
         rates = [[r["steps_per_s"] for r in rec["runs"] if r["label"] == lab] for lab in labels]
         x = np.arange(len(labels)) + (k - (len(records) - 1) / 2) * width
         ax.bar(x, [np.mean(v) if v else np.nan for v in rates], width,
-               label=f"{rec['algo'].upper()}, {rec['timesteps']} steps, {rec['preset']}")
+               label=f"{_algos(rec)}, {rec['timesteps']} steps, {rec['preset']}")
         for xi, v in zip(x, rates):
             ax.plot([xi] * len(v), v, "k.", ms=4)
     ax.set_xticks(np.arange(len(labels)), labels, fontsize=8)

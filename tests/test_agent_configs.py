@@ -13,7 +13,8 @@ from wagon_env.envs import ENV_ID
 from wagon_env.envs.rewards import TERMS
 
 
-@pytest.mark.parametrize("name", ["ppo", "ppo_reference", "sac", "td3"])
+@pytest.mark.parametrize("name", ["ppo", "ppo_reference", "sac", "td3", "sac_fast",
+                                  "td3_fast"])
 def test_agent_configs_are_rl_zoo3_blocks_under_the_env_id(name: str) -> None:
     import yaml
 
@@ -87,3 +88,51 @@ def test_rollout_log_records_every_reward_term_and_the_physics(tmp_path) -> None
         assert int(float(r["terminations/episodes"])) == 4
         assert int(float(r["terminations/none"])) == 4
     assert np.isfinite(float(rows[0]["reward/weighted_" + TERMS[0]]))
+
+
+@pytest.mark.parametrize("algo", ["sac", "td3"])
+def test_fast_off_policy_configs_batch_the_env_and_lower_the_replay_ratio(algo: str) -> None:
+    """``<algo>_fast.yml``: 64 wagons per vector step, an update every vector step with a
+    replay ratio (gradient steps per transition) well below ``<algo>.yml``'s 1, the raw
+    reward in the buffer, every hyperparameter line commented."""
+    path = CONFIG_ROOT / "agents" / f"{algo}_fast.yml"
+    base, fast = load_config(algo), load_config(algo, path)
+    ratio = {name: c["hyperparams"]["gradient_steps"] / c["n_envs"]
+             for name, c in (("base", base), ("fast", fast))}
+    assert ratio["base"] == 1.0 and ratio["fast"] == 0.125
+    assert fast["n_envs"] == 64 and fast["hyperparams"]["train_freq"] == 1
+    assert fast["normalize"]["norm_reward"] is False and fast["normalize"]["norm_obs"]
+    assert fast["hyperparams"]["buffer_size"] >= 1_000_000  # a 1 M budget kept whole
+    assert 0 < fast["hyperparams"]["learning_starts"] < 65536 // 8  # updates most of a cell
+    assert fast["hyperparams"]["learning_starts"] % fast["n_envs"] == 0
+    for ln in path.read_text().splitlines():  # the flat hyperparameters, 2-space indented
+        if ln.startswith("  ") and not ln.startswith("   ") and ":" in ln:
+            assert "#" in ln, f"{path.name}: uncommented line {ln!r}"
+
+
+@pytest.mark.parametrize("algo", ["sac", "td3"])
+def test_fast_off_policy_config_trains_on_64_batched_wagons(tmp_path, algo: str) -> None:
+    """``agents.train.train`` with ``<algo>_fast.yml``: all 64 wagons into one replay buffer
+    (SB3 keeps buffer_size // n_envs rows of n_envs), gradient_steps per vector step once
+    learning_starts is passed, VecNormalize without reward scaling."""
+    import json
+    import pickle
+    import zipfile
+
+    from agents.train import load_policy, train
+
+    path = train(algo, preset="test_100", out=tmp_path, timesteps=256,
+                 config=CONFIG_ROOT / "agents" / f"{algo}_fast.yml",
+                 env_kwargs={"episode": {"duration": 0.5}}, eval_freq=0, checkpoint_freq=0,
+                 progress=False, hyperparams={"learning_starts": 64, "batch_size": 32})
+    with zipfile.ZipFile(path) as z:
+        data = json.loads(z.read("data"))
+    assert data["n_envs"] == 64 and data["num_timesteps"] == 256
+    # 4 vector steps of 64; updates after those ending at 128 and 192 steps (past
+    # learning_starts = 64), none after the last, where the budget stops the run: 2 x 8
+    assert data["_n_updates"] == 2 * 8
+    with open(tmp_path / "vecnormalize.pkl", "rb") as f:
+        vecnorm = pickle.load(f)
+    assert vecnorm.norm_obs and not vecnorm.norm_reward
+    act, _ = load_policy(path).predict(np.zeros((64, 30), dtype=np.float32))
+    assert act.shape == (64, 6) and np.all(np.abs(act) <= 1.0)

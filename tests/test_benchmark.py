@@ -108,7 +108,80 @@ def test_campaign_trains_resumes_skips_and_reports(tmp_path) -> None:
     paths = bm.report(wider, tmp_path / "report", "python -m agents.benchmark run ...")
     md = (tmp_path / "report" / "benchmark.md").read_text()
     assert "| PPO | 256 | 1/3 |" in md
-    assert "**Partial: budget(s) 256 only; the benchmark's budget(s) 1M, 5M not in" in md
+    assert ("**Partial: the benchmark's budgets are 1M, 5M; this campaign runs PPO at 256 "
+            "(not 1M, 5M).") in md
     assert "Missing cells (algorithm, budget, seed): ppo 256 1, ppo 256 2." in md
     assert {p.name for p in paths} == {"benchmark.md", "benchmark_profiles.png",
                                        "benchmark_curves.png"}
+
+
+def test_per_algorithm_budgets_plan_and_partial_note(tmp_path) -> None:
+    camp = bm.Campaign(tmp_path, ["ppo", "sac"], [256, 1_000_000], [0, 1], n_envs=4,
+                       algo_budgets={"sac": [256]})
+    assert camp.budgets_of("ppo") == [256, 1_000_000] and camp.budgets_of("sac") == [256]
+    assert camp.plan_groups() == [("ppo", 256), ("ppo", 1_000_000), ("sac", 256)]
+    assert ("sac", 1_000_000, 0) not in camp.plan()
+    assert bm.partial_note(camp) == (
+        "**Partial: the benchmark's budgets are 1M, 5M; this campaign runs PPO at 256, 1M "
+        "(not 5M); SAC at 256 (not 1M, 5M). A budget an algorithm lacks compares nothing "
+        "there.**")
+    full = bm.Campaign(tmp_path, ["ppo"], [1_000_000, 5_000_000], [0], n_envs=4)
+    assert bm.partial_note(full) == ""
+    with pytest.raises(ValueError, match="--algo-budgets: 'td3' is not one of --algos"):
+        bm.Campaign(tmp_path, ["ppo"], [256], [0], n_envs=4, algo_budgets={"td3": [256]})
+    with pytest.raises(ValueError, match="sac is not a multiple of its n_envs = 4"):
+        bm.Campaign(tmp_path, ["ppo", "sac"], [256], [0], n_envs=4, algo_budgets={"sac": [258]})
+
+
+def test_cli_per_algorithm_budgets_reach_the_reproduce_command(tmp_path) -> None:
+    import argparse
+
+    parser = argparse.ArgumentParser()
+    bm.add_arguments(parser)
+    args = parser.parse_args(["report", "--algos", "ppo,sac", "--budgets", "256,1e6",
+                              "--algo-budgets", "sac=256", "--out", str(tmp_path)])
+    camp = bm.campaign_from_args(args)
+    assert camp.budgets_of("sac") == [256] and camp.budgets_of("ppo") == [256, 1_000_000]
+    assert "--algo-budgets sac=256" in bm.command_line(args)
+    args.algo_budgets = ["sac"]
+    with pytest.raises(ValueError, match="--algo-budgets 'sac': expected algo=budget"):
+        bm.campaign_from_args(args)
+
+
+def _row(camp: bm.Campaign, algo: str, budget: int, seed: int, scenario: str, score: float,
+         key: str | None = None) -> dict[str, object]:
+    return {"key": key or camp.cell_key(algo, budget, seed, scenario), "algo": algo,
+            "budget": budget, "seed": seed, "scenario": scenario, "episodes": 1,
+            "score": score, "acc_filtered": 1.0, "acc_filtered_passive": 1.0, "acc": 1.0,
+            "acc_passive": 1.0, "stopped": 0, "stopped_passive": 1, "train_steps": budget,
+            "train_wall_s": 60.0, "model": "m.zip", "finished_utc": "2026-12-23T00:00:00Z"}
+
+
+def test_report_reads_only_the_cells_of_its_own_inputs(tmp_path) -> None:
+    """A row of the same (algo, budget, seed) trained with another config in the same store
+    is not mixed into the table or the curves."""
+    camp = bm.Campaign(tmp_path / "s", ["ppo", "sac"], [256], [0, 1], n_envs=4,
+                       scenarios=["test_100_kx3ky3_low"], episodes=1,
+                       curve_scenarios=["test_100_kx3ky3_low"], curve_episodes=1,
+                       curve_points=2)
+    sc = "test_100_kx3ky3_low"
+    camp.cells.add([_row(camp, "ppo", 256, s, sc, 0.1 * (s + 1)) for s in (0, 1)]
+                   + [_row(camp, "sac", 256, 0, sc, 0.5),
+                      _row(camp, "sac", 256, 1, sc, -9.0, key="other-config-key")])
+    camp.curves.add([{"key": camp.curve_key("ppo", 256, s, n), "algo": "ppo", "budget": 256,
+                      "seed": s, "steps": n, "score": 1.0 - n / 1000, "scenarios": sc,
+                      "episodes": 1} for s in (0, 1) for n in (128, 256)]
+                    + [{"key": "other", "algo": "sac", "budget": 256, "seed": 0,
+                        "steps": 128, "score": 5.0, "scenarios": sc, "episodes": 1}])
+    paths = bm.report(camp, tmp_path / "r")
+    md = (tmp_path / "r" / "benchmark.md").read_text()
+    assert "| PPO | 256 | 2/2 |" in md and "| SAC | 256 | 1/2 | +0.500 [+0.500, +0.500]" in md
+    assert "Missing cells (algorithm, budget, seed): sac 256 1." in md
+    assert "-9.000" not in md
+    assert set(bm._curve_scores(camp)) == {("ppo", 256)}
+    assert {p.name for p in paths} >= {"benchmark_profiles.png", "benchmark_curves.png"}
+    style = bm._styles([("ppo", 256), ("ppo", 1_000_000), ("sac", 256)])
+    assert style[("ppo", 256)]["color"] == style[("ppo", 1_000_000)]["color"] != \
+        style[("sac", 256)]["color"]
+    assert style[("ppo", 256)]["ls"] == style[("sac", 256)]["ls"] != \
+        style[("ppo", 1_000_000)]["ls"]

@@ -5,7 +5,14 @@ from __future__ import annotations
 
 import pytest
 
-from agents.train_throughput import checkpoint_steps, parse_variant, plot, plot_learning
+from agents.train_throughput import (
+    _algos,
+    checkpoint_steps,
+    parse_variant,
+    plot,
+    plot_learning,
+    variant_algo,
+)
 
 
 def test_variants_name_threads_config_and_overrides() -> None:
@@ -44,3 +51,16 @@ def test_fast_config_keeps_the_rollout_size_of_ppo_yml() -> None:
     assert rollout == {8192} and fast["n_envs"] == 64
     assert rollout.pop() % fast["hyperparams"]["batch_size"] == 0  # whole minibatches
     assert fast["normalize"] == base["normalize"]
+
+
+def test_a_variant_may_name_its_own_algorithm() -> None:
+    assert variant_algo("sac_fast@sac", "ppo") == ("sac_fast", "sac")
+    assert variant_algo("ppo_fast", "ppo") == ("ppo_fast", "ppo")
+    label, *_ = parse_variant("td3@td3=1:configs/agents/td3.yml")
+    assert variant_algo(label, "ppo") == ("td3", "td3")
+    for bad in ("x@dqn", "@sac"):
+        with pytest.raises(ValueError, match="name\\[@algo\\]"):
+            variant_algo(bad, "ppo")
+    record = {"algo": "ppo", "runs": [{"algo": "sac"}, {"algo": "td3"}, {"algo": "sac"}]}
+    assert _algos(record) == "SAC / TD3"
+    assert _algos({"algo": "ppo", "runs": [{}]}) == "PPO"  # records before per-run algos
