@@ -438,14 +438,17 @@ def _label(a: str, b: int, n: int) -> str:
 
 
 _LINESTYLES = ("-", "--", ":", "-.")
+_MARKERS = ("o", "s", "^", "D")
 
 
 def _styles(keys: Sequence[tuple[str, int]]) -> dict[tuple[str, int], dict[str, str]]:
-    """One colour per algorithm and one line style per budget (the same in both figures)."""
+    """One colour per algorithm, one line style and marker per budget (the same in both
+    figures)."""
     algos = list(dict.fromkeys(a for a, _ in keys))
     budgets = sorted({b for _, b in keys})
     return {(a, b): {"color": f"C{algos.index(a)}",
-                     "ls": _LINESTYLES[budgets.index(b) % len(_LINESTYLES)]} for a, b in keys}
+                     "ls": _LINESTYLES[budgets.index(b) % len(_LINESTYLES)],
+                     "marker": _MARKERS[budgets.index(b) % len(_MARKERS)]} for a, b in keys}
 
 
 def _save(fig: Any, ax: Any, png: Path) -> Path:
@@ -460,7 +463,9 @@ def _save(fig: Any, ax: Any, png: Path) -> Path:
 
 
 def plot_profiles(groups: Mapping[tuple[str, int], np.ndarray], png: Path) -> Path:
-    """Performance profiles: fraction of (seed, scenario) scores above tau, with bands."""
+    """Performance profiles: fraction of (seed, scenario) scores above tau, with bands; a
+    second panel zooms on taus -0.25 and up where scores far below passive (< -0.5) would
+    squeeze the curves near passive into a corner."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -468,20 +473,27 @@ def plot_profiles(groups: Mapping[tuple[str, int], np.ndarray], png: Path) -> Pa
 
     lo_all = min(float(x.min()) for x in groups.values())
     hi_all = max(float(x.max()) for x in groups.values())
-    taus = np.linspace(min(lo_all, 0.0) - 0.05, max(hi_all, 0.0) + 0.05, 121)
+    taus = np.linspace(min(lo_all, 0.0) - 0.05, max(hi_all, 0.0) + 0.05, 241)
     style = _styles(list(groups))
-    fig, ax = plt.subplots(figsize=(8.0, 3.8))
-    for (a, b), x in groups.items():
-        frac, lo, hi = performance_profile(x, taus)
-        ax.plot(taus, frac, **style[(a, b)], label=_label(a, b, x.shape[0]))
-        ax.fill_between(taus, lo, hi, color=style[(a, b)]["color"], alpha=0.15)
-    ax.axvline(0.0, color="k", lw=0.8, ls="--", label="passive (score 0)")
-    ax.set_xlabel("score tau: reduction of rms carbody lat. acc. 0.4-10 Hz vs passive [-]")
-    ax.set_ylabel("fraction of (seed, scenario) runs\nwith score > tau [-]")
-    ax.set_ylim(-0.03, 1.03)
-    ax.set_title("performance profiles; bands: 95 % stratified-bootstrap CI over seeds",
-                 fontsize=9)
-    return _save(fig, ax, png)
+    zoom = lo_all < -0.5
+    fig, axes = plt.subplots(1, 2 if zoom else 1, figsize=(10.0 if zoom else 8.0, 3.8),
+                             squeeze=False)
+    for ax in axes[0]:
+        for (a, b), x in groups.items():
+            frac, lo, hi = performance_profile(x, taus)
+            ax.plot(taus, frac, color=style[(a, b)]["color"], ls=style[(a, b)]["ls"],
+                    label=_label(a, b, x.shape[0]))
+            ax.fill_between(taus, lo, hi, color=style[(a, b)]["color"], alpha=0.15)
+        ax.axvline(0.0, color="k", lw=0.8, ls="--", label="passive (score 0)")
+        ax.set_xlabel("score tau: reduction of rms carbody lat. acc.\n0.4-10 Hz vs passive [-]")
+        ax.set_ylim(-0.03, 1.03)
+    axes[0][0].set_ylabel("fraction of (seed, scenario) runs\nwith score > tau [-]")
+    axes[0][0].set_title("performance profiles; bands: 95 % stratified-bootstrap CI over "
+                         "seeds", fontsize=9)
+    if zoom:
+        axes[0][1].set_xlim(-0.25, max(hi_all, 0.0) + 0.05)
+        axes[0][1].set_title("zoom: tau from -0.25", fontsize=9)
+    return _save(fig, axes[0][-1], png)
 
 
 def plot_curves(campaign: Campaign, png: Path) -> Path | None:
@@ -503,12 +515,15 @@ def plot_curves(campaign: Campaign, png: Path) -> Path | None:
         if not steps:
             continue
         y = np.array([[v[n] for n in steps] for v in seeds.values()])
-        ax.plot(steps, y.mean(axis=0), marker="o", ms=3, **style[(a, b)],
-                label=_label(a, b, len(y)))
+        ax.plot(steps, y.mean(axis=0), ms=4, **style[(a, b)], label=_label(a, b, len(y)))
         ax.fill_between(steps, y.min(axis=0), y.max(axis=0), color=style[(a, b)]["color"],
                         alpha=0.15)
     ax.axhline(1.0, color="k", lw=0.8, ls="--", label="passive (score 1)")
     ax.set_xscale("log")
+    lo, hi = ax.get_xlim()
+    ticks = [m * 10.0 ** e for e in range(3, 9) for m in (1, 2, 5) if lo <= m * 10.0 ** e <= hi]
+    ax.set_xticks(ticks, [budget_label(int(t)) for t in ticks])
+    ax.minorticks_off()
     ax.set_xlabel("env steps (10 ms each), log scale")
     ax.set_ylabel("validation score vs passive [-]\nlower is better")
     ax.set_title("learning curves over seeds; line: mean, band: min-max over seeds", fontsize=9)

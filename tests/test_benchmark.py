@@ -185,3 +185,13 @@ def test_report_reads_only_the_cells_of_its_own_inputs(tmp_path) -> None:
         style[("sac", 256)]["color"]
     assert style[("ppo", 256)]["ls"] == style[("sac", 256)]["ls"] != \
         style[("ppo", 1_000_000)]["ls"]
+
+
+def test_profiles_zoom_near_passive_when_a_score_is_far_below(tmp_path) -> None:
+    import matplotlib.image as mpimg
+
+    near = {("ppo", 256): np.array([[0.1, 0.3], [0.2, 0.4]])}
+    far = {**near, ("sac", 256): np.array([[-2.0, 0.05], [-1.0, 0.1]])}
+    w_near = mpimg.imread(bm.plot_profiles(near, tmp_path / "near.png")).shape[1]
+    w_far = mpimg.imread(bm.plot_profiles(far, tmp_path / "far.png")).shape[1]
+    assert w_far > w_near  # the second (zoom) panel
