@@ -82,8 +82,8 @@ def make_env(env_config: Mapping[str, Any]) -> Any:
 
 
 def load_config(path: str | Path | None = None) -> dict[str, Any]:
-    """The RLlib hyperparameter file (default ``configs/agents/ppo_rllib.yml``), every key
-    checked against the PPOConfig method it goes to."""
+    """The RLlib hyperparameter file (default ``configs/agents/ppo_rllib.yml``), its blocks
+    checked; :func:`resolve` checks the values, then each key against RLlib (needs ray)."""
     path = Path(path or config_path("ppo_rllib", "agents"))
     doc = read_yaml(path, "RLlib config") or {}
     if not isinstance(doc, Mapping):
@@ -94,7 +94,6 @@ def load_config(path: str | Path | None = None) -> dict[str, Any]:
                              f"{', '.join(CONFIG_BLOCKS)}")
     cfg = {"timesteps": int(float(doc.get("timesteps", 200_000))),
            **{k: dict(doc.get(k) or {}) for k in CONFIG_BLOCKS[1:]}}
-    check_keys(cfg, path)
     return cfg
 
 
@@ -167,7 +166,7 @@ def resolve(config: str | Path | None = None, *, preset: str | None = None,
     if int(cfg["env_runners"].get("num_env_runners", 0)) < 0:
         raise ValueError(f"num_env_runners = {cfg['env_runners']['num_env_runners']}: "
                          "must be >= 0")
-    check_keys(cfg, config or "command line")
+    check_keys(cfg, f"{config or config_path('ppo_rllib', 'agents')} + --hyperparams")
     from wagon_env.envs.presets import load_preset
 
     kwargs = dict(cfg["env_kwargs"])  # a bad preset or env key fails here, before Ray starts
@@ -196,7 +195,6 @@ def train_rllib(algo: str = "ppo", *, out: str | Path = "runs/rllib", seed: int 
     if algo not in ALGOS:
         raise ValueError(f"--framework rllib: algo {algo!r} is not supported; choose one of "
                          f"{', '.join(ALGOS)}")
-    import_rllib()
     cfg = resolve(config, preset=preset, env_kwargs=env_kwargs, timesteps=timesteps,
                   n_envs=n_envs, env_runners=env_runners, hyperparams=hyperparams)
     from tqdm.auto import tqdm

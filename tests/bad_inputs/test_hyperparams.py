@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+import sys
+
 import pytest
 
 from agents.hyperparams import check_hyperparameter_values, parse_json_option
@@ -130,8 +132,15 @@ def test_a_vecnormalize_that_is_not_a_pickle_names_the_file(bare_model):
         make_policy(str(bare_model))
 
 
-def test_rllib_training_values_are_range_checked_before_ray(capsys):
-    pytest.importorskip("ray", reason="the RLlib extra is not installed (README install)")
+@pytest.mark.parametrize("ray_installed", [True, False], ids=["ray", "no_ray"])
+def test_rllib_training_values_are_range_checked_before_ray(capsys, monkeypatch, ray_installed):
+    """The values are checked before anything needs ray: where the RLlib extra is missing
+    (the README's install), a bad value is still named, not hidden by the missing extra."""
+    if ray_installed:
+        pytest.importorskip("ray", reason="the RLlib extra is not installed (README install)")
+    else:
+        for name in ("ray", "ray.rllib"):
+            monkeypatch.setitem(sys.modules, name, None)  # import ray -> ImportError
     assert main(["train", "--framework", "rllib", "--hyperparams", '{"lambda_": 1.5}']) == 2
     assert "training: lambda_ = 1.5 is outside the allowed range [0, 1]" in (
         capsys.readouterr().err)
