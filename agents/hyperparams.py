@@ -79,7 +79,7 @@ POLICY_KWARGS = ("net_arch", "activation_fn", "ortho_init", "log_std_init", "squ
                  "use_sde")
 #: keys of ``normalize`` (VecNormalize's arguments)
 NORMALIZE_KWARGS = ("norm_obs", "norm_reward", "clip_obs", "clip_reward", "gamma", "epsilon",
-                    "norm_obs_keys", "training")
+                    "norm_obs_keys", "training", "reward_groups")
 
 
 def _schedule(value: Any) -> bool:

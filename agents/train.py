@@ -158,6 +158,15 @@ def load_config(algo: str, path: str | Path | None = None) -> dict[str, Any]:
     if norm is True:
         norm = {}
     norm = None if norm is False or norm is None else zoo_mapping("normalize", norm)
+    if norm is not None and norm.get("reward_groups") is not None:
+        from agents.reward_groups import GROUP_KEYS
+
+        if norm["reward_groups"] not in GROUP_KEYS:
+            raise ValueError(f"{where}: normalize.reward_groups = {norm['reward_groups']!r}; "
+                             f"allowed: {', '.join(GROUP_KEYS)} (or null: one scale)")
+        if norm.get("norm_reward", True) is not True:
+            raise ValueError(f"{where}: normalize.reward_groups scales the rewards per group; "
+                             "it needs norm_reward: true")
     if norm is not None and "gamma" in hyper:
         norm["gamma"] = hyper["gamma"]
     noise = None
@@ -406,6 +415,14 @@ def train(algo: str = "ppo", *, preset: str | None = None, out: str | Path = "ru
     monitor = "monitor.csv" if resume is None else "resume_{}.monitor.csv".format(
         "_".join(re.findall(r"\d+", Path(resume).stem)) or "model")
     venv = make_vec_env(preset, n_envs, seed, env_kwargs, monitor=out / monitor)
+    groups = norm.pop("reward_groups", None)
+    if groups is not None:  # per-group reward scale inside, VecNormalize keeps the obs part
+        from agents.reward_groups import wrap
+
+        venv = wrap(venv, groups, gamma=norm.get("gamma", 0.99),
+                    clip_reward=norm.get("clip_reward", 10.0),
+                    epsilon=norm.get("epsilon", 1.0e-8))
+        norm["norm_reward"] = False
     cls = algo_class(algo)
     if resume is not None:
         expected = read_layout(resume)
