@@ -58,3 +58,13 @@ def test_version(capsys) -> None:
     out = subprocess.run([sys.executable, "-m", "wagon_env.cli", "--version"], cwd=ROOT,
                          capture_output=True, text=True, check=True).stdout
     assert __version__ in out and "WagonDamping-v1" in out
+
+
+def test_a_module_run_with_python_m_shows_its_progress_lines() -> None:
+    """``python -m agents.x`` logs as ``__main__``: its INFO lines reach stderr too (the
+    checkpoint selection's per-checkpoint scores were lost so)."""
+    code = ("import logging; from wagon_env.cli import configure_logging; configure_logging(); "
+            "logging.getLogger('__main__').info('score line')")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert "score line" in out.stderr

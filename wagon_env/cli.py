@@ -133,8 +133,9 @@ def version_line() -> str:
     return f"wagon-env {__version__} (env {ENV_ID})"
 
 
-#: the loggers of the project's library code (``logging.getLogger(__name__)``)
-LOGGERS = ("wagon_env", "agents")
+#: the loggers of the project's library code (``logging.getLogger(__name__)``; a module run
+#: as ``python -m agents.x`` logs as ``__main__``)
+LOGGERS = ("wagon_env", "agents", "__main__")
 
 
 def configure_logging() -> None:
