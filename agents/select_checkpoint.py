@@ -32,7 +32,7 @@ from typing import Any
 from agents.metrics import score_on_validation_seeds
 from agents.train import load_policy, vecnormalize_path_for
 from wagon_env.cli import run_module
-from wagon_env.io import atomic_write
+from wagon_env.io import atomic_write, atomic_write_text
 from wagon_env.yaml_load import read_yaml
 
 log = logging.getLogger(__name__)
@@ -105,6 +105,23 @@ def score_checkpoints(run_dir: str | Path, scenario: str | Sequence[str] = DEFAU
     return out
 
 
+def write_scores(rows: Sequence[dict[str, Any]], path: str | Path,
+                 best: dict[str, Any] | None = None) -> Path:
+    """The rows of :func:`score_checkpoints` as CSV (atomically), ``chosen`` marking
+    ``best``."""
+    import csv
+    import io
+
+    keys = ["steps", "score", "safe", "chosen"] + sorted(
+        {k for r in rows for k in r if "/" in k})
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, keys, extrasaction="ignore", lineterminator="\n")
+    writer.writeheader()
+    for r in rows:
+        writer.writerow({**r, "chosen": best is not None and r["path"] == best["path"]})
+    return atomic_write_text(path, buf.getvalue())
+
+
 def best_checkpoint(rows: Sequence[dict[str, Any]], require_safe: bool = False
                     ) -> dict[str, Any]:
     """The lowest score; with ``require_safe`` among the safe rows when there are any."""
@@ -127,6 +144,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--require-safe", action="store_true",
                         help="prefer checkpoints inside max Y/Q < 0.8 and min Q/Q0 > 0.1 in "
                         "every scenario")
+    parser.add_argument("--csv", default=None,
+                        help="write every checkpoint's scores here (steps, score, safe, "
+                        "per scenario metrics; default: none)")
     parser.add_argument("--copy-to", default=None,
                         help="folder to copy the chosen model and its statistics to "
                         "(default: copy nothing)")
@@ -139,6 +159,8 @@ def run(args: argparse.Namespace) -> int:
     rows = score_checkpoints(args.run_dir, args.scenario, args.episodes)
     best = best_checkpoint(rows, args.require_safe)
     print(f"best: {best['path']} (score {best['score']:.3f})")
+    if args.csv:
+        print(f"wrote {write_scores(rows, args.csv, best)}")
     if args.copy_to:
         dest = Path(args.copy_to)
         for src, name in ((best["path"], "model.zip"),

@@ -198,7 +198,14 @@ def test_ppo_smoke_train_save_load(tmp_path) -> None:
     from agents.select_checkpoint import main as select_main
 
     assert select_main([str(out), "--scenario", "test_100_kx3ky3_low", "--episodes", "1",
-                        "--copy-to", str(tmp_path / "picked")]) == 0
+                        "--copy-to", str(tmp_path / "picked"),
+                        "--csv", str(tmp_path / "scores.csv")]) == 0
+    import csv
+
+    scores = list(csv.DictReader(open(tmp_path / "scores.csv")))
+    assert len(scores) == len(list((out / "checkpoints").glob("rl_model_*_steps.zip")))
+    assert sum(r["chosen"] == "True" for r in scores) == 1
+    assert {"steps", "score", "safe", "test_100_kx3ky3_low/rms_carbody_lat_acc"} <= set(scores[0])
     picked = (tmp_path / "picked" / "model.zip").read_bytes()
     assert any(picked == p.read_bytes() for p in (out / "checkpoints").glob("rl_model_*.zip"))
     assert (tmp_path / "picked" / "vecnormalize.pkl").exists()
