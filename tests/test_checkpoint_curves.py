@@ -1,0 +1,30 @@
+"""Checkpoint score curves over seeds (agents.checkpoint_curves)."""
+
+from __future__ import annotations
+
+import pytest
+
+from agents.checkpoint_curves import main, read_scores
+
+
+def _scores(path, values, chosen):
+    rows = ["steps,score,safe,chosen,laden/score,empty/score"]
+    for i, v in enumerate(values):
+        rows.append(f"{(i + 1) * 250000},{v},True,{i == chosen},{v - 0.1},{v + 0.1}")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("\n".join(rows) + "\n")
+    return path
+
+
+def test_curves_of_several_seeds_are_drawn_and_bad_files_named(tmp_path) -> None:
+    a = _scores(tmp_path / "s0" / "scores.csv", [0.9, 0.7, 0.6], 2)
+    b = _scores(tmp_path / "s1" / "scores.csv", [0.95, 0.8, 0.65, 0.62], 3)
+    png = tmp_path / "curves.png"
+    assert main([str(a), str(b), "--png", str(png)]) == 0
+    assert png.stat().st_size > 10_000
+    assert [r["steps"] for r in read_scores(b)] == ["250000", "500000", "750000", "1000000"]
+    bad = tmp_path / "bad.csv"
+    bad.write_text("x,y\n1,2\n")
+    with pytest.raises(ValueError, match="bad.csv: not a select_checkpoint --csv file"):
+        read_scores(bad)
+    assert main([str(a), str(b), "--png", str(png), "--labels", "only one"]) == 2
