@@ -26,6 +26,8 @@ RLLIB_PREFIX = "rllib:"
 #: policy spec prefix of a policy behind the safety supervisor (``supervised:SPEC``,
 #: ``agents.supervisor``)
 SUPERVISED_PREFIX = "supervised:"
+#: the load-gated policy (``agents.load_gate``, ``configs/agents/load_gate.yml``)
+LOAD_GATED = "load_gated"
 #: the env settings a trained model takes from its training preset
 MODEL_ENV_KEYS = ("observation", "control_period", "damper_mode")
 

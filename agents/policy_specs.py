@@ -5,7 +5,8 @@ A spec is a registered controller name (``agents.policies.REGISTRY``), a viscous
 ``agents/<name>/model.zip``, a path to a model zip, an RLlib checkpoint ``rllib:PATH``
 (``agents.rllib_train``), a supervised policy ``supervised:SPEC`` (``agents.supervisor``:
 SPEC behind the safety envelope of ``configs/agents/supervisor.yml``) or a seed group
-``NAME=SPEC,SPEC,...``. This module checks a spec
+``NAME=SPEC,SPEC,...`` or the load-gated pair ``load_gated`` (``agents.load_gate``,
+``configs/agents/load_gate.yml``). This module checks a spec
 before any run (:func:`check_policy_spec`), builds its policy (:func:`make_policy`,
 :func:`load_model_policy`), names its row (:func:`policy_name`) and gives the env settings it
 needs (:func:`policy_env_overrides`). The evaluation, the studies and the task runner import
@@ -22,7 +23,13 @@ from typing import Any
 import numpy as np
 
 from agents.controllers import ViscousPolicy, controller_env_kwargs, make_controller
-from agents.policies import MODEL_ENV_KEYS, REGISTRY, RLLIB_PREFIX, SUPERVISED_PREFIX
+from agents.policies import (
+    LOAD_GATED,
+    MODEL_ENV_KEYS,
+    REGISTRY,
+    RLLIB_PREFIX,
+    SUPERVISED_PREFIX,
+)
 from wagon_env.resources import package_dir
 from wagon_env.yaml_load import read_yaml
 
@@ -90,6 +97,13 @@ def check_policy_spec(spec: str, normalize: bool = True) -> Path | None:
 
     if spec in REGISTRY or VISCOUS_GRID.fullmatch(spec):
         return None
+    if spec == LOAD_GATED:
+        from agents.load_gate import load_gate
+
+        gate = load_gate()
+        for member in (gate.light, gate.heavy):
+            check_policy_spec(member, normalize)
+        return None
     if spec.startswith(SUPERVISED_PREFIX):
         from agents.supervisor import load_envelope
 
@@ -131,6 +145,13 @@ def make_policy(spec: str, control_period: float = 0.01, normalize: bool = True)
     VecNormalize statistics; ``normalize=False``: on raw observations)."""
     if spec in REGISTRY:
         return make_controller(spec, control_period=control_period)
+    if spec == LOAD_GATED:
+        from agents.load_gate import LoadGatedPolicy, load_gate
+
+        gate = load_gate()
+        return LoadGatedPolicy(make_policy(gate.light, control_period, normalize),
+                               make_policy(gate.heavy, control_period, normalize),
+                               gate.threshold)
     if spec.startswith(SUPERVISED_PREFIX):
         from agents.supervisor import SupervisedPolicy, load_envelope
 
@@ -236,6 +257,10 @@ def policy_env_overrides(spec: str) -> dict[str, Any]:
     training-preset settings (:func:`model_env_overrides`)."""
     if spec in REGISTRY:
         return controller_env_kwargs(spec)
+    if spec == LOAD_GATED:
+        from agents.load_gate import OBSERVATION, load_gate
+
+        return {**policy_env_overrides(load_gate().light), "observation": OBSERVATION}
     if spec.startswith(SUPERVISED_PREFIX):
         return policy_env_overrides(spec[len(SUPERVISED_PREFIX):])
     if VISCOUS_GRID.fullmatch(spec):

@@ -1,0 +1,60 @@
+"""Load-gated policy (agents.load_gate, issue 26 item 2)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from agents.load_gate import GRAVITY, LoadGatedPolicy, load_gate
+from agents.policy_specs import check_policy_spec, make_policy, policy_env_overrides
+from wagon_env.config import CONFIG_ROOT
+from wagon_env.envs.layouts import LOAD_SCALE, SENSORS_LOAD
+
+
+def _obs(mass_kg: np.ndarray, seed: int = 0) -> np.ndarray:
+    """Observations whose static_load block reads ``mass_kg`` (shared by both wheelsets)."""
+    rng = np.random.default_rng(seed)
+    obs = rng.normal(0.0, 0.3, (len(mass_kg), SENSORS_LOAD.size))
+    obs[:, SENSORS_LOAD.slice("static_load")] = (mass_kg * GRAVITY / 2 / LOAD_SCALE)[:, None]
+    return obs
+
+
+def test_the_measured_mass_picks_the_policy_per_episode_and_latches() -> None:
+    light, heavy = make_policy("reference"), make_policy("reference_laden")
+    gate = LoadGatedPolicy(light, heavy, 20250.0)
+    masses = np.array([6500.0, 18000.0, 22500.0])
+    obs = _obs(masses)
+    action, state = gate.predict(obs, episode_start=np.ones(3, bool))
+    want_light, _ = light.predict(obs)
+    want_heavy, _ = heavy.predict(obs[:, :30])
+    assert np.array_equal(action[:2], want_light[:2])  # empty and test: the generalist
+    assert np.array_equal(action[2], want_heavy[2])  # laden: the specialist, on `sensors`
+    # the load reading changes inside the episode (noise): the choice is latched
+    swapped = _obs(masses[::-1], seed=1)
+    action2, _ = gate.predict(swapped, state=state, episode_start=np.zeros(3, bool))
+    assert np.array_equal(action2[2], heavy.predict(swapped[:, :30])[0][2])
+    assert np.array_equal(action2[0], light.predict(swapped)[0][0])
+    # a new episode reads the load again
+    action3, _ = gate.predict(swapped, state=state, episode_start=np.ones(3, bool))
+    assert np.array_equal(action3[0], heavy.predict(swapped[:, :30])[0][0])
+
+
+def test_the_spec_and_the_config_are_checked() -> None:
+    assert check_policy_spec("load_gated") is None
+    assert policy_env_overrides("load_gated")["observation"] == "sensors_load"
+    gate = load_gate()
+    assert (gate.light, gate.heavy, gate.threshold) == ("reference", "reference_laden", 20250.0)
+    assert isinstance(make_policy("load_gated"), LoadGatedPolicy)
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    ("light: reference\nheavy: load_gated\nthreshold: 20000\n", "heavy = 'load_gated'"),
+    ("light: reference\nheavy: reference_laden\nthreshold: -1\n", "threshold = -1"),
+    ("light: 3\nheavy: reference_laden\nthreshold: 20000\n", "light = 3"),
+])
+def test_a_bad_gate_file_names_the_field(tmp_path, text: str, message: str) -> None:
+    path = tmp_path / "gate.yml"
+    path.write_text(text)
+    with pytest.raises(ValueError, match=message):
+        load_gate(path)
+    assert (CONFIG_ROOT / "agents" / "load_gate.yml").is_file()
