@@ -44,6 +44,7 @@ from agents.controllers import best_viscous_setting
 from agents.evaluate import check_arguments, evaluate
 from agents.passive_sweep import sweep
 from agents.passive_sweep import write as write_sweep
+from agents.policies import LOAD_GATED
 from agents.policy_specs import package_policies, policy_members
 from agents.scenarios import DEFAULT_SCENARIOS
 from agents.tasks import TaskStore, cpu_seconds
@@ -59,14 +60,20 @@ STAGES = ("sweep", "evaluation", "robustness", "zones", "tradeoff")
 
 
 #: the trained policies of the committed results, if shipped (``agents/<name>/model.zip``):
-#: the laden-only policy of issue 7 and the reference (the generalist of issue 17)
-TRAINED = ("reference_laden", "reference")
+#: the laden-only policy of issue 7, the reference (the generalist of issue 17) and the
+#: load-gated pair of the two (``agents.load_gate``)
+TRAINED = ("reference_laden", "reference", LOAD_GATED)
 
 
 def trained_policies() -> list[str]:
-    """The policies of ``TRAINED`` that are shipped (``reference`` always is)."""
+    """The policies of ``TRAINED`` that are shipped (``reference`` always is; the load-gated
+    pair when both of its policies are)."""
+    from agents.load_gate import load_gate
+
     shipped = package_policies()
-    return [n for n in TRAINED if n in shipped]
+    gate = load_gate()
+    return [n for n in TRAINED if n in shipped
+            or (n == LOAD_GATED and {gate.light, gate.heavy} <= set(shipped))]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
