@@ -22,7 +22,8 @@ from wagon_env.envs import ENV_ID
 from wagon_env.resources import package_dir
 
 SHORT = {"episode": {"duration": 0.05}}
-REFERENCES = ("reference", "reference_laden", "reference_seed0", "reference_seed1")
+REFERENCES = ("reference", "reference_laden", "reference_seed0", "reference_seed1",
+              "reference_seed2", "reference_seed4")
 
 
 @pytest.mark.parametrize("name", REFERENCES)

@@ -1,14 +1,15 @@
 algo: ppo
 preset: train_general
-n_envs: 16
-timesteps: 2500000
+n_envs: 64
+timesteps: 1500032
+round_to_rollout: false
 seed: 0
 env_kwargs: {}
 resume: null
 config:
   policy: MlpPolicy
-  n_envs: 16
-  n_timesteps: 4000000
+  n_envs: 64
+  n_timesteps: 1500032
   normalize:
     norm_obs: true
     norm_reward: true
@@ -19,12 +20,12 @@ config:
   action_noise: null
   policy_kwargs:
     net_arch:
-    - 64
-    - 64
+    - 128
+    - 128
     log_std_init: -1.0
   hyperparams:
-    n_steps: 256
-    batch_size: 512
+    n_steps: 128
+    batch_size: 2048
     n_epochs: 5
     gamma: 0.99
     gae_lambda: 0.95
