@@ -3,10 +3,11 @@
 The laden-only policy (``reference_laden``) reaches the laden comfort target but fails the
 empty wagon; the generalist (``reference``) is safe on every load but gives up laden comfort
 (docs/results.md). The gate runs, per wagon and episode, the ``heavy`` policy when the
-measured wagon mass is at or above ``threshold`` and the ``light`` one otherwise
-(``configs/agents/load_gate.yml``). The mass is the sum of the observation block
-``static_load`` (both wheelsets' static loads, what a load-weighing system reads from the
-primary leaf springs; ``wagon_env.envs.layouts``) divided by g, read at the episode's first
+measured axle load is at or above ``threshold`` and the ``light`` one otherwise
+(``configs/agents/load_gate.yml``). The axle load is the mean over the wheelsets of the
+observation block ``static_load`` (each wheelset's static load, what a load-weighing system
+reads from the primary leaf springs; ``wagon_env.envs.layouts``) divided by g: 6.5 t empty,
+18 t test, 22.5 t laden (the load cases' names). It is read at the episode's first
 step and latched for the episode (the static load does not change while running; a latch
 keeps sensor noise from switching policies). The env observes ``sensors_load``; a policy
 trained on ``sensors`` gets that observation's first entries (the same names, in order).
@@ -36,7 +37,8 @@ GRAVITY = 9.81
 
 @dataclass(frozen=True)
 class Gate:
-    """Policy specs below (``light``) and at or above (``heavy``) the ``threshold`` [kg]."""
+    """Policy specs below (``light``) and at or above (``heavy``) the axle-load
+    ``threshold`` [kg]."""
 
     light: str
     heavy: str
@@ -59,7 +61,8 @@ def load_gate(path: str | Path | None = None) -> Gate:
     threshold = doc.get("threshold")
     if (not isinstance(threshold, int | float) or isinstance(threshold, bool)
             or not 0 < threshold < 1.0e5):
-        raise ValueError(f"{where}: threshold = {threshold!r}, allowed a mass in (0, 1e5) kg")
+        raise ValueError(f"{where}: threshold = {threshold!r}, allowed an axle load in "
+                         "(0, 1e5) kg")
     return Gate(doc["light"], doc["heavy"], float(threshold))
 
 
@@ -69,7 +72,7 @@ def _observation_of(policy: Any) -> str:
 
 
 class LoadGatedPolicy:
-    """``light`` below and ``heavy`` at or above ``threshold`` [kg] of measured mass."""
+    """``light`` below and ``heavy`` at or above ``threshold`` [kg] of measured axle load."""
 
     def __init__(self, light: Any, heavy: Any, threshold: float) -> None:
         from wagon_env.envs.layouts import OBSERVATION_LAYOUTS
@@ -92,9 +95,9 @@ class LoadGatedPolicy:
         self.source = (f"load-gated {getattr(light, 'source', 'light')} / "
                        f"{getattr(heavy, 'source', 'heavy')} at {threshold:g} kg")
 
-    def mass(self, batch: np.ndarray) -> np.ndarray:
-        """Measured wagon mass [kg] of each observation row."""
-        return batch[:, self.load_slice].sum(axis=1) * self.load_scale / GRAVITY
+    def axle_load(self, batch: np.ndarray) -> np.ndarray:
+        """Measured axle load [kg] of each observation row: the wheelsets' mean."""
+        return batch[:, self.load_slice].mean(axis=1) * self.load_scale / GRAVITY
 
     def predict(self, obs: np.ndarray, state: Any = None, episode_start: Any = None,
                 deterministic: bool = True) -> tuple[np.ndarray, Any]:
@@ -103,10 +106,10 @@ class LoadGatedPolicy:
         inner, heavy = state if state is not None else ([None, None], None)
         inner = list(inner)
         if heavy is None:
-            heavy = self.mass(batch) >= self.threshold
+            heavy = self.axle_load(batch) >= self.threshold
         if episode_start is not None:
             start = np.asarray(episode_start, dtype=bool).reshape(n)
-            heavy = np.where(start, self.mass(batch) >= self.threshold, heavy)
+            heavy = np.where(start, self.axle_load(batch) >= self.threshold, heavy)
         action = None
         for k, (policy, size) in enumerate(zip(self.policies, self.sizes)):
             rows = heavy if k == 1 else ~heavy  # both run every step: their states stay whole

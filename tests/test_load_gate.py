@@ -11,12 +11,27 @@ from wagon_env.config import CONFIG_ROOT
 from wagon_env.envs.layouts import LOAD_SCALE, SENSORS_LOAD
 
 
-def _obs(mass_kg: np.ndarray, seed: int = 0) -> np.ndarray:
-    """Observations whose static_load block reads ``mass_kg`` (shared by both wheelsets)."""
+def _obs(axle_load_kg: np.ndarray, seed: int = 0) -> np.ndarray:
+    """Observations whose static_load block reads ``axle_load_kg`` on both wheelsets."""
     rng = np.random.default_rng(seed)
-    obs = rng.normal(0.0, 0.3, (len(mass_kg), SENSORS_LOAD.size))
-    obs[:, SENSORS_LOAD.slice("static_load")] = (mass_kg * GRAVITY / 2 / LOAD_SCALE)[:, None]
+    obs = rng.normal(0.0, 0.3, (len(axle_load_kg), SENSORS_LOAD.size))
+    obs[:, SENSORS_LOAD.slice("static_load")] = (axle_load_kg * GRAVITY / LOAD_SCALE)[:, None]
     return obs
+
+
+@pytest.mark.parametrize(("preset", "heavy"), [("empty_100", False), ("test_100", False),
+                                               ("laden_120", True)])
+def test_the_env_s_load_cases_fall_on_their_side_of_the_gate(preset: str, heavy: bool) -> None:
+    """The sensor reads the axle load: 6.5 t empty, 18 t test, 22.5 t laden."""
+    import gymnasium
+
+    import wagon_env  # noqa: F401
+
+    env = gymnasium.make("wagon_env/WagonDamping-v1", preset=preset, observation="sensors_load")
+    obs, _ = env.reset(seed=900000)
+    gate = LoadGatedPolicy(make_policy("reference"), make_policy("reference_laden"), 20250.0)
+    assert bool(gate.axle_load(obs[None])[0] >= gate.threshold) is heavy
+    env.close()
 
 
 def test_the_measured_mass_picks_the_policy_per_episode_and_latches() -> None:
