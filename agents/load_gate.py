@@ -24,6 +24,7 @@ import numpy as np
 
 from agents.policies import LOAD_GATED, batch_obs
 from wagon_env.config import config_path
+from wagon_env.vehicle.params import GRAVITY
 from wagon_env.yaml_load import read_yaml
 
 __all__ = ["LOAD_GATED", "Gate", "LoadGatedPolicy", "load_gate"]
@@ -31,8 +32,6 @@ __all__ = ["LOAD_GATED", "Gate", "LoadGatedPolicy", "load_gate"]
 DEFAULT_CONFIG = "load_gate"
 #: the observation set the gate reads (it carries the measured static load)
 OBSERVATION = "sensors_load"
-#: standard gravity [m/s^2] (``wagon_env.vehicle.params.GRAVITY``)
-GRAVITY = 9.81
 
 
 @dataclass(frozen=True)
@@ -105,17 +104,17 @@ class LoadGatedPolicy:
         n = batch.shape[0]
         inner, heavy = state if state is not None else ([None, None], None)
         inner = list(inner)
+        reading = self.axle_load(batch) >= self.threshold
         if heavy is None:
-            heavy = self.axle_load(batch) >= self.threshold
-        if episode_start is not None:
-            start = np.asarray(episode_start, dtype=bool).reshape(n)
-            heavy = np.where(start, self.axle_load(batch) >= self.threshold, heavy)
-        action = None
+            heavy = reading
+        elif episode_start is not None:  # a new episode reads the load again
+            heavy = np.where(np.asarray(episode_start, dtype=bool).reshape(n), reading, heavy)
+        actions = []
         for k, (policy, size) in enumerate(zip(self.policies, self.sizes)):
-            rows = heavy if k == 1 else ~heavy  # both run every step: their states stay whole
+            # both run every step: their states stay whole
             act, inner[k] = policy.predict(batch[:, :size], state=inner[k],
                                            episode_start=episode_start,
                                            deterministic=deterministic)
-            act = np.asarray(act, dtype=np.float64).reshape(n, -1)
-            action = np.where(rows[:, None], act, action if action is not None else act)
+            actions.append(np.asarray(act, dtype=np.float64).reshape(n, -1))
+        action = np.where(heavy[:, None], actions[1], actions[0])
         return (action[0] if single else action), (inner, heavy)

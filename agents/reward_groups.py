@@ -25,28 +25,6 @@ import numpy as np
 GROUP_KEYS = ("load_case",)
 
 
-class RunningVariance:
-    """Running mean and variance of a stream of values (Chan's parallel update, as
-    ``stable_baselines3.common.running_mean_std.RunningMeanStd``)."""
-
-    def __init__(self) -> None:
-        self.mean = 0.0
-        self.var = 1.0
-        self.count = 1.0e-4
-
-    def update(self, values: np.ndarray) -> None:
-        n = values.size
-        if n == 0:
-            return
-        batch_mean, batch_var = float(values.mean()), float(values.var())
-        total = self.count + n
-        delta = batch_mean - self.mean
-        self.mean += delta * n / total
-        self.var = (self.var * self.count + batch_var * n
-                    + delta * delta * self.count * n / total) / total
-        self.count = total
-
-
 def episode_groups(venv: Any, key: str) -> list[str]:
     """Each wagon's current episode ``key`` (e.g. its load case), read from the batched env
     under the SB3 wrappers (``wagon_env.envs.sb3.WagonDampingSB3VecEnv``)."""
@@ -59,7 +37,9 @@ def episode_groups(venv: Any, key: str) -> list[str]:
 
 def wrap(venv: Any, key: str, gamma: float, clip_reward: float = 10.0,
          epsilon: float = 1.0e-8) -> Any:
-    """``venv`` with :class:`GroupRewardNormalize` (built here so SB3 is imported late)."""
+    """``venv`` with :class:`GroupRewardNormalize` (built here so SB3 is imported late); each
+    group's statistics are SB3's ``RunningMeanStd``, as ``VecNormalize``'s."""
+    from stable_baselines3.common.running_mean_std import RunningMeanStd
     from stable_baselines3.common.vec_env import VecEnvWrapper
 
     class GroupRewardNormalize(VecEnvWrapper):
@@ -70,7 +50,7 @@ def wrap(venv: Any, key: str, gamma: float, clip_reward: float = 10.0,
             self.key, self.gamma = key, float(gamma)
             self.clip_reward, self.epsilon = float(clip_reward), float(epsilon)
             self.returns = np.zeros(venv.num_envs)
-            self.stats: dict[str, RunningVariance] = {}
+            self.stats: dict[str, RunningMeanStd] = {}
             self.groups: list[str] = []
 
         def reset(self) -> np.ndarray:
@@ -89,7 +69,7 @@ def wrap(venv: Any, key: str, gamma: float, clip_reward: float = 10.0,
             names = np.asarray(groups)
             for name in set(groups):
                 members = names == name
-                stat = self.stats.setdefault(name, RunningVariance())
+                stat = self.stats.setdefault(name, RunningMeanStd(shape=()))
                 stat.update(self.returns[members])
                 scaled[members] = rewards[members] / np.sqrt(stat.var + self.epsilon)
             self.returns[dones] = 0.0

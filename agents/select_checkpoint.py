@@ -32,7 +32,7 @@ from typing import Any
 from agents.metrics import score_on_validation_seeds
 from agents.train import load_policy, vecnormalize_path_for
 from wagon_env.cli import run_module
-from wagon_env.io import atomic_write, atomic_write_text
+from wagon_env.io import atomic_write, atomic_write_text, check_output
 from wagon_env.yaml_load import read_yaml
 
 log = logging.getLogger(__name__)
@@ -156,6 +156,8 @@ def run(args: argparse.Namespace) -> int:
     """``wagon-env select-checkpoint``."""
     if args.episodes < 1:
         raise SystemExit(f"--episodes = {args.episodes}: must be >= 1")
+    if args.csv:  # a bad output path fails before minutes of scoring
+        check_output(args.csv, folder=False, field="--csv")
     rows = score_checkpoints(args.run_dir, args.scenario, args.episodes)
     best = best_checkpoint(rows, args.require_safe)
     print(f"best: {best['path']} (score {best['score']:.3f})")

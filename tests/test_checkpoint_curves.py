@@ -28,3 +28,13 @@ def test_curves_of_several_seeds_are_drawn_and_bad_files_named(tmp_path) -> None
     with pytest.raises(ValueError, match="bad.csv: not a select_checkpoint --csv file"):
         read_scores(bad)
     assert main([str(a), str(b), "--png", str(png), "--labels", "only one"]) == 2
+
+
+def test_select_checkpoint_checks_its_csv_path_before_scoring(tmp_path, capsys) -> None:
+    from agents.select_checkpoint import main as select_main
+
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    # the run folder does not even exist: the output check comes first
+    assert select_main([str(tmp_path / "no_run"), "--csv", str(blocker / "scores.csv")]) == 2
+    assert "--csv" in capsys.readouterr().err

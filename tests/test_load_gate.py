@@ -5,10 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from agents.load_gate import GRAVITY, LoadGatedPolicy, load_gate
+from agents.load_gate import LoadGatedPolicy, load_gate
 from agents.policy_specs import check_policy_spec, make_policy, policy_env_overrides
 from wagon_env.config import CONFIG_ROOT
 from wagon_env.envs.layouts import LOAD_SCALE, SENSORS_LOAD
+from wagon_env.vehicle.params import GRAVITY
 
 
 def _obs(axle_load_kg: np.ndarray, seed: int = 0) -> np.ndarray:

@@ -5,15 +5,18 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from agents.reward_groups import RunningVariance, episode_groups, wrap
+from agents.reward_groups import episode_groups, wrap
 from agents.train import load_config, make_vec_env
 from wagon_env.config import CONFIG_ROOT
 
 
 def test_running_variance_matches_numpy_over_batches() -> None:
+    """The per-group statistics (SB3's RunningMeanStd, scalar) over uneven batches."""
+    from stable_baselines3.common.running_mean_std import RunningMeanStd
+
     rng = np.random.default_rng(3)
     values = rng.normal(2.0, 5.0, 1000)
-    stat = RunningVariance()
+    stat = RunningMeanStd(shape=())
     for chunk in np.array_split(values, 7):
         stat.update(chunk)
     assert stat.mean == pytest.approx(values.mean(), rel=1e-3)
