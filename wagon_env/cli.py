@@ -10,9 +10,12 @@ import argparse
 import importlib
 import logging
 import math
+import signal
 import sys
+import threading
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 from wagon_env.exits import EXIT_INTERRUPTED, EXIT_SIMULATION
 
@@ -176,7 +179,11 @@ def main(argv: list[str] | None = None) -> int:
     if name not in COMMANDS:
         top.error(f"unknown command {name!r}; choose one of {sorted(COMMANDS)}")
     module_name, text = COMMANDS[name]
-    module = importlib.import_module(module_name)
+    try:
+        module = importlib.import_module(module_name)
+    except KeyboardInterrupt:  # Ctrl-C while the command's modules load: nothing ran yet
+        print(interrupted(name, argparse.Namespace()), file=sys.stderr)
+        return EXIT_INTERRUPTED
     configure_logging()
     parser = command_parser(f"wagon-env {name}", text, module.add_arguments)
     return run_checked(name, module.run, parser.parse_args(argv[1:]))
@@ -197,13 +204,18 @@ def run_checked(name: str, run: Callable[[argparse.Namespace], int],
                 args: argparse.Namespace) -> int:
     """Run a command after :func:`check_common_arguments`: bad input (``INPUT_ERRORS``)
     exits 2 with one line, a SimulationError exits 3 with one paragraph and its partial
-    outputs, Ctrl-C exits 130 with one line saying what is kept and how to resume."""
+    outputs, Ctrl-C exits 130 with one line saying what is kept and how to resume (also when
+    the KeyboardInterrupt was raised where Python swallows it, e.g. inside a finaliser: the
+    SIGINT is recorded by :class:`_InterruptWatch`)."""
+    watch = _InterruptWatch()
     try:
-        check_common_arguments(name, args)
-        return int(run(args) or 0)
+        with watch:
+            check_common_arguments(name, args)
+            code = int(run(args) or 0)
+        if not watch.received:
+            return code
     except KeyboardInterrupt:
-        print(interrupted(name, args), file=sys.stderr)
-        return EXIT_INTERRUPTED
+        pass
     except INPUT_ERRORS as exc:  # configuration and input errors: one line, no traceback
         print(f"wagon-env {name}: error: {input_error_text(exc)}", file=sys.stderr)
         return 2
@@ -213,6 +225,35 @@ def run_checked(name: str, run: Callable[[argparse.Namespace], int],
             raise
         print(simulation_failure(name, args, exc), file=sys.stderr)
         return EXIT_SIMULATION
+    print(interrupted(name, args), file=sys.stderr)
+    return EXIT_INTERRUPTED
+
+
+class _InterruptWatch:
+    """While active, SIGINT raises KeyboardInterrupt as Python's default handler does and is
+    also counted in ``received``, so that a Ctrl-C whose exception some code swallowed still
+    ends the command with exit 130. Installed only over Python's default handler (a process
+    that ignores SIGINT, e.g. started in the background, keeps ignoring it); outside the main
+    thread it does nothing."""
+
+    def __init__(self) -> None:
+        self.received = 0
+        self._previous: Any = None
+
+    def _handle(self, signum: int, frame: Any) -> None:
+        self.received += 1
+        raise KeyboardInterrupt
+
+    def __enter__(self) -> _InterruptWatch:
+        if (threading.current_thread() is threading.main_thread()
+                and signal.getsignal(signal.SIGINT) is signal.default_int_handler):
+            self._previous = signal.signal(signal.SIGINT, self._handle)
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self._previous is not None:
+            signal.signal(signal.SIGINT, self._previous)
+            self._previous = None
 
 
 #: exceptions that mean bad input (exit 2, one line): invalid values, paths that are missing,

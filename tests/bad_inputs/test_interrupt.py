@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import argparse
 import os
 import signal
 import subprocess
@@ -51,8 +52,7 @@ def test_ctrl_c_in_a_simulation_is_one_line(tmp_path):
     started = time.time()
     rc, err = _ctrl_c(proc, lambda: time.time() - started > 8)
     assert rc == 130 and "Traceback" not in err, err
-    assert err.strip().splitlines() == ["wagon-env simulate: interrupted (Ctrl-C): the run "
-                                        "had not finished: nothing was written; run it again."]
+    assert err.strip().splitlines() == [SIMULATE_LINE]
     assert not out.exists()
     assert not list(tmp_path.glob(".*.tmp"))
 
@@ -69,3 +69,36 @@ def test_ctrl_c_in_a_training_saves_a_checkpoint_to_resume_from(tmp_path):
                                             f"finished is kept in {tmp_path}; continue with "
                                             f"--resume {ckpt}.")
     assert list((tmp_path / "checkpoints").glob("interrupted_vecnormalize_*_steps.pkl"))
+
+
+SIMULATE_LINE = ("wagon-env simulate: interrupted (Ctrl-C): the run had not finished: nothing "
+                 "was written; run it again.")
+
+
+def test_ctrl_c_whose_exception_was_swallowed_still_exits_130(capsys):
+    """A KeyboardInterrupt raised where Python drops it (a finaliser, a broad except) must
+    not turn Ctrl-C into a normal exit 0."""
+    from wagon_env.cli import run_checked
+
+    def swallowing_run(_: argparse.Namespace) -> int:
+        try:
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(5)   # the handler runs here, long before the sleep ends
+        except KeyboardInterrupt:
+            pass
+        return 0
+
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    assert run_checked("simulate", swallowing_run, argparse.Namespace()) == 130
+    assert capsys.readouterr().err.strip() == SIMULATE_LINE
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler   # restored
+
+
+def test_ctrl_c_while_the_command_loads_is_one_line(tmp_path, monkeypatch, capsys):
+    from wagon_env import cli
+
+    (tmp_path / "interrupted_on_import.py").write_text("raise KeyboardInterrupt\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.setitem(cli.COMMANDS, "simulate", ("interrupted_on_import", "test"))
+    assert cli.main(["simulate"]) == 130
+    assert capsys.readouterr().err.strip() == SIMULATE_LINE
