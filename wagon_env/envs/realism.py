@@ -237,21 +237,23 @@ class Realism:
         """The observation the agents of wagons ``ids`` get: ``obs`` (measured now, one row
         per wagon) into the history, the delayed one interpolated, noise and bias added,
         clipped to the bounds (float32, a new array)."""
-        out = np.empty(obs.shape, dtype=np.float64)
-        for j, i in enumerate(ids):
-            h = self.hist[i]
-            h[1:] = h[:-1].copy()
-            h[0] = obs[j]
-            if self.count[i] == 0:
-                h[1:] = obs[j]  # before the first sample the sensors show the first sample
-            self.count[i] += 1
-            m, f = self.m[i], self.frac[i]
-            o = (1.0 - f) * h[m] + f * h[m + 1] if f > 0.0 else h[m].copy()
-            if self.noise_std[i].any():
-                o += self.noise_std[i] * self.rngs[i].standard_normal(o.size)
-            o += self.bias[i]
-            o[self.keep] = obs[j, self.keep]
-            out[j] = o
+        ids = np.asarray(ids)
+        h = self.hist[ids]  # (k, depth, n_obs) copy, written back below
+        h[:, 1:] = h[:, :-1]
+        h[:, 0] = obs
+        first = self.count[ids] == 0
+        h[first, 1:] = obs[first][:, None, :]  # before the first sample: the first sample
+        self.count[ids] += 1
+        self.hist[ids] = h
+        rows = np.arange(ids.size)
+        m, f = self.m[ids], self.frac[ids][:, None]
+        now = h[rows, m]
+        out = np.where(f > 0.0, (1.0 - f) * now + f * h[rows, m + 1], now)
+        for j in np.flatnonzero(self.noise_std[ids].any(axis=1)):
+            i = ids[j]
+            out[j] += self.noise_std[i] * self.rngs[i].standard_normal(out.shape[1])
+        out += self.bias[ids]
+        out[:, self.keep] = obs[:, self.keep]
         np.clip(out, self.low, self.high, out=out)
         return out.astype(np.float32)
 
@@ -260,26 +262,28 @@ class Realism:
         """Commands the actuators of wagons ``ids`` get at their control step ``steps`` (1
         for the first) for the agent's ``a``: rate limit, bandwidth, faults; ``stroke_rate``
         [m/s] and ``f_max`` [N] (one row per wagon, per damper) feed the passive fallback."""
+        ids = np.asarray(ids)
+        u = self.u[ids]
+        rate = self.rate[ids][:, None]
+        target = u + np.clip(a - u, -rate, rate)
+        u = u + self.alpha[ids][:, None] * (target - u)
+        for j in np.flatnonzero(steps >= self.fault_step[ids]):
+            i = ids[j]
+            mask = self.fault_mask[i]
+            if steps[j] == self.fault_step[i]:
+                self.stuck[i] = self.u[i]  # the command applied when it failed
+            mode = self.fault_mode[i]
+            if mode == "zero":
+                u[j] = np.where(mask, 0.0, u[j])
+            elif mode == "stuck":
+                u[j] = np.where(mask, self.stuck[i], u[j])
+            else:
+                u[j] = np.where(mask, np.clip(self.c * stroke_rate[j] / f_max[j], -1.0, 1.0),
+                                u[j])
+        self.u[ids] = u
         out = np.empty_like(a)
-        for j, i in enumerate(ids):
-            u = self.u[i]
-            target = u + np.clip(a[j] - u, -self.rate[i], self.rate[i])
-            u = u + self.alpha[i] * (target - u)
-            if steps[j] >= self.fault_step[i]:
-                mask = self.fault_mask[i]
-                if steps[j] == self.fault_step[i]:
-                    self.stuck[i] = self.u[i]  # the command applied when it failed
-                mode = self.fault_mode[i]
-                if mode == "zero":
-                    u = np.where(mask, 0.0, u)
-                elif mode == "stuck":
-                    u = np.where(mask, self.stuck[i], u)
-                else:
-                    u = np.where(mask, np.clip(self.c * stroke_rate[j] / f_max[j], -1.0, 1.0), u)
-            self.u[i] = u
-            out[j] = u
+        out[:] = u
         return out
-
 
 def make(spec: Mapping[str, Any], n: int, n_obs: int, control_period: float,
          observation: str, bounds: Sequence[np.ndarray]) -> Realism | None:
