@@ -18,6 +18,12 @@ the learning of the variants compared at equal env steps. Writes ``--out``/throu
 (machine, load average before and after each run, wall time, rate, evaluation return per run
 and checkpoint), throughput.png (:func:`plot`) and, with checkpoints, learning.png
 (:func:`plot_learning`).
+
+``--baseline ROOT`` (a checkout of another commit, e.g. ``git worktree add /tmp/base COMMIT``)
+runs every variant also on that checkout's sources (label ``<label>_baseline``), alternating
+with this checkout's run of it, so that a speed-up is measured side by side in one run. Each
+tree first runs one untimed vector step of the first variant (its numba kernels compiled into
+its own cache, keyed by its sources), so compilation enters no timed run.
 """
 
 from __future__ import annotations
@@ -112,46 +118,92 @@ def evaluation_return(model_path: Path, preset: str, episodes: int, seed: int) -
     return float(sum(rewards) / len(rewards))
 
 
+def _commit(root: Path) -> str:
+    """The short commit of the checkout at ``root`` ("" if git cannot tell)."""
+    done = subprocess.run(["git", "-C", str(root), "rev-parse", "--short", "HEAD"],
+                          capture_output=True, text=True)
+    return done.stdout.strip() if done.returncode == 0 else ""
+
+
+def _train_command(algo: str, preset: str, timesteps: int, seed: int, curve_freq: int,
+                   threads: int, config: str | None, hyper: dict[str, Any],
+                   run_dir: Path) -> list[str]:
+    cmd = [sys.executable, "-m", "agents.train", "--algo", algo, "--preset", preset,
+           "--timesteps", str(timesteps), "--seed", str(seed), "--eval-freq", "0",
+           "--checkpoint-freq", str(curve_freq), "--no-progress", "--torch-threads",
+           str(threads), "--out", str(run_dir)]
+    if config:
+        cmd += ["--config", config]
+    if hyper:
+        cmd += ["--hyperparams", json.dumps(hyper)]
+    return cmd
+
+
+def _source_env(root: Path | None) -> tuple[Path | None, dict[str, str] | None]:
+    """(working folder, environment) of a run on the sources of ``root`` (None: these)."""
+    if root is None:
+        return None, None
+    return root, {**os.environ, "PYTHONPATH": str(root)}
+
+
 def measure(variants: list[str], preset: str, timesteps: int, repeats: int, seed: int,
             out: Path, eval_episodes: int, algo: str = "ppo", seeds: list[int] | None = None,
-            curve_freq: int = 0) -> dict[str, Any]:
+            curve_freq: int = 0, baseline: str | Path | None = None) -> dict[str, Any]:
     """Train every variant ``repeats`` times per seed (``seeds``, default ``[seed]``),
     alternating, each in a fresh ``python -m agents.train`` process (torch's thread pool is
     per process: a run after one with more threads would inherit its contention); return
     (and write) the record. The wall time is the process's, start-up (imports, cached numba
     kernels) included. Every run is evaluated on the same ``eval_episodes`` seeded episodes
-    (first seed ``EVAL_SEED``), its checkpoints too (``curve_freq``)."""
+    (first seed ``EVAL_SEED``), its checkpoints too (``curve_freq``). ``baseline``: a checkout
+    whose sources run every variant too (module docstring)."""
     import torch
+
+    from wagon_env.bench_compare import source_root
 
     torch.set_num_threads(1)  # the evaluations here; before torch runs anything
     parsed = [(*variant_algo(label, algo), threads, config, hyper)  # a bad one fails here
               for label, threads, config, hyper in map(parse_variant, variants)]
     seeds = list(seeds or [seed])
+    out = Path(out).resolve()  # a baseline run works in its own checkout
+    here = Path(__file__).resolve().parents[1]
+    trees: list[tuple[str, Path | None]] = [("", None)]
+    if baseline is not None:
+        trees.append(("_baseline", source_root(baseline)))
     runs: list[dict[str, Any]] = []
     record = {"cpu": cpu_model(), "cores": os.cpu_count(), "preset": preset, "algo": algo,
               "timesteps": timesteps, "seeds": seeds, "curve_freq": curve_freq,
               "eval_episodes": eval_episodes, "eval_seed": EVAL_SEED,
-              "numba_threads": os.environ.get("NUMBA_NUM_THREADS", "default"), "runs": runs}
+              "numba_threads": os.environ.get("NUMBA_NUM_THREADS", "default"),
+              "sources": {suffix or "this": {"path": str(root or here),
+                                             "commit": _commit(root or here)}
+                          for suffix, root in trees}, "runs": runs}
+    if baseline is not None:  # compile each tree's kernels before any timed run
+        from agents.train import load_config
+
+        label, run_algo, threads, config, hyper = parsed[0]
+        one_step = int(hyper.get("n_envs", load_config(run_algo, config)["n_envs"]))
+        for suffix, root in trees:
+            cwd, env = _source_env(root)
+            subprocess.run(_train_command(run_algo, preset, one_step, seeds[0], 0, threads,
+                                          config, hyper, out / f"warm{suffix}"),
+                           check=True, stdout=subprocess.DEVNULL, cwd=cwd, env=env)
     for r in range(repeats):
         for s in seeds:
-            for label, run_algo, threads, config, hyper in parsed:
-                run_dir = out / f"{label}_s{s}_{r}"
-                cmd = [sys.executable, "-m", "agents.train", "--algo", run_algo, "--preset",
-                       preset, "--timesteps", str(timesteps), "--seed", str(s),
-                       "--eval-freq", "0", "--checkpoint-freq", str(curve_freq),
-                       "--no-progress", "--torch-threads", str(threads), "--out", str(run_dir)]
-                if config:
-                    cmd += ["--config", config]
-                if hyper:
-                    cmd += ["--hyperparams", json.dumps(hyper)]
+            for (label, run_algo, threads, config, hyper), (suffix, root) in (
+                    (v, t) for v in parsed for t in trees):
+                run_dir = out / f"{label}{suffix}_s{s}_{r}"
+                cmd = _train_command(run_algo, preset, timesteps, s, curve_freq, threads,
+                                     config, hyper, run_dir)
+                cwd, env = _source_env(root)
                 load0 = os.getloadavg()[0]
                 t0 = time.perf_counter()
-                subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+                subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, cwd=cwd, env=env)
                 wall = time.perf_counter() - t0
-                row = {"label": label, "algo": run_algo, "repeat": r, "seed": s,
-                       "torch_threads": threads or "default", "config": config,
-                       "hyperparams": hyper, "wall_s": wall, "steps_per_s": timesteps / wall,
-                       "load_before": load0, "load_after": os.getloadavg()[0]}
+                row = {"label": label + suffix, "algo": run_algo, "repeat": r, "seed": s,
+                       "source": suffix or "this", "torch_threads": threads or "default",
+                       "config": config, "hyperparams": hyper, "wall_s": wall,
+                       "steps_per_s": timesteps / wall, "load_before": load0,
+                       "load_after": os.getloadavg()[0]}
                 if eval_episodes:
                     row["eval_return"] = evaluation_return(run_dir / "model.zip", preset,
                                                            eval_episodes, EVAL_SEED)
@@ -241,13 +293,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--variant", action="append", default=None,
                         help="label=threads[:config.yml][:json hyperparameters]; default: "
                         + ", ".join(DEFAULT_VARIANTS))
+    parser.add_argument("--baseline", default=None,
+                        help="a checkout of another commit: every variant runs on its sources "
+                        "too, alternating (git worktree add /tmp/base COMMIT)")
     parser.add_argument("--out", default="runs/throughput")
 
 
 def run(args: argparse.Namespace) -> int:
     measure(list(args.variant or DEFAULT_VARIANTS), args.preset, args.timesteps, args.repeats,
             args.seed, Path(args.out), args.eval_episodes, args.algo, args.seeds,
-            args.curve_freq)
+            args.curve_freq, args.baseline)
     return 0
 
 

@@ -64,3 +64,21 @@ def test_a_variant_may_name_its_own_algorithm() -> None:
     record = {"algo": "ppo", "runs": [{"algo": "sac"}, {"algo": "td3"}, {"algo": "sac"}]}
     assert _algos(record) == "SAC / TD3"
     assert _algos({"algo": "ppo", "runs": [{}]}) == "PPO"  # records before per-run algos
+
+
+def test_a_baseline_runs_in_its_own_checkout(tmp_path) -> None:
+    """The baseline's runs get its folder as working folder and import path; a folder that
+    is no checkout is refused before any training starts."""
+    from agents.train_throughput import _source_env, _train_command, measure
+
+    assert _source_env(None) == (None, None)
+    cwd, env = _source_env(tmp_path)
+    assert cwd == tmp_path and env["PYTHONPATH"] == str(tmp_path)
+    cmd = _train_command("ppo", "laden_120", 8192, 3, 0, 1, "c.yml", {"n_epochs": 2},
+                         tmp_path / "run")
+    assert cmd[cmd.index("--timesteps") + 1] == "8192" and cmd[cmd.index("--seed") + 1] == "3"
+    assert cmd[-4:] == ["--config", "c.yml", "--hyperparams", '{"n_epochs": 2}']
+    with pytest.raises(ValueError, match="not a source checkout"):
+        measure(["ppo=1"], "laden_120", 8192, 1, 0, tmp_path / "out", 0,
+                baseline=tmp_path)
+    assert not (tmp_path / "out").exists()
