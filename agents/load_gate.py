@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from agents.policies import LOAD_GATED, batch_obs
+from agents.policies import LOAD_GATED, batch_obs, gate_file
 from wagon_env.config import config_path
 from wagon_env.vehicle.params import GRAVITY
 from wagon_env.yaml_load import read_yaml
@@ -45,18 +45,19 @@ class Gate:
 
 
 def load_gate(path: str | Path | None = None) -> Gate:
-    """The gate file (default ``configs/agents/load_gate.yml``), checked: ValueError naming
-    the field, its value and what is allowed."""
-    path = Path(path) if path else config_path(DEFAULT_CONFIG, "agents")
+    """The gate file (a name in ``configs/agents`` or a path; default
+    ``configs/agents/load_gate.yml``), checked: ValueError naming the field, its value and
+    what is allowed."""
+    path = config_path(path or DEFAULT_CONFIG, "agents")
     doc = read_yaml(path, "load gate config")
     where = f"load gate config {path}"
     if not isinstance(doc, Mapping):
         raise ValueError(f"{where}: needs light, heavy and threshold")
     for key in ("light", "heavy"):
         value = doc.get(key)
-        if not isinstance(value, str) or not value or value == LOAD_GATED:
-            raise ValueError(f"{where}: {key} = {value!r}, allowed: a policy spec other "
-                             f"than {LOAD_GATED!r}")
+        if not isinstance(value, str) or not value or gate_file(value) is not None:
+            raise ValueError(f"{where}: {key} = {value!r}, allowed: a policy spec that is "
+                             f"not itself load-gated ({LOAD_GATED!r})")
     threshold = doc.get("threshold")
     if (not isinstance(threshold, int | float) or isinstance(threshold, bool)
             or not 0 < threshold < 1.0e5):

@@ -28,6 +28,19 @@ RLLIB_PREFIX = "rllib:"
 SUPERVISED_PREFIX = "supervised:"
 #: the load-gated policy (``agents.load_gate``, ``configs/agents/load_gate.yml``)
 LOAD_GATED = "load_gated"
+#: a load-gated policy with its own gate file: ``load_gated:NAME`` (configs/agents/NAME.yml)
+#: or ``load_gated:path/to/gate.yml``
+LOAD_GATED_PREFIX = LOAD_GATED + ":"
+
+
+def gate_file(spec: str) -> str | None:
+    """The gate file a load-gated spec names (``""``: the default file of ``load_gated``),
+    None when ``spec`` is not load-gated."""
+    if spec == LOAD_GATED:
+        return ""
+    if spec.startswith(LOAD_GATED_PREFIX) and spec[len(LOAD_GATED_PREFIX):]:
+        return spec[len(LOAD_GATED_PREFIX):]
+    return None
 #: the env settings a trained model takes from its training preset
 MODEL_ENV_KEYS = ("observation", "control_period", "damper_mode")
 

@@ -6,7 +6,8 @@ A spec is a registered controller name (``agents.policies.REGISTRY``), a viscous
 (``agents.rllib_train``), a supervised policy ``supervised:SPEC`` (``agents.supervisor``:
 SPEC behind the safety envelope of ``configs/agents/supervisor.yml``) or a seed group
 ``NAME=SPEC,SPEC,...`` or the load-gated pair ``load_gated`` (``agents.load_gate``,
-``configs/agents/load_gate.yml``). This module checks a spec
+``configs/agents/load_gate.yml``; ``load_gated:NAME`` with the gate file NAME of
+``configs/agents`` or a path). This module checks a spec
 before any run (:func:`check_policy_spec`), builds its policy (:func:`make_policy`,
 :func:`load_model_policy`), names its row (:func:`policy_name`) and gives the env settings it
 needs (:func:`policy_env_overrides`). The evaluation, the studies and the task runner import
@@ -29,6 +30,7 @@ from agents.policies import (
     REGISTRY,
     RLLIB_PREFIX,
     SUPERVISED_PREFIX,
+    gate_file,
 )
 from wagon_env.resources import package_dir
 from wagon_env.yaml_load import read_yaml
@@ -97,10 +99,10 @@ def check_policy_spec(spec: str, normalize: bool = True) -> Path | None:
 
     if spec in REGISTRY or VISCOUS_GRID.fullmatch(spec):
         return None
-    if spec == LOAD_GATED:
+    if gate_file(spec) is not None:
         from agents.load_gate import load_gate
 
-        gate = load_gate()
+        gate = load_gate(gate_file(spec))
         for member in (gate.light, gate.heavy):
             check_policy_spec(member, normalize)
         return None
@@ -145,10 +147,10 @@ def make_policy(spec: str, control_period: float = 0.01, normalize: bool = True)
     VecNormalize statistics; ``normalize=False``: on raw observations)."""
     if spec in REGISTRY:
         return make_controller(spec, control_period=control_period)
-    if spec == LOAD_GATED:
+    if gate_file(spec) is not None:
         from agents.load_gate import LoadGatedPolicy, load_gate
 
-        gate = load_gate()
+        gate = load_gate(gate_file(spec))
         return LoadGatedPolicy(make_policy(gate.light, control_period, normalize),
                                make_policy(gate.heavy, control_period, normalize),
                                gate.threshold)
@@ -193,8 +195,11 @@ def load_model_policy(spec: str | Path, normalize: bool = True) -> Any:
 
 def policy_name(spec: str) -> str:
     """Row label: the controller or package-policy name, the seed group's name, the
-    model's file stem (its folder's name for a ``model.zip``), or ``rllib-<run folder>``
-    for an RLlib checkpoint."""
+    model's file stem (its folder's name for a ``model.zip``), ``rllib-<run folder>``
+    for an RLlib checkpoint, ``load_gated-<X>`` for ``load_gated:load_gate_<X>``."""
+    gate = gate_file(spec)
+    if gate:
+        return f"{LOAD_GATED}-{Path(gate).stem.removeprefix('load_gate_')}"
     if spec.startswith(SUPERVISED_PREFIX):
         return f"supervised-{policy_name(spec[len(SUPERVISED_PREFIX):])}"
     if spec.startswith(RLLIB_PREFIX):
@@ -257,10 +262,11 @@ def policy_env_overrides(spec: str) -> dict[str, Any]:
     training-preset settings (:func:`model_env_overrides`)."""
     if spec in REGISTRY:
         return controller_env_kwargs(spec)
-    if spec == LOAD_GATED:
+    if gate_file(spec) is not None:
         from agents.load_gate import OBSERVATION, load_gate
 
-        return {**policy_env_overrides(load_gate().light), "observation": OBSERVATION}
+        return {**policy_env_overrides(load_gate(gate_file(spec)).light),
+                "observation": OBSERVATION}
     if spec.startswith(SUPERVISED_PREFIX):
         return policy_env_overrides(spec[len(SUPERVISED_PREFIX):])
     if VISCOUS_GRID.fullmatch(spec):

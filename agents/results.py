@@ -44,7 +44,7 @@ from agents.controllers import best_viscous_setting
 from agents.evaluate import check_arguments, evaluate
 from agents.passive_sweep import sweep
 from agents.passive_sweep import write as write_sweep
-from agents.policies import LOAD_GATED
+from agents.policies import LOAD_GATED, LOAD_GATED_PREFIX, gate_file
 from agents.policy_specs import package_policies, policy_members
 from agents.scenarios import DEFAULT_SCENARIOS
 from agents.tasks import TaskStore, cpu_seconds
@@ -60,20 +60,25 @@ STAGES = ("sweep", "evaluation", "robustness", "zones", "tradeoff")
 
 
 #: the trained policies of the committed results, if shipped (``agents/<name>/model.zip``):
-#: the laden-only policy of issue 7, the reference (the generalist of issue 17) and the
-#: load-gated pair of the two (``agents.load_gate``)
-TRAINED = ("reference_laden", "reference", LOAD_GATED)
+#: the laden-only policy of issue 7, the reference (the generalist of issue 17), the
+#: load-gated pair of the two (``agents.load_gate``) and the gate whose laden head was trained
+#: on routes with the sim-to-real layer (``configs/agents/load_gate_routes.yml``)
+TRAINED = ("reference_laden", "reference", LOAD_GATED, LOAD_GATED_PREFIX + "load_gate_routes")
 
 
 def trained_policies() -> list[str]:
-    """The policies of ``TRAINED`` that are shipped (``reference`` always is; the load-gated
+    """The policies of ``TRAINED`` that are shipped (``reference`` always is; a load-gated
     pair when both of its policies are)."""
     from agents.load_gate import load_gate
 
-    shipped = package_policies()
-    gate = load_gate()
-    return [n for n in TRAINED if n in shipped
-            or (n == LOAD_GATED and {gate.light, gate.heavy} <= set(shipped))]
+    shipped = set(package_policies())
+    out = []
+    for name in TRAINED:
+        gate = gate_file(name)
+        if name in shipped or (gate is not None and {
+                (g := load_gate(gate or None)).light, g.heavy} <= shipped):
+            out.append(name)
+    return out
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

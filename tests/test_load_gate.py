@@ -63,8 +63,27 @@ def test_the_spec_and_the_config_are_checked() -> None:
     assert isinstance(make_policy("load_gated"), LoadGatedPolicy)
 
 
+def test_a_gate_file_of_its_own_is_named_in_the_spec(tmp_path) -> None:
+    """``load_gated:NAME`` reads configs/agents/NAME.yml (or a path) and labels its row
+    ``load_gated-<NAME without load_gate_>``."""
+    from agents.policy_specs import policy_name
+
+    spec = "load_gated:load_gate_routes"
+    assert check_policy_spec(spec) is None and policy_name(spec) == "load_gated-routes"
+    assert load_gate("load_gate_routes").heavy == "reference_laden_routes"
+    policy = make_policy(spec)
+    assert isinstance(policy, LoadGatedPolicy) and "reference_laden_routes" in policy.source
+    assert policy_env_overrides(spec)["observation"] == "sensors_load"
+    path = tmp_path / "gate.yml"
+    path.write_text("light: reference\nheavy: reference_seed0\nthreshold: 20000\n")
+    assert make_policy(f"load_gated:{path}").policies[1].source != policy.policies[1].source
+    with pytest.raises(ValueError, match="not found"):
+        check_policy_spec("load_gated:no_such_gate")
+
+
 @pytest.mark.parametrize(("text", "message"), [
     ("light: reference\nheavy: load_gated\nthreshold: 20000\n", "heavy = 'load_gated'"),
+    ("light: load_gated:x\nheavy: reference\nthreshold: 20000\n", "light = 'load_gated:x'"),
     ("light: reference\nheavy: reference_laden\nthreshold: -1\n", "threshold = -1"),
     ("light: 3\nheavy: reference_laden\nthreshold: 20000\n", "light = 3"),
 ])

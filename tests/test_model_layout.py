@@ -23,7 +23,7 @@ from wagon_env.resources import package_dir
 
 SHORT = {"episode": {"duration": 0.05}}
 REFERENCES = ("reference", "reference_laden", "reference_seed0", "reference_seed1",
-              "reference_seed2", "reference_seed4")
+              "reference_seed2", "reference_seed4", "reference_laden_routes")
 
 
 @pytest.mark.parametrize("name", REFERENCES)
