@@ -160,6 +160,11 @@ class ViscousPolicy:
         return (action[0] if single else action), state
 
 
+def controller_files(name: str) -> list[Path]:
+    """The config files a registered controller reads (``viscous-best``: its setting)."""
+    return [config_path("viscous_best", "agents")] if name == "viscous-best" else []
+
+
 def best_viscous_setting(path: str | Path | None = None) -> dict[str, float]:
     """The best passive setting of the sweep (``python -m agents.passive_sweep``), read from
     ``configs/agents/viscous_best.yml``."""

@@ -23,7 +23,12 @@ from typing import Any
 
 import numpy as np
 
-from agents.controllers import ViscousPolicy, controller_env_kwargs, make_controller
+from agents.controllers import (
+    ViscousPolicy,
+    controller_env_kwargs,
+    controller_files,
+    make_controller,
+)
 from agents.policies import (
     LOAD_GATED,
     MODEL_ENV_KEYS,
@@ -37,7 +42,8 @@ from wagon_env.yaml_load import read_yaml
 
 __all__ = ["MODEL_ENV_KEYS", "REFERENCE_MODEL", "RLLIB_PREFIX", "VISCOUS_GRID",
            "canonical_spec", "check_policy_spec", "load_model_policy", "make_policy",
-           "model_env_overrides", "model_path", "package_policies", "policy_env_overrides",
+           "model_env_overrides", "model_path", "package_policies", "policy_digest",
+           "policy_env_overrides", "policy_files",
            "policy_members", "policy_name"]
 
 #: the committed reference policy, package data of ``agents`` (with its vecnormalize.pkl)
@@ -139,6 +145,53 @@ def check_policy_spec(spec: str, normalize: bool = True) -> Path | None:
                          "is missing): it would see raw observations it was not trained on. "
                          "Give --no-normalize to evaluate it on raw observations anyway")
     return path
+
+
+def policy_files(spec: str) -> list[Path]:
+    """Every file the policy of ``spec`` is built from: a model zip with its VecNormalize
+    statistics, an RLlib checkpoint's files, a gate or envelope file with its members' files;
+    a controller's config file (``agents.controllers.controller_files``; none for the others
+    and the viscous settings, which the code defines)."""
+    from agents.train import vecnormalize_path_for
+    from wagon_env.config import config_path
+
+    if spec in REGISTRY:
+        return controller_files(spec)
+    if VISCOUS_GRID.fullmatch(spec):
+        return []
+    gate = gate_file(spec)
+    if gate is not None:
+        from agents.load_gate import DEFAULT_CONFIG as GATE_CONFIG
+        from agents.load_gate import load_gate
+
+        g = load_gate(gate or None)
+        return [config_path(gate or GATE_CONFIG, "agents"), *policy_files(g.light),
+                *policy_files(g.heavy)]
+    if spec.startswith(SUPERVISED_PREFIX):
+        from agents.supervisor import DEFAULT_CONFIG as ENVELOPE_CONFIG
+
+        return [config_path(ENVELOPE_CONFIG, "agents"),
+                *policy_files(spec[len(SUPERVISED_PREFIX):])]
+    if spec.startswith(RLLIB_PREFIX):
+        root = Path(spec[len(RLLIB_PREFIX):])
+        return sorted(p for p in root.rglob("*") if p.is_file()) if root.is_dir() else [root]
+    if _GROUP.fullmatch(spec):
+        return [f for member in policy_members(spec)[1] for f in policy_files(member)]
+    path = model_path(spec)
+    norm = vecnormalize_path_for(path)
+    return [path, norm] if norm.is_file() else [path]
+
+
+def policy_digest(spec: str) -> str:
+    """SHA-256 over the names and bytes of :func:`policy_files` (a missing file counts by
+    its name): what a stored result of ``spec`` was computed with."""
+    import hashlib
+
+    h = hashlib.sha256(spec.encode())
+    for path in policy_files(spec):
+        h.update(path.name.encode())
+        h.update(path.read_bytes() if path.is_file() else b"missing")
+    return h.hexdigest()
 
 
 def make_policy(spec: str, control_period: float = 0.01, normalize: bool = True) -> Any:

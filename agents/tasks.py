@@ -184,7 +184,10 @@ class TaskStore:
     """Finished task results of a run, appended to ``path`` as each one arrives (a failed or
     stopped run keeps them; ``resume`` reads them back and skips those tasks).
 
-    Keyed by the task (its fields are its inputs). Nothing is deleted: a run without
+    Keyed by the task (its fields are its inputs) and the digest of its policy's files
+    (``agents.policy_specs.policy_digest``: a shipped model replaced under the same name, a
+    gate file edited, is a new key, so its stale results are never reused; records of an
+    older store without digests are kept but not reused). Nothing is deleted: a run without
     ``resume`` recomputes its tasks but appends after the earlier records; writers take the
     file's lock (``filelock``), so concurrent runs into one store all keep their records; a
     file that is not wholly readable (a record cut short by a kill, a foreign or damaged file)
@@ -194,7 +197,8 @@ class TaskStore:
 
     def __init__(self, path: str | Path | None, resume: bool = False) -> None:
         self.path = None if path is None else Path(path)
-        self.done: dict[Task, Any] = {}
+        self.done: dict[tuple[Task, str | None], Any] = {}
+        self._digests: dict[str, str] = {}
         if self.path is None:
             return
         check_regular(self.path, field="task store")
@@ -210,12 +214,26 @@ class TaskStore:
         self.path.parent.mkdir(parents=True, exist_ok=True)
         return FileLock(str(lock_path(self.path)), timeout=LOCK_TIMEOUT)
 
-    def _read(self) -> dict[Task, Any]:
+    def key(self, task: Task) -> tuple[Task, str]:
+        """(task, digest of its policy's files), the digest computed once per policy."""
+        if task.policy not in self._digests:
+            from agents.policy_specs import policy_digest
+
+            self._digests[task.policy] = policy_digest(task.policy)
+        return task, self._digests[task.policy]
+
+    def has(self, task: Task) -> bool:
+        return self.key(task) in self.done
+
+    def get(self, task: Task) -> Any:
+        return self.done[self.key(task)]
+
+    def _read(self) -> dict[tuple[Task, str | None], Any]:
         """Records of the file (call with the lock held); heals a partly readable file."""
         assert self.path is not None
         if not self.path.exists():
             return {}
-        records: dict[Task, Any] = {}
+        records: dict[tuple[Task, str | None], Any] = {}
         why = ""
         with open(self.path, "rb") as f:
             while True:
@@ -228,22 +246,26 @@ class TaskStore:
                 except Exception as exc:  # noqa: BLE001 - any unpickling failure
                     why = f"is not readable from byte {f.tell()} ({type(exc).__name__})"
                     break
-                if not (isinstance(item, tuple) and len(item) == 2
+                if not (isinstance(item, tuple) and len(item) in (2, 3)
                         and isinstance(item[0], EpisodeTask | RampTask | ZoneTask)):
                     why = "holds a record that is not a task result: a foreign file"
                     break
-                records[item[0]] = item[1]
+                digest = item[2] if len(item) == 3 else None  # None: written without one
+                records[item[0], digest] = item[1]
         if why:
             move_aside(self.path, why, "task store",
                        f"its {len(records)} readable records are kept in a new file")
-            data = b"".join(pickle.dumps(item) for item in records.items())
+            data = b"".join(pickle.dumps((task, result) if digest is None else
+                                         (task, result, digest))
+                            for (task, digest), result in records.items())
             atomic_write(self.path, lambda fh: fh.write(data))
         return records
 
     def add(self, task: Task, result: Any) -> None:
-        self.done[task] = result
+        key = self.key(task)
+        self.done[key] = result
         if self.path is not None:
-            data = pickle.dumps((task, result))
+            data = pickle.dumps((task, result, key[1]))
             with self._lock(), open(self.path, "ab") as f:
                 f.write(data)
                 f.flush()
@@ -264,7 +286,7 @@ def run_tasks(tasks: Sequence[Task], executor: Any = None, *, desc: str = "tasks
     or in this process without one), the costliest first; results already in ``store``
     are reused and new ones added to it as they finish."""
     store = store if store is not None else TaskStore(None)
-    unique = [t for t in dict.fromkeys(tasks) if t not in store.done]
+    unique = [t for t in dict.fromkeys(tasks) if not store.has(t)]
     unique.sort(key=lambda t: -t.cost)
     bar = tqdm(total=len(unique), desc=desc, unit="task", disable=not progress)
     t0, cpu0 = time.perf_counter(), cpu_seconds()
@@ -283,4 +305,4 @@ def run_tasks(tasks: Sequence[Task], executor: Any = None, *, desc: str = "tasks
     if log is not None:
         log(f"{desc}: {len(unique)} tasks run ({len(set(tasks)) - len(unique)} reused) in "
             f"{time.perf_counter() - t0:.0f} s wall, {cpu_seconds() - cpu0:.0f} CPU s")
-    return [store.done[t] for t in tasks]
+    return [store.get(t) for t in tasks]

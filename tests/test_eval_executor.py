@@ -75,7 +75,7 @@ def test_identical_tasks_run_once_and_a_store_survives_a_stop(tmp_path) -> None:
     (tmp_path / "tasks.pkl").write_bytes(data + pickle.dumps((tasks[0], {}))[:7])
     with pytest.warns(StoreWarning, match="moved aside"):  # the damaged copy is kept
         again = TaskStore(tmp_path / "tasks.pkl", resume=True)
-    assert set(again.done) == set(tasks)
+    assert {t for t, _ in again.done} == set(tasks)
     lines.clear()
     assert repr(run_tasks(tasks, store=again, log=lines.append)) == repr(first[:2])
     assert "0 tasks run (2 reused)" in lines[0]

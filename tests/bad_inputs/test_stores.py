@@ -141,7 +141,7 @@ def test_task_store_without_resume_keeps_the_earlier_records(tmp_path):
     assert fresh.done == {}
     fresh.add(tasks[2], {"return": -2.0})
     again = TaskStore(path, resume=True)           # ... loses nothing of the first
-    assert set(again.done) == set(tasks[:3])
+    assert {t for t, _ in again.done} == set(tasks[:3])
 
 
 @pytest.mark.parametrize("damage", ["middle", "foreign", "text"])
@@ -159,7 +159,30 @@ def test_task_store_heals_a_damaged_file_and_keeps_the_copy(tmp_path, damage):
         warnings.simplefilter("always")
         store = TaskStore(path, resume=True)
     assert sum(issubclass(w.category, StoreWarning) for w in caught) == 1
-    assert set(store.done) == (set(tasks[:2]) if damage == "middle" else set())
+    assert {t for t, _ in store.done} == (set(tasks[:2]) if damage == "middle" else set())
     (moved,) = _aside(path)
     assert moved.read_bytes() == content
     assert set(TaskStore(path, resume=True).done) == set(store.done)   # healed: no warning
+
+
+def test_task_store_reuses_a_result_only_for_the_same_policy_files(tmp_path, bare_model):
+    """A model replaced under the same name (or spec) is a new key: its stale results are
+    not reused; a record of an older store without a digest is kept but not reused."""
+    import shutil
+
+    from agents.policy_specs import REFERENCE_MODEL
+    from agents.tasks import EpisodeTask, TaskStore
+
+    shutil.copy(REFERENCE_MODEL.with_name("vecnormalize.pkl"),
+                bare_model.with_name("vecnormalize.pkl"))
+    task = EpisodeTask(str(bare_model), "test_100", "{}", "{}", 0, 0)
+    old = EpisodeTask("passive", "test_100", "{}", "{}", 9, 9)
+    path = tmp_path / "tasks.pkl"
+    path.write_bytes(pickle.dumps((old, {"return": -3.0})))    # an older store's record
+    store = TaskStore(path, resume=True)
+    assert not store.has(old) and len(store.done) == 1
+    store.add(task, {"return": -1.0})
+    assert TaskStore(path, resume=True).has(task)
+    bare_model.write_bytes(bare_model.read_bytes() + b"\0")   # retrained, same path
+    again = TaskStore(path, resume=True)
+    assert not again.has(task) and len(again.done) == 2       # both records kept
