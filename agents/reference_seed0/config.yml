@@ -1,11 +1,11 @@
 algo: ppo
 preset: train_general
 n_envs: 64
-timesteps: 1500032
+timesteps: 1500160
 round_to_rollout: false
 seed: 0
 env_kwargs: {}
-resume: null
+resume: /work/runs/general_long/s0/checkpoints/rl_model_1499904_steps.zip
 config:
   policy: MlpPolicy
   n_envs: 64
