@@ -148,6 +148,10 @@ def _per_entry(field: str, observation: str) -> np.ndarray:
     return out
 
 
+#: control steps of sensor noise drawn at once per wagon (:meth:`Realism.observe`)
+NOISE_BLOCK = 64
+
+
 def _draw(rng: np.random.Generator, pair: tuple[float, float] | None) -> float:
     if pair is None:
         return math.nan
@@ -179,6 +183,10 @@ class Realism:
         self.noise_std = np.zeros((n, n_obs))  # scaled units
         self.bias = np.zeros((n, n_obs))
         self.rngs: list[np.random.Generator] = [np.random.default_rng(0)] * n
+        # each wagon's noise draws NOISE_BLOCK steps at a time from its own stream: the same
+        # values, in the same order, as one draw per step (the stream serves nothing else)
+        self.noise_draws = np.zeros((n, NOISE_BLOCK, n_obs))
+        self.noise_next = np.full(n, NOISE_BLOCK)
         self.alpha = np.ones(n)
         self.rate = np.full(n, np.inf)
         self.u = np.zeros((n, ACTIONS.size))
@@ -200,6 +208,7 @@ class Realism:
         s = self.spec
         r = np.random.default_rng(int(rng.integers(2**63 - 1)))
         self.rngs[i] = r
+        self.noise_next[i] = NOISE_BLOCK  # the new stream's first draws at the first step
         noise, bias = _draw(r, s["sensor_noise"]), _draw(r, s["sensor_bias"])
         latency = _draw(r, s["latency"])
         if self.noisy:
@@ -249,9 +258,15 @@ class Realism:
         m, f = self.m[ids], self.frac[ids][:, None]
         now = h[rows, m]
         out = np.where(f > 0.0, (1.0 - f) * now + f * h[rows, m + 1], now)
-        for j in np.flatnonzero(self.noise_std[ids].any(axis=1)):
-            i = ids[j]
-            out[j] += self.noise_std[i] * self.rngs[i].standard_normal(out.shape[1])
+        noisy = np.flatnonzero(self.noise_std[ids].any(axis=1))
+        if noisy.size:
+            wagons = ids[noisy]
+            for i in wagons[self.noise_next[wagons] == NOISE_BLOCK]:
+                self.noise_draws[i] = self.rngs[i].standard_normal(self.noise_draws.shape[1:])
+                self.noise_next[i] = 0
+            out[noisy] += self.noise_std[wagons] * self.noise_draws[wagons,
+                                                                    self.noise_next[wagons]]
+            self.noise_next[wagons] += 1
         out += self.bias[ids]
         out[:, self.keep] = obs[:, self.keep]
         np.clip(out, self.low, self.high, out=out)
