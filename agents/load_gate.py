@@ -27,7 +27,7 @@ from wagon_env.config import config_path
 from wagon_env.vehicle.params import GRAVITY
 from wagon_env.yaml_load import read_yaml
 
-__all__ = ["LOAD_GATED", "Gate", "LoadGatedPolicy", "load_gate"]
+__all__ = ["LOAD_GATED", "Gate", "LoadGatedPolicy", "gate_path", "load_gate"]
 #: the default gate file (``configs/agents/load_gate.yml``)
 DEFAULT_CONFIG = "load_gate"
 #: the observation set the gate reads (it carries the measured static load)
@@ -44,11 +44,16 @@ class Gate:
     threshold: float
 
 
+def gate_path(path: str | Path | None = None) -> Path:
+    """The gate file: a name in ``configs/agents`` or a path (default ``load_gate.yml``)."""
+    return config_path(path or DEFAULT_CONFIG, "agents")
+
+
 def load_gate(path: str | Path | None = None) -> Gate:
     """The gate file (a name in ``configs/agents`` or a path; default
     ``configs/agents/load_gate.yml``), checked: ValueError naming the field, its value and
     what is allowed."""
-    path = config_path(path or DEFAULT_CONFIG, "agents")
+    path = gate_path(path)
     doc = read_yaml(path, "load gate config")
     where = f"load gate config {path}"
     if not isinstance(doc, Mapping):

@@ -153,7 +153,6 @@ def policy_files(spec: str) -> list[Path]:
     a controller's config file (``agents.controllers.controller_files``; none for the others
     and the viscous settings, which the code defines)."""
     from agents.train import vecnormalize_path_for
-    from wagon_env.config import config_path
 
     if spec in REGISTRY:
         return controller_files(spec)
@@ -161,17 +160,14 @@ def policy_files(spec: str) -> list[Path]:
         return []
     gate = gate_file(spec)
     if gate is not None:
-        from agents.load_gate import DEFAULT_CONFIG as GATE_CONFIG
-        from agents.load_gate import load_gate
+        from agents.load_gate import gate_path, load_gate
 
         g = load_gate(gate or None)
-        return [config_path(gate or GATE_CONFIG, "agents"), *policy_files(g.light),
-                *policy_files(g.heavy)]
+        return [gate_path(gate or None), *policy_files(g.light), *policy_files(g.heavy)]
     if spec.startswith(SUPERVISED_PREFIX):
-        from agents.supervisor import DEFAULT_CONFIG as ENVELOPE_CONFIG
+        from agents.supervisor import envelope_path
 
-        return [config_path(ENVELOPE_CONFIG, "agents"),
-                *policy_files(spec[len(SUPERVISED_PREFIX):])]
+        return [envelope_path(), *policy_files(spec[len(SUPERVISED_PREFIX):])]
     if spec.startswith(RLLIB_PREFIX):
         root = Path(spec[len(RLLIB_PREFIX):])
         return sorted(p for p in root.rglob("*") if p.is_file()) if root.is_dir() else [root]

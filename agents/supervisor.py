@@ -32,7 +32,8 @@ from agents.policies import SUPERVISED_PREFIX, batch_obs
 from wagon_env.config import config_path
 from wagon_env.yaml_load import read_yaml
 
-__all__ = ["SUPERVISED_PREFIX", "Envelope", "Signal", "SupervisedPolicy", "load_envelope"]
+__all__ = ["SUPERVISED_PREFIX", "Envelope", "Signal", "SupervisedPolicy", "envelope_path",
+           "load_envelope"]
 #: the default envelope file (``configs/agents/supervisor.yml``)
 DEFAULT_CONFIG = "supervisor"
 #: Butterworth order per band edge of the supervised bands
@@ -66,10 +67,15 @@ def _number(where: str, key: str, v: Any, ok: bool, allowed: str) -> float:
     return float(v)
 
 
+def envelope_path(path: str | Path | None = None) -> Path:
+    """The envelope file: ``path``, else ``configs/agents/supervisor.yml``."""
+    return Path(path) if path else config_path(DEFAULT_CONFIG, "agents")
+
+
 def load_envelope(path: str | Path | None = None) -> Envelope:
     """The envelope file (default ``configs/agents/supervisor.yml``), checked: ValueError
     naming the field, its value and the allowed range."""
-    path = Path(path) if path else config_path(DEFAULT_CONFIG, "agents")
+    path = envelope_path(path)
     doc = read_yaml(path, "supervisor config")
     where = f"supervisor config {path}"
     if not isinstance(doc, Mapping) or not isinstance(doc.get("signals"), Mapping):
