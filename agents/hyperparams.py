@@ -76,7 +76,8 @@ POLICY_KWARGS = ("net_arch", "activation_fn", "ortho_init", "log_std_init", "squ
                  "full_std", "use_expln", "optimizer_class", "optimizer_kwargs",
                  "normalize_images", "share_features_extractor", "features_extractor_class",
                  "features_extractor_kwargs", "n_critics", "n_quantiles", "clip_mean",
-                 "use_sde")
+                 "use_sde", "lstm_hidden_size", "n_lstm_layers", "shared_lstm",
+                 "enable_critic_lstm", "lstm_kwargs")
 #: keys of ``normalize`` (VecNormalize's arguments)
 NORMALIZE_KWARGS = ("norm_obs", "norm_reward", "clip_obs", "clip_reward", "gamma", "epsilon",
                     "norm_obs_keys", "training", "reward_groups")

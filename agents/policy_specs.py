@@ -149,10 +149,11 @@ def check_policy_spec(spec: str, normalize: bool = True) -> Path | None:
 
 def policy_files(spec: str) -> list[Path]:
     """Every file the policy of ``spec`` is built from: a model zip with its VecNormalize
-    statistics, an RLlib checkpoint's files, a gate or envelope file with its members' files;
-    a controller's config file (``agents.controllers.controller_files``; none for the others
-    and the viscous settings, which the code defines)."""
-    from agents.train import vecnormalize_path_for
+    statistics and its run's config.yml, an RLlib checkpoint's files, a gate or envelope
+    file with its members' files; a controller's config file
+    (``agents.controllers.controller_files``; none for the others and the viscous settings,
+    which the code defines)."""
+    from agents.train import run_config_for, vecnormalize_path_for
 
     if spec in REGISTRY:
         return controller_files(spec)
@@ -175,7 +176,8 @@ def policy_files(spec: str) -> list[Path]:
         return [f for member in policy_members(spec)[1] for f in policy_files(member)]
     path = model_path(spec)
     norm = vecnormalize_path_for(path)
-    return [path, norm] if norm.is_file() else [path]
+    run_cfg = run_config_for(path)  # its frame_stack and preset shape the policy too
+    return [f for f in (path, norm, run_cfg) if f is not None and f.is_file()]
 
 
 def policy_digest(spec: str) -> str:
@@ -235,6 +237,8 @@ def load_model_policy(spec: str | Path, normalize: bool = True) -> Any:
     elif policy.vecnorm is not None:
         got = tuple(np.shape(policy.vecnorm.obs_rms.mean))
         want = tuple(policy.model.observation_space.shape)
+        if policy.frame_stack and got:  # the model reads frame_stack normalised frames
+            got = (*got[:-1], got[-1] * policy.frame_stack)
         if got != want:
             raise ValueError(f"--policies: {vecnormalize_path_for(path)} normalises observations "
                              f"of shape {got}, but the model {str(path)!r} reads shape {want}: "
@@ -268,11 +272,11 @@ def model_env_overrides(path: str | Path) -> dict[str, Any]:
     ``config.yml``, beside the model or above ``checkpoints/``: ``preset`` and
     ``env_kwargs``); without one, the observation set whose size the model's VecNormalize
     statistics have (``layouts.observation_of_size``), else ``{}``."""
+    from agents.train import run_config_for
     from wagon_env.envs.presets import load_preset
 
     path = Path(path)
-    cfg = next((d / "config.yml" for d in (path.parent, path.parent.parent)
-                if (d / "config.yml").is_file()), None)
+    cfg = run_config_for(path)
     run_cfg = (read_yaml(cfg, "run config") or {}) if cfg is not None else {}
     if not run_cfg.get("preset"):
         return _observation_of_statistics(path)

@@ -15,8 +15,11 @@ seeds; the run's score is the mean over the scenarios; the lowest wins. ``--requ
 (the generalist: empty and laden) prefers the checkpoints that stay inside the EN 14363
 limits in every scenario (max Y/Q < 0.8, min Q/Q0 > 0.1: no wheel lift), if any does. The
 env observes what the run was trained on (the ``observation`` of its ``config.yml`` preset,
-e.g. ``sensors_load``). ``--copy-to`` copies the winner as ``model.zip`` +
-``vecnormalize.pkl``. Prints one line per checkpoint and scenario.
+e.g. ``sensors_load``). A scenario ``<scenario>@<condition>`` runs under a sim-to-real
+condition of ``agents.robustness`` (``latency_20ms``, ``noise_x2``, a fault, ...), passive
+too: a policy's robustness can be part of its selection, on the validation seeds.
+``--copy-to`` copies the winner as ``model.zip`` + ``vecnormalize.pkl``. Prints one line per
+checkpoint and scenario.
 """
 
 from __future__ import annotations
@@ -61,6 +64,23 @@ def run_observation(run_dir: str | Path) -> dict[str, Any]:
     return {"observation": observation}
 
 
+def condition_of(name: str) -> tuple[str, dict[str, Any]]:
+    """(scenario, the env's ``realism`` block) of a validation scenario name: a scenario, or
+    ``<scenario>@<condition>`` with a condition of ``agents.robustness.conditions()`` (e.g.
+    ``empty_100_kx3ky3_low@latency_20ms``: the scenario with 20 ms of latency; passive runs
+    under it too)."""
+    from agents.robustness import conditions
+
+    scenario, _, condition = name.partition("@")
+    if not condition:
+        return scenario, {}
+    table = conditions()
+    if condition not in table:
+        raise ValueError(f"--scenario {name!r}: condition {condition!r} is not one of "
+                         f"{', '.join(table)}")
+    return scenario, table[condition]
+
+
 def is_safe(m: dict[str, float]) -> bool:
     """Inside the EN 14363 limits: max Y/Q < 0.8 and no wheel lift (min Q/Q0 > 0.1)."""
     return (m["max_Y_over_Q"] < Y_OVER_Q_LIMIT
@@ -80,12 +100,14 @@ def score_checkpoints(run_dir: str | Path, scenario: str | Sequence[str] = DEFAU
     if not ckpts:
         raise FileNotFoundError(f"no checkpoints under {Path(run_dir) / 'checkpoints'}")
     env_kwargs = run_observation(run_dir)
+    realism = [condition_of(name) for name in scenarios]   # a bad name fails before a run
     rows = {path: {"steps": _steps(path), "path": path, "safe": True, "score": 0.0}
             for path in ckpts}
-    for name in scenarios:
+    for name, (scenario_name, block) in zip(scenarios, realism):
         candidates = ((path, load_policy(path)) for path in ckpts)
-        for path, m, score in score_on_validation_seeds(candidates, name, episodes,
-                                                        env_kwargs):
+        kw = {**env_kwargs, "realism": block} if block else env_kwargs
+        for path, m, score in score_on_validation_seeds(candidates, scenario_name, episodes,
+                                                        kw):
             row = rows[path]
             for key in ("rms_carbody_lat_acc", "max_wheelset_lat_amp", "max_Y_over_Q",
                         "min_wheel_load_ratio"):
@@ -138,7 +160,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("run_dir", help="training run folder (wagon-env train --out)")
     parser.add_argument("--scenario", nargs="+", default=[DEFAULT_SCENARIO],
                         help="validation scenario(s), e.g. laden_120_kx3ky3_low "
-                        "empty_100_kx3ky3_low (score: mean over them)")
+                        "empty_100_kx3ky3_low, or SCENARIO@CONDITION with a condition of "
+                        "agents.robustness (e.g. empty_100_kx3ky3_low@latency_20ms); score: "
+                        "the mean over them")
     parser.add_argument("--episodes", type=int, default=4,
                         help="validation episodes per checkpoint and scenario")
     parser.add_argument("--require-safe", action="store_true",

@@ -42,6 +42,7 @@ import yaml
 from tqdm.auto import tqdm
 
 import wagon_env  # noqa: F401  (registers the env ids)
+from agents.history import stack_frames
 from agents.hyperparams import (
     NORMALIZE_KWARGS,
     POLICY_KWARGS,
@@ -55,9 +56,12 @@ from wagon_env.config import check_int, config_path
 from wagon_env.io import atomic_savefig, atomic_write_text
 from wagon_env.yaml_load import read_yaml
 
-ALGOS = ("ppo", "sac", "td3", "tqc")
-#: the algorithms of sb3-contrib (the train extra), the others are Stable-Baselines3's
-CONTRIB_ALGOS = ("tqc",)
+ALGOS = ("ppo", "sac", "td3", "tqc", "recurrentppo")
+#: the algorithms of sb3-contrib (the train extra) and their class names; the others are
+#: Stable-Baselines3's (class name: the algo upper-cased)
+CONTRIB_ALGOS = {"tqc": "TQC", "recurrentppo": "RecurrentPPO"}
+#: the algorithms that learn from whole rollouts of ``n_steps`` per env
+ON_POLICY_ALGOS = ("ppo", "recurrentppo")
 
 
 def algo_class(algo: str) -> Any:
@@ -67,7 +71,7 @@ def algo_class(algo: str) -> Any:
     if algo in CONTRIB_ALGOS:
         import sb3_contrib
 
-        return getattr(sb3_contrib, algo.upper())
+        return getattr(sb3_contrib, CONTRIB_ALGOS[algo])
     import stable_baselines3
 
     return getattr(stable_baselines3, algo.upper())
@@ -75,8 +79,10 @@ def algo_class(algo: str) -> Any:
 
 #: keys of an rl-zoo3 hyperparameter block that are not model constructor arguments
 ZOO_KEYS = ("policy", "n_envs", "n_timesteps", "normalize", "env_kwargs", "noise_type",
-            "noise_std", "policy_kwargs", "env_wrapper", "callback")
+            "noise_std", "policy_kwargs", "env_wrapper", "callback", "frame_stack")
 NOISE_TYPES = ("normal", "ornstein-uhlenbeck")
+#: the longest observation history (rl-zoo3's ``frame_stack``) a config may ask for
+MAX_FRAME_STACK = 64
 
 
 def zoo_mapping(field: str, value: Any) -> dict[str, Any]:
@@ -176,12 +182,16 @@ def load_config(algo: str, path: str | Path | None = None) -> dict[str, Any]:
             raise ValueError(f"agent config {path}: noise_type = {kind!r} needs one of "
                              f"{NOISE_TYPES} and a noise_std")
         noise = {"type": kind, "sigma": float(block["noise_std"])}
+    frame_stack = block.get("frame_stack")
+    if frame_stack is not None:
+        check_int(f"{where}: frame_stack", frame_stack, 1, MAX_FRAME_STACK)
     return {"policy": block["policy"], "n_envs": int(block.get("n_envs", 1)),
             "n_timesteps": int(float(block["n_timesteps"])), "normalize": norm,
             "env_kwargs": zoo_mapping("env_kwargs", block.get("env_kwargs") or {}),
             "action_noise": noise,
             "policy_kwargs": (None if block.get("policy_kwargs") is None else
                               zoo_mapping("policy_kwargs", block["policy_kwargs"])),
+            "frame_stack": None if frame_stack in (None, 1) else int(frame_stack),
             "hyperparams": hyper}
 
 
@@ -388,7 +398,7 @@ def train(algo: str = "ppo", *, preset: str | None = None, out: str | Path = "ru
     ``torch.set_num_threads`` (None or 0: torch's default). Set before torch runs anything:
     once torch has run with several threads, fewer later do not undo the contention."""
     from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback, EvalCallback
-    from stable_baselines3.common.vec_env import VecNormalize
+    from stable_baselines3.common.vec_env import VecFrameStack, VecNormalize
 
     from agents.model_layout import env_layout, mismatch, read_layout, write_layout
     from agents.rollout_log import RolloutLogCallback
@@ -433,6 +443,8 @@ def train(algo: str = "ppo", *, preset: str | None = None, out: str | Path = "ru
         try:
             venv = VecNormalize.load(str(vecnormalize_path_for(resume)), venv)
             venv.training = True
+            if cfg["frame_stack"]:
+                venv = VecFrameStack(venv, cfg["frame_stack"])
             model = cls.load(str(resume), env=venv, device=device, tensorboard_log=tensorboard)
         except Exception as exc:  # noqa: BLE001 - a broken zip or pickle: name the files
             raise ValueError(f"--resume {resume}: cannot load it or its "
@@ -441,6 +453,8 @@ def train(algo: str = "ppo", *, preset: str | None = None, out: str | Path = "ru
     else:
         if cfg["normalize"] is not None:
             venv = VecNormalize(venv, **norm)
+        if cfg["frame_stack"]:  # the history of normalised observations (as rl-zoo3 stacks)
+            venv = VecFrameStack(venv, cfg["frame_stack"])
         kwargs = dict(cfg["hyperparams"])
         kwargs.update(hyperparams or {})
         noise = _action_noise(cfg.get("action_noise"), venv.action_space.shape[0])
@@ -450,8 +464,8 @@ def train(algo: str = "ppo", *, preset: str | None = None, out: str | Path = "ru
                     tensorboard_log=tensorboard, policy_kwargs=cfg.get("policy_kwargs"),
                     **kwargs)
     # PPO learns from rollouts of n_steps per env (the off-policy n_steps is n-step returns)
-    timesteps, note = training_steps(timesteps, n_envs, model.n_steps if algo == "ppo" else None,
-                                     round_to_rollout)
+    rollout = model.n_steps if algo in ON_POLICY_ALGOS else None
+    timesteps, note = training_steps(timesteps, n_envs, rollout, round_to_rollout)
     if note:
         print(note)
     resolved = {"algo": algo, "preset": preset, "n_envs": n_envs, "timesteps": timesteps,
@@ -466,10 +480,12 @@ def train(algo: str = "ppo", *, preset: str | None = None, out: str | Path = "ru
     eval_env = None
     if eval_freq > 0:
         eval_env = make_vec_env(preset, 1, seed + 10_000, env_kwargs)
-        if isinstance(venv, VecNormalize):
+        if model.get_vec_normalize_env() is not None:
             eval_env = VecNormalize(eval_env, training=False, norm_reward=False,
                                     **{k: v for k, v in norm.items()
                                        if k not in ("norm_reward", "gamma")})
+        if cfg["frame_stack"]:
+            eval_env = VecFrameStack(eval_env, cfg["frame_stack"])
         callbacks.append(EvalCallback(eval_env, n_eval_episodes=eval_episodes,
                                       eval_freq=max(eval_freq // n_envs, 1),
                                       log_path=str(out / "eval"), best_model_save_path=str(out),
@@ -483,12 +499,12 @@ def train(algo: str = "ppo", *, preset: str | None = None, out: str | Path = "ru
         model.learn(total_timesteps=timesteps, callback=CallbackList(callbacks),
                     reset_num_timesteps=resume is None, tb_log_name=algo)
     except KeyboardInterrupt:  # keep what was trained: a checkpoint --resume takes
-        save_interrupted(model, venv, out)
+        save_interrupted(model, out)
         raise
     model_path = out / "model.zip"
     model.save(str(model_path))
-    if isinstance(venv, VecNormalize):
-        venv.save(str(out / "vecnormalize.pkl"))
+    if model.get_vec_normalize_env() is not None:
+        model.get_vec_normalize_env().save(str(out / "vecnormalize.pkl"))
     venv.close()
     if eval_env is not None:
         eval_env.close()
@@ -496,17 +512,16 @@ def train(algo: str = "ppo", *, preset: str | None = None, out: str | Path = "ru
     return model_path
 
 
-def save_interrupted(model: Any, venv: Any, out: Path) -> Path:
+def save_interrupted(model: Any, out: Path) -> Path:
     """Save a stopped training as the checkpoint ``checkpoints/interrupted_<n>_steps.zip``
     (with its VecNormalize statistics, named as CheckpointCallback names them)."""
-    from stable_baselines3.common.vec_env import VecNormalize
-
     steps = int(model.num_timesteps)
     path = out / "checkpoints" / f"interrupted_{steps}_steps.zip"
     path.parent.mkdir(parents=True, exist_ok=True)
     model.save(str(path))
-    if isinstance(venv, VecNormalize):
-        venv.save(str(path.with_name(f"interrupted_vecnormalize_{steps}_steps.pkl")))
+    norm = model.get_vec_normalize_env()  # through a VecFrameStack
+    if norm is not None:
+        norm.save(str(path.with_name(f"interrupted_vecnormalize_{steps}_steps.pkl")))
     return path
 
 
@@ -558,33 +573,46 @@ def training_curve(run_dir: str | Path, png: str | Path | None = None) -> Path |
     return path
 
 
+def run_config_for(model_path: str | Path) -> Path | None:
+    """The ``config.yml`` of the run that wrote a model zip: beside it, or above its
+    ``checkpoints/`` folder; None without one."""
+    path = Path(model_path)
+    return next((d / "config.yml" for d in (path.parent, path.parent.parent)
+                 if (d / "config.yml").is_file()), None)
+
+
 def load_policy(model_path: str | Path, algo: str | None = None, device: str = "cpu") -> Any:
     """Trained model + its VecNormalize statistics as a policy with ``predict(obs)`` on raw
     observations (the normalisation applied inside), carrying the layout it was trained on
-    (``layout.json``, None for a model without one)."""
+    (``layout.json``, None for a model without one) and the run's observation history
+    (``frame_stack`` of its config)."""
     import pickle
 
     from agents.model_layout import read_layout
 
     path = Path(model_path)
-    if algo is None:  # the run's config.yml: beside the model, or above checkpoints/
-        cfgs = [d / "config.yml" for d in (path.parent, path.parent.parent)]
-        cfg = next((c for c in cfgs if c.exists()), None)
-        algo = read_yaml(cfg, "run config")["algo"] if cfg is not None else "ppo"
+    cfg = run_config_for(path)
+    run_cfg = (read_yaml(cfg, "run config") or {}) if cfg is not None else {}
+    if algo is None:
+        algo = run_cfg.get("algo", "ppo")
+    frame_stack = (run_cfg.get("config") or {}).get("frame_stack")
     model = algo_class(algo).load(str(path), device=device)
     norm_path = vecnormalize_path_for(path)
     vecnorm = None
     if norm_path.exists():
         with open(norm_path, "rb") as f:
             vecnorm = pickle.load(f)
-    return NormalizedPolicy(model, vecnorm, read_layout(path), str(path))
+    return NormalizedPolicy(model, vecnorm, read_layout(path), str(path), frame_stack)
 
 
-def check_observation_layout(model: Any, obs: np.ndarray) -> None:
-    """A ValueError naming both layouts when the env's observations (single or batched)
-    are not of the size the model was trained on (instead of SB3's shape error)."""
+def check_observation_layout(model: Any, obs: np.ndarray, frames: int = 1) -> None:
+    """A ValueError naming both layouts when the env's observations (single or batched),
+    ``frames`` of them side by side, are not of the size the model was trained on (instead
+    of SB3's shape error)."""
     want = tuple(model.observation_space.shape)
     got = tuple(obs.shape[-len(want):]) if want and obs.ndim >= len(want) else obs.shape
+    if frames > 1 and got:
+        got = (*got[:-1], got[-1] * frames)
     if got != want:
         raise ValueError(
             f"policy layout mismatch: the model reads observations of shape {want} "
@@ -597,23 +625,31 @@ def check_observation_layout(model: Any, obs: np.ndarray) -> None:
 
 class NormalizedPolicy:
     """SB3 model behind its saved VecNormalize statistics (observations only); ``layout``:
-    the env layout it was trained on (``agents.model_layout``), ``source``: its file."""
+    the env layout it was trained on (``agents.model_layout``), ``source``: its file;
+    ``frame_stack``: the number of normalised observations the model reads side by side
+    (``agents.history``; None: one), kept as the ``predict`` state."""
 
     def __init__(self, model: Any, vecnorm: Any = None, layout: Mapping[str, Any] | None = None,
-                 source: str = "the model") -> None:
+                 source: str = "the model", frame_stack: int | None = None) -> None:
         self.model = model
         self.vecnorm = vecnorm
         self.layout = None if layout is None else dict(layout)
         self.source = source
+        self.frame_stack = int(frame_stack) if frame_stack and frame_stack > 1 else None
 
     def predict(self, obs: np.ndarray, state: Any = None, episode_start: Any = None,
                 deterministic: bool = True) -> tuple[np.ndarray, Any]:
         obs = np.asarray(obs, dtype=np.float32)
-        check_observation_layout(self.model, obs)
+        check_observation_layout(self.model, obs, self.frame_stack or 1)
         if self.vecnorm is not None and self.vecnorm.norm_obs:
             obs = self.vecnorm.normalize_obs(obs)
-        return self.model.predict(obs, state=state, episode_start=episode_start,
-                                  deterministic=deterministic)
+        if self.frame_stack is None:
+            return self.model.predict(obs, state=state, episode_start=episode_start,
+                                      deterministic=deterministic)
+        history = stack_frames(state, obs, episode_start, self.frame_stack)
+        action, _ = self.model.predict(history[0] if obs.ndim == 1 else history,
+                                       deterministic=deterministic)
+        return action, history
 
 
 def run(args: argparse.Namespace) -> int:

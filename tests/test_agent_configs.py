@@ -60,7 +60,7 @@ def test_agent_config_reader_rejects_what_rl_zoo3_would_not_read(tmp_path) -> No
     with pytest.raises(ValueError, match=r"'learnin_rate' is not a PPO hyperparameter.*"
                                          r"did you mean 'learning_rate'\?"):
         load_config("ppo", typo)
-    assert ALGOS == ("ppo", "sac", "td3", "tqc")
+    assert ALGOS == ("ppo", "sac", "td3", "tqc", "recurrentppo")
 
 
 def test_rollout_log_records_every_reward_term_and_the_physics(tmp_path) -> None:

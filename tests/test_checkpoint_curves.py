@@ -38,3 +38,24 @@ def test_select_checkpoint_checks_its_csv_path_before_scoring(tmp_path, capsys) 
     # the run folder does not even exist: the output check comes first
     assert select_main([str(tmp_path / "no_run"), "--csv", str(blocker / "scores.csv")]) == 2
     assert "--csv" in capsys.readouterr().err
+
+
+def test_a_validation_scenario_can_run_under_a_robustness_condition(tmp_path) -> None:
+    """``SCENARIO@CONDITION``: the scenario with that condition's realism block; an unknown
+    condition is named before any checkpoint runs."""
+    import shutil
+
+    from agents.policy_specs import REFERENCE_MODEL
+    from agents.select_checkpoint import condition_of, score_checkpoints
+
+    assert condition_of("empty_100_kx3ky3_low") == ("empty_100_kx3ky3_low", {})
+    assert condition_of("empty_100_kx3ky3_low@latency_20ms") == ("empty_100_kx3ky3_low",
+                                                                 {"latency": 0.02})
+    run = tmp_path / "run"
+    (run / "checkpoints").mkdir(parents=True)
+    shutil.copy(REFERENCE_MODEL, run / "checkpoints" / "rl_model_100_steps.zip")
+    shutil.copy(REFERENCE_MODEL.with_name("vecnormalize.pkl"),
+                run / "checkpoints" / "rl_model_vecnormalize_100_steps.pkl")
+    shutil.copy(REFERENCE_MODEL.with_name("config.yml"), run / "config.yml")
+    with pytest.raises(ValueError, match="condition 'latency_30ms' is not one of nominal"):
+        score_checkpoints(run, ["empty_100_kx3ky3_low", "empty_100_kx3ky3_low@latency_30ms"])

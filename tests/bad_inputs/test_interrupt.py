@@ -48,7 +48,10 @@ def test_ctrl_c_in_a_scan_keeps_the_finished_points(tmp_path):
 
 def test_ctrl_c_in_a_simulation_is_one_line(tmp_path):
     out = tmp_path / "long.npz"
-    proc = _start(["simulate", "--duration", "600", "--out", str(out), "--no-progress"])
+    # 600 s at a 20x finer RK4 step (the same 200 Hz output): a warm run at the default step
+    # finishes within the 8 s (CI saw it), this one runs for minutes
+    proc = _start(["simulate", "--duration", "600", "--set", "simulation.dt=2.5e-5",
+                   "--out", str(out), "--no-progress"])
     started = time.time()
     rc, err = _ctrl_c(proc, lambda: time.time() - started > 8)
     assert rc == 130 and "Traceback" not in err, err
