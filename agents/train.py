@@ -573,6 +573,25 @@ def training_curve(run_dir: str | Path, png: str | Path | None = None) -> Path |
     return path
 
 
+#: module of a saved model's policy class -> its algo (a zip without its run's config.yml)
+_POLICY_MODULES = (("sb3_contrib.common.recurrent", "recurrentppo"), ("sb3_contrib.tqc", "tqc"),
+                   ("stable_baselines3.sac", "sac"), ("stable_baselines3.td3", "td3"))
+
+
+def algo_of_zip(model_path: str | Path) -> str:
+    """The algo of a model zip from the module of its saved policy class (SB3's ``data``
+    entry); ``ppo`` for SB3's actor-critic policies and for a zip that does not say."""
+    import json
+    import zipfile
+
+    try:
+        with zipfile.ZipFile(model_path) as z:
+            module = json.loads(z.read("data"))["policy_class"]["__module__"]
+    except (OSError, KeyError, TypeError, ValueError, zipfile.BadZipFile):
+        return "ppo"   # loading it names what is wrong with the file
+    return next((algo for prefix, algo in _POLICY_MODULES if module.startswith(prefix)), "ppo")
+
+
 def run_config_for(model_path: str | Path) -> Path | None:
     """The ``config.yml`` of the run that wrote a model zip: beside it, or above its
     ``checkpoints/`` folder; None without one."""
@@ -594,7 +613,7 @@ def load_policy(model_path: str | Path, algo: str | None = None, device: str = "
     cfg = run_config_for(path)
     run_cfg = (read_yaml(cfg, "run config") or {}) if cfg is not None else {}
     if algo is None:
-        algo = run_cfg.get("algo", "ppo")
+        algo = run_cfg.get("algo") or algo_of_zip(path)
     frame_stack = (run_cfg.get("config") or {}).get("frame_stack")
     model = algo_class(algo).load(str(path), device=device)
     norm_path = vecnormalize_path_for(path)

@@ -126,3 +126,12 @@ def test_a_recurrent_policy_keeps_its_lstm_state_through_an_episode(tmp_path) ->
     env = gymnasium.make("wagon_env/WagonDamping-v1", preset="test_100", **SHORT)
     out = episodes.run_episode(env, policy, seed=0)
     assert len(out["rewards"]) == 50
+    # the zip alone (no config.yml beside it) loads as what it is
+    from agents.train import algo_of_zip, load_policy
+
+    bare = tmp_path / "bare" / "model.zip"
+    bare.parent.mkdir()
+    bare.write_bytes(path.read_bytes())
+    assert algo_of_zip(bare) == "recurrentppo"
+    assert type(load_policy(bare).model).__name__ == "RecurrentPPO"
+    assert algo_of_zip(tmp_path / "nothing.zip") == "ppo"
