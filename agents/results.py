@@ -60,10 +60,12 @@ STAGES = ("sweep", "evaluation", "robustness", "zones", "tradeoff")
 
 
 #: the trained policies of the committed results, if shipped (``agents/<name>/model.zip``):
-#: the laden-only policy of issue 7, the reference (the generalist of issue 17), the
-#: load-gated pair of the two (``agents.load_gate``) and the gate whose laden head was trained
-#: on routes with the sim-to-real layer (``configs/agents/load_gate_routes.yml``)
-TRAINED = ("reference_laden", "reference", LOAD_GATED, LOAD_GATED_PREFIX + "load_gate_routes")
+#: the laden-only policy of issue 7, the reference (the recurrent generalist of issue 26),
+#: the memoryless generalist it replaced, the load-gated pair of the reference and the laden
+#: policy (``agents.load_gate``) and the gate whose laden head was trained on routes with
+#: the sim-to-real layer (``configs/agents/load_gate_routes.yml``)
+TRAINED = ("reference_laden", "reference", "reference_mlp", LOAD_GATED,
+           LOAD_GATED_PREFIX + "load_gate_routes")
 
 
 def trained_policies() -> list[str]:

@@ -182,6 +182,9 @@ def run(args: argparse.Namespace) -> int:
         raise SystemExit(f"--episodes = {args.episodes}: must be >= 1")
     if args.csv:  # a bad output path fails before minutes of scoring
         check_output(args.csv, folder=False, field="--csv")
+    import torch
+
+    torch.set_num_threads(1)  # one episode at a time: more threads only contend
     rows = score_checkpoints(args.run_dir, args.scenario, args.episodes)
     best = best_checkpoint(rows, args.require_safe)
     print(f"best: {best['path']} (score {best['score']:.3f})")

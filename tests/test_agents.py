@@ -256,7 +256,7 @@ def test_lqr_designed_on_the_linearised_model() -> None:
     assert len(out["rewards"]) == 50 and np.abs(out["F"]).max() > 0.0
 
 
-@pytest.mark.parametrize("name", ["reference_laden", "reference"])
+@pytest.mark.parametrize("name", ["reference_laden", "reference", "reference_mlp"])
 def test_committed_policies_load_and_damp_the_laden_hunting(name: str) -> None:
     """The committed laden and generalist policies (model + VecNormalize, on the observation
     set of their training preset) reproduce their headline on a short held-out episode: much

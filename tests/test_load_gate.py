@@ -41,7 +41,8 @@ def test_the_measured_mass_picks_the_policy_per_episode_and_latches() -> None:
     masses = np.array([6500.0, 18000.0, 22500.0])
     obs = _obs(masses)
     action, state = gate.predict(obs, episode_start=np.ones(3, bool))
-    want_light, _ = light.predict(obs)
+    # the generalist is recurrent: its action depends on its state, which the gate keeps
+    want_light, light_state = light.predict(obs, episode_start=np.ones(3, bool))
     want_heavy, _ = heavy.predict(obs[:, :30])
     assert np.array_equal(action[:2], want_light[:2])  # empty and test: the generalist
     assert np.array_equal(action[2], want_heavy[2])  # laden: the specialist, on `sensors`
@@ -49,7 +50,8 @@ def test_the_measured_mass_picks_the_policy_per_episode_and_latches() -> None:
     swapped = _obs(masses[::-1], seed=1)
     action2, _ = gate.predict(swapped, state=state, episode_start=np.zeros(3, bool))
     assert np.array_equal(action2[2], heavy.predict(swapped[:, :30])[0][2])
-    assert np.array_equal(action2[0], light.predict(swapped)[0][0])
+    assert np.array_equal(action2[0], light.predict(swapped, state=light_state,
+                                                    episode_start=np.zeros(3, bool))[0][0])
     # a new episode reads the load again
     action3, _ = gate.predict(swapped, state=state, episode_start=np.ones(3, bool))
     assert np.array_equal(action3[0], heavy.predict(swapped[:, :30])[0][0])

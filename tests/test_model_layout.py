@@ -18,12 +18,13 @@ from agents.model_layout import (
     read_layout,
     run_layout,
 )
+from agents.policy_specs import package_policies
 from wagon_env.envs import ENV_ID
 from wagon_env.resources import package_dir
 
 SHORT = {"episode": {"duration": 0.05}}
-REFERENCES = ("reference", "reference_laden", "reference_seed0", "reference_seed1",
-              "reference_seed2", "reference_seed4", "reference_laden_routes")
+#: every shipped policy
+REFERENCES = tuple(sorted(package_policies()))
 
 
 @pytest.mark.parametrize("name", REFERENCES)

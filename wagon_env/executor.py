@@ -23,7 +23,10 @@ from collections.abc import Callable, Sequence
 from typing import Any, Self
 
 #: environment every worker runs with (set before numba is imported there)
-WORKER_ENV = {"NUMBA_NUM_THREADS": "1"}
+#: a worker is one core: one numba thread, one OpenMP thread (torch's intra-op threads for a
+#: policy's forward pass: two workers with torch's default of one thread per core each
+#: oversubscribe the cores; a scoring run here went 3x slower beside another)
+WORKER_ENV = {"NUMBA_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
 EXECUTORS = ("local", "ray")
 RAY_INSTALL = ("--executor ray needs the optional Ray extra: pip install -e \".[ray]\" "
                "(or pip install 'ray[default]')")

@@ -1,13 +1,13 @@
-algo: ppo
+algo: recurrentppo
 preset: train_general
 n_envs: 64
-timesteps: 1500032
+timesteps: 3000064
 round_to_rollout: false
-seed: 3
+seed: 2
 env_kwargs: {}
 resume: null
 config:
-  policy: MlpPolicy
+  policy: MlpLstmPolicy
   n_envs: 64
   n_timesteps: 1500032
   normalize:
@@ -19,10 +19,13 @@ config:
     preset: train_general
   action_noise: null
   policy_kwargs:
+    lstm_hidden_size: 64
+    enable_critic_lstm: false
     net_arch:
     - 128
     - 128
     log_std_init: -1.0
+  frame_stack: null
   hyperparams:
     n_steps: 128
     batch_size: 2048

@@ -3,7 +3,7 @@ preset: train_general
 n_envs: 64
 timesteps: 1500032
 round_to_rollout: false
-seed: 2
+seed: 3
 env_kwargs: {}
 resume: null
 config:
