@@ -81,6 +81,13 @@ def parse_budget(text: str) -> int:
     return int(value)
 
 
+
+def algo_label(algo: str) -> str:
+    """An algorithm's name as its library spells it (PPO, SAC, TD3, TQC, RecurrentPPO)."""
+    from agents.train import CONTRIB_ALGOS
+
+    return CONTRIB_ALGOS.get(algo, algo.upper())
+
 def budget_label(budget: int) -> str:
     """``1M``, ``200k`` or the plain count."""
     for div, unit in ((1_000_000, "M"), (1_000, "k")):
@@ -344,7 +351,7 @@ def partial_note(campaign: Campaign) -> str:
              for a in campaign.algos}
     if not any(lacks.values()):
         return ""
-    parts = [f"{a.upper()} at {', '.join(budget_label(b) for b in campaign.budgets_of(a))}"
+    parts = [f"{algo_label(a)} at {', '.join(budget_label(b) for b in campaign.budgets_of(a))}"
              + (f" (not {', '.join(budget_label(b) for b in lacks[a])})" if lacks[a] else "")
              for a in campaign.algos]
     return ("**Partial: the benchmark's budgets are "
@@ -402,7 +409,7 @@ def report(campaign: Campaign, dest: str | Path, command: str = "") -> list[Path
     for (a, b), x in groups.items():
         val, lo, hi = stratified_bootstrap_ci(x)
         n_pol, n_ref, n_all = stops[(a, b)]
-        md.append(f"| {a.upper()} | {budget_label(b)} | {x.shape[0]}/{len(campaign.seeds)} | "
+        md.append(f"| {algo_label(a)} | {budget_label(b)} | {x.shape[0]}/{len(campaign.seeds)} | "
                   f"{val:+.3f} [{lo:+.3f}, {hi:+.3f}] | {np.median(x):+.3f} | "
                   f"{n_pol} / {n_ref} / {n_all} | {walls[(a, b)] / 60:.1f} |")
     if not groups:
@@ -411,7 +418,7 @@ def report(campaign: Campaign, dest: str | Path, command: str = "") -> list[Path
            "| algorithm | budget | " + " | ".join(campaign.scenarios) + " |",
            "|---|---|" + "---|" * len(campaign.scenarios)]
     for (a, b), x in groups.items():
-        md.append(f"| {a.upper()} | {budget_label(b)} | "
+        md.append(f"| {algo_label(a)} | {budget_label(b)} | "
                   + " | ".join(f"{v:+.3f}" for v in x.mean(axis=0)) + " |")
     md += ["", "Missing cells (algorithm, budget, seed): "
            + (", ".join(f"{a} {budget_label(b)} {s}" for a, b, s in missing) if missing
@@ -434,7 +441,7 @@ def report(campaign: Campaign, dest: str | Path, command: str = "") -> list[Path
 
 
 def _label(a: str, b: int, n: int) -> str:
-    return f"{a.upper()} {budget_label(b)} ({n} seeds)"
+    return f"{algo_label(a)} {budget_label(b)} ({n} seeds)"
 
 
 _LINESTYLES = ("-", "--", ":", "-.")
