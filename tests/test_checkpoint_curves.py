@@ -59,3 +59,9 @@ def test_a_validation_scenario_can_run_under_a_robustness_condition(tmp_path) ->
     shutil.copy(REFERENCE_MODEL.with_name("config.yml"), run / "config.yml")
     with pytest.raises(ValueError, match="condition 'latency_30ms' is not one of nominal"):
         score_checkpoints(run, ["empty_100_kx3ky3_low", "empty_100_kx3ky3_low@latency_30ms"])
+    # the condition reaches the env: 20 ms of latency changes what the policy does
+    (row,) = score_checkpoints(run, ["empty_100_kx3ky3_low",
+                                     "empty_100_kx3ky3_low@latency_20ms"], episodes=1)
+    plain = row["empty_100_kx3ky3_low/rms_carbody_lat_acc"]
+    late = row["empty_100_kx3ky3_low@latency_20ms/rms_carbody_lat_acc"]
+    assert plain > 0.0 and late > 0.0 and plain != late
