@@ -81,12 +81,12 @@ def parse_budget(text: str) -> int:
     return int(value)
 
 
-
 def algo_label(algo: str) -> str:
     """An algorithm's name as its library spells it (PPO, SAC, TD3, TQC, RecurrentPPO)."""
     from agents.train import CONTRIB_ALGOS
 
     return CONTRIB_ALGOS.get(algo, algo.upper())
+
 
 def budget_label(budget: int) -> str:
     """``1M``, ``200k`` or the plain count."""

@@ -11,6 +11,11 @@ from typing import Any
 import numpy as np
 
 
+def stacked_shape(shape: tuple[int, ...], frames: int) -> tuple[int, ...]:
+    """The shape of ``frames`` observations of ``shape`` side by side (the last axis)."""
+    return (*shape[:-1], shape[-1] * frames) if shape else shape
+
+
 def stack_frames(previous: np.ndarray | None, obs: np.ndarray, episode_start: Any,
                  frames: int) -> np.ndarray:
     """The new ``(n, frames * n_obs)`` history after ``obs`` (``(n_obs,)`` or ``(n,

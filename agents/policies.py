@@ -41,6 +41,8 @@ def gate_file(spec: str) -> str | None:
     if spec.startswith(LOAD_GATED_PREFIX) and spec[len(LOAD_GATED_PREFIX):]:
         return spec[len(LOAD_GATED_PREFIX):]
     return None
+
+
 #: the env settings a trained model takes from its training preset
 MODEL_ENV_KEYS = ("observation", "control_period", "damper_mode")
 

@@ -29,6 +29,7 @@ from agents.controllers import (
     controller_files,
     make_controller,
 )
+from agents.history import stacked_shape
 from agents.policies import (
     LOAD_GATED,
     MODEL_ENV_KEYS,
@@ -235,10 +236,10 @@ def load_model_policy(spec: str | Path, normalize: bool = True) -> Any:
     if not normalize:
         policy.vecnorm = None
     elif policy.vecnorm is not None:
-        got = tuple(np.shape(policy.vecnorm.obs_rms.mean))
+        # the model reads frame_stack normalised frames side by side
+        got = stacked_shape(tuple(np.shape(policy.vecnorm.obs_rms.mean)),
+                            policy.frame_stack or 1)
         want = tuple(policy.model.observation_space.shape)
-        if policy.frame_stack and got:  # the model reads frame_stack normalised frames
-            got = (*got[:-1], got[-1] * policy.frame_stack)
         if got != want:
             raise ValueError(f"--policies: {vecnormalize_path_for(path)} normalises observations "
                              f"of shape {got}, but the model {str(path)!r} reads shape {want}: "

@@ -74,13 +74,15 @@ def trained_policies() -> list[str]:
     from agents.load_gate import load_gate
 
     shipped = set(package_policies())
-    out = []
-    for name in TRAINED:
+
+    def is_shipped(name: str) -> bool:
         gate = gate_file(name)
-        if name in shipped or (gate is not None and {
-                (g := load_gate(gate or None)).light, g.heavy} <= shipped):
-            out.append(name)
-    return out
+        if gate is None:
+            return name in shipped
+        g = load_gate(gate or None)
+        return {g.light, g.heavy} <= shipped
+
+    return [name for name in TRAINED if is_shipped(name)]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

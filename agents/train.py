@@ -42,7 +42,7 @@ import yaml
 from tqdm.auto import tqdm
 
 import wagon_env  # noqa: F401  (registers the env ids)
-from agents.history import stack_frames
+from agents.history import stack_frames, stacked_shape
 from agents.hyperparams import (
     NORMALIZE_KWARGS,
     POLICY_KWARGS,
@@ -630,8 +630,7 @@ def check_observation_layout(model: Any, obs: np.ndarray, frames: int = 1) -> No
     of SB3's shape error)."""
     want = tuple(model.observation_space.shape)
     got = tuple(obs.shape[-len(want):]) if want and obs.ndim >= len(want) else obs.shape
-    if frames > 1 and got:
-        got = (*got[:-1], got[-1] * frames)
+    got = stacked_shape(got, frames)
     if got != want:
         raise ValueError(
             f"policy layout mismatch: the model reads observations of shape {want} "

@@ -296,9 +296,8 @@ class Realism:
                 u[j] = np.where(mask, np.clip(self.c * stroke_rate[j] / f_max[j], -1.0, 1.0),
                                 u[j])
         self.u[ids] = u
-        out = np.empty_like(a)
-        out[:] = u
-        return out
+        return u.astype(a.dtype)
+
 
 def make(spec: Mapping[str, Any], n: int, n_obs: int, control_period: float,
          observation: str, bounds: Sequence[np.ndarray]) -> Realism | None:
