@@ -11,6 +11,8 @@ import sys
 import time
 from pathlib import Path
 
+import pytest
+
 REPO = Path(__file__).resolve().parents[2]
 SCAN = ["scan", "--config", "kbps_laden", "--grid", "contact.mu=0.2,0.3,0.4,0.5",
         "--vmax", "110", "--vmin", "70", "--step", "20", "--tmin", "2", "--tmax", "3",
@@ -21,7 +23,22 @@ def _start(argv: list[str]) -> subprocess.Popen:
     env = {**os.environ, "PYTHONPATH": str(REPO), "NUMBA_NUM_THREADS": "1"}
     return subprocess.Popen([sys.executable, "-m", "wagon_env.cli", *argv], env=env,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True)   # its own group: Ctrl-C reaches all
+                            start_new_session=True,   # its own group: Ctrl-C reaches all
+                            preexec_fn=_sigint_default)
+
+
+def _sigint_default() -> None:
+    """SIGINT as a terminal leaves it: a suite started in the background of a
+    non-interactive shell inherits it ignored, and Python then keeps ignoring it."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+@pytest.fixture
+def sigint_handled():
+    """Python's own SIGINT handler in this process, whatever the suite inherited."""
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, before)
 
 
 def _ctrl_c(proc: subprocess.Popen, when) -> tuple[int, str]:
@@ -78,7 +95,7 @@ SIMULATE_LINE = ("wagon-env simulate: interrupted (Ctrl-C): the run had not fini
                  "was written; run it again.")
 
 
-def test_ctrl_c_whose_exception_was_swallowed_still_exits_130(capsys):
+def test_ctrl_c_whose_exception_was_swallowed_still_exits_130(capsys, sigint_handled):
     """A KeyboardInterrupt raised where Python drops it (a finaliser, a broad except) must
     not turn Ctrl-C into a normal exit 0."""
     from wagon_env.cli import run_checked
