@@ -14,6 +14,14 @@ the running mean square ``m`` of its output ``y`` (first-order lag of time const
   ``hold`` seconds (``hold x hold_growth^k`` after the k-th earlier trip of the episode);
 * release: once the hold has passed and every running rms is below ``release x trip``.
 
+An optional ``actuator_health`` block watches each actuator's force tracking: the
+band-passed running rms of the command the supervisor gave (in units of F_max, one control
+period earlier) and of the measured damper force (the ``damper_force`` observation, a load
+cell's force / F_max); when an actuator is commanded (command rms above ``min_command``) but
+its measured force's rms stays below ``ratio`` x the command's for ``persist`` seconds (a
+dead or jammed actuator), the wagon falls back to zero action for the rest of the episode
+(a latched fault: a failed actuator does not heal).
+
 The signals are the policy's own observation (the same sensors, noise, bias and latency),
 in physical units through the observation layout's block scales (``wagon_env.envs.layouts``);
 blocks whose scale is set per episode cannot be supervised.
@@ -21,7 +29,7 @@ blocks whose scale is set per episode cannot be supervised.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -32,8 +40,8 @@ from agents.policies import SUPERVISED_PREFIX, batch_obs
 from wagon_env.config import config_path
 from wagon_env.yaml_load import read_yaml
 
-__all__ = ["SUPERVISED_PREFIX", "Envelope", "Signal", "SupervisedPolicy", "envelope_path",
-           "load_envelope"]
+__all__ = ["SUPERVISED_PREFIX", "ActuatorHealth", "Envelope", "Signal", "SupervisedPolicy",
+           "envelope_path", "filter_step", "force_slice", "load_envelope"]
 #: the default envelope file (``configs/agents/supervisor.yml``)
 DEFAULT_CONFIG = "supervisor"
 #: Butterworth order per band edge of the supervised bands
@@ -50,15 +58,31 @@ class Signal:
 
 
 @dataclass(frozen=True)
+class ActuatorHealth:
+    """Force-tracking test of the actuators: ``band`` [Hz] of both signals, running-rms
+    time constant ``tau`` [s], ``min_command`` (command rms, x F_max) below which an actuator
+    is not tested, ``ratio``: trip when the measured force's rms stays below it x the
+    command's for ``persist`` [s]."""
+
+    band: tuple[float, float]
+    tau: float
+    min_command: float
+    ratio: float
+    persist: float
+
+
+@dataclass(frozen=True)
 class Envelope:
     """Signals (observation block -> :class:`Signal`), running-rms time constant ``tau``
-    [s], fallback ``hold`` [s] and its growth per further trip, release fraction."""
+    [s], fallback ``hold`` [s] and its growth per further trip, release fraction, and the
+    optional actuator-health test (latched for the episode)."""
 
     signals: Mapping[str, Signal]
     tau: float
     hold: float
     hold_growth: float
     release: float
+    health: ActuatorHealth | None = None
 
 
 def _number(where: str, key: str, v: Any, ok: bool, allowed: str) -> float:
@@ -98,16 +122,46 @@ def load_envelope(path: str | Path | None = None) -> Envelope:
                        "> 0")
         band = spec.get("band")
         if band is not None:
-            if (not isinstance(band, list | tuple) or len(band) != 2
-                    or not all(isinstance(b, int | float) for b in band)
-                    or not 0 < band[0] < band[1]):
-                raise ValueError(f"{where}: signals.{name}.band = {band!r}, allowed [low, high]"
-                                 " Hz with 0 < low < high")
-            band = (float(band[0]), float(band[1]))
+            band = _band(where, f"signals.{name}.band", band)
         signals[str(name)] = Signal(trip, band)
     if not signals:
         raise ValueError(f"{where}: signals is empty; name at least one observation block")
-    return Envelope(signals, tau, hold, growth, release)
+    return Envelope(signals, tau, hold, growth, release,
+                    _health(where, doc.get("actuator_health")))
+
+
+def _band(where: str, key: str, band: Any) -> tuple[float, float]:
+    if (not isinstance(band, list | tuple) or len(band) != 2
+            or not all(isinstance(b, int | float) and not isinstance(b, bool) for b in band)
+            or not 0 < band[0] < band[1]):
+        raise ValueError(f"{where}: {key} = {band!r}, allowed [low, high] Hz with "
+                         "0 < low < high")
+    return float(band[0]), float(band[1])
+
+
+def _health(where: str, spec: Any) -> ActuatorHealth | None:
+    """The ``actuator_health`` block (None: no such test), checked."""
+    if spec is None:
+        return None
+    if not isinstance(spec, Mapping):
+        raise ValueError(f"{where}: actuator_health = {spec!r}, allowed a mapping of band, "
+                         "tau, min_command, ratio and persist")
+    unknown = set(spec) - {"band", "tau", "min_command", "ratio", "persist"}
+    if unknown:
+        raise ValueError(f"{where}: actuator_health.{sorted(unknown)[0]} is not a field; "
+                         "allowed band, tau, min_command, ratio, persist")
+    band = _band(where, "actuator_health.band", spec.get("band"))
+    num = {k: spec.get(k) for k in ("tau", "min_command", "ratio", "persist")}
+    tau = _number(where, "actuator_health.tau", num["tau"],
+                  isinstance(num["tau"], int | float) and num["tau"] > 0, "> 0 s")
+    floor = _number(where, "actuator_health.min_command", num["min_command"],
+                    isinstance(num["min_command"], int | float) and 0 < num["min_command"] <= 1,
+                    "in (0, 1] (x F_max)")
+    ratio = _number(where, "actuator_health.ratio", num["ratio"],
+                    isinstance(num["ratio"], int | float) and 0 < num["ratio"] < 1, "in (0, 1)")
+    persist = _number(where, "actuator_health.persist", num["persist"],
+                      isinstance(num["persist"], int | float) and num["persist"] >= 0, ">= 0 s")
+    return ActuatorHealth(band, tau, floor, ratio, persist)
 
 
 def entries(observation: str, envelope: Envelope) -> list[tuple[int, float, Signal]]:
@@ -149,6 +203,21 @@ def band_sos(band: tuple[float, float] | None, control_period: float) -> np.ndar
     return butter(BAND_ORDER, band, btype="bandpass", fs=1.0 / control_period, output="sos")
 
 
+def filter_step(sos: Sequence[np.ndarray], x: np.ndarray, zi: np.ndarray) -> np.ndarray:
+    """One sample of a band-pass per column of ``x`` (n, k): ``sos[j]`` the sections of
+    column j (transposed direct form II per section), ``zi`` (n, k, sections, 2) their
+    states, updated in place."""
+    y = x.copy()
+    for j, sections in enumerate(sos):
+        for k, (b0, b1, b2, _, a1, a2) in enumerate(sections):
+            u = y[:, j]
+            out = b0 * u + zi[:, j, k, 0]
+            zi[:, j, k, 0] = b1 * u - a1 * out + zi[:, j, k, 1]
+            zi[:, j, k, 1] = b2 * u - a2 * out
+            y[:, j] = out
+    return y
+
+
 class SupervisedPolicy:
     """``policy`` behind the ``envelope``; ``control_period`` [s]; ``observation``: the
     observation set it reads (default: the policy's layout's, else ``sensors``)."""
@@ -169,25 +238,44 @@ class SupervisedPolicy:
         self.n_sections = max(len(s) for s in self.sos)
         self.alpha = min(control_period / envelope.tau, 1.0)
         self.control_period = control_period
+        self.health = envelope.health
+        if self.health is not None:
+            self.force = force_slice(observation)
+            n_act = self.force.stop - self.force.start
+            self.health_sos = [band_sos(self.health.band, control_period)] * (2 * n_act)
+            self.health_alpha = min(control_period / self.health.tau, 1.0)
+            self.persist_steps = max(int(round(self.health.persist / control_period)), 1)
 
     def initial_state(self, n: int) -> dict[str, np.ndarray]:
         """Per wagon: filter states, running mean squares, fallback flag, steps left on the
-        fallback, trips so far."""
-        return {"zi": np.zeros((n, self.idx.size, self.n_sections, 2)),
-                "ms": np.zeros((n, self.idx.size)), "fallback": np.zeros(n, dtype=bool),
-                "left": np.zeros(n, dtype=int), "trips": np.zeros(n, dtype=int)}
+        fallback, trips so far; with the health test also its filter states and running
+        mean squares (commands, then measured forces), the last command, the steps each
+        actuator has failed the test in a row and the latched actuator fault."""
+        state = {"zi": np.zeros((n, self.idx.size, self.n_sections, 2)),
+                 "ms": np.zeros((n, self.idx.size)), "fallback": np.zeros(n, dtype=bool),
+                 "left": np.zeros(n, dtype=int), "trips": np.zeros(n, dtype=int)}
+        if self.health is not None:
+            k = len(self.health_sos)
+            state.update({"health_zi": np.zeros((n, k, len(self.health_sos[0]), 2)),
+                          "health_ms": np.zeros((n, k)),
+                          "command": np.zeros((n, k // 2)),
+                          "below": np.zeros((n, k // 2), dtype=int),
+                          "actuator_fault": np.zeros(n, dtype=bool)})
+        return state
 
-    def _filter(self, x: np.ndarray, zi: np.ndarray) -> np.ndarray:
-        """One sample of every entry's band-pass (transposed direct form II per section)."""
-        y = x.copy()
-        for j, sos in enumerate(self.sos):
-            for k, (b0, b1, b2, _, a1, a2) in enumerate(sos):
-                u = y[:, j]
-                out = b0 * u + zi[:, j, k, 0]
-                zi[:, j, k, 0] = b1 * u - a1 * out + zi[:, j, k, 1]
-                zi[:, j, k, 1] = b2 * u - a2 * out
-                y[:, j] = out
-        return y
+    def _actuator_fault(self, batch: np.ndarray, sup: dict[str, np.ndarray]) -> np.ndarray:
+        """Per wagon: whether an actuator has been commanded but not followed for the last
+        ``persist`` seconds."""
+        h = self.health
+        x = np.concatenate([sup["command"], batch[:, self.force]], axis=1)
+        y = filter_step(self.health_sos, x, sup["health_zi"])
+        sup["health_ms"] += self.health_alpha * (y * y - sup["health_ms"])
+        rms = np.sqrt(sup["health_ms"])
+        k = rms.shape[1] // 2
+        cmd, measured = rms[:, :k], rms[:, k:]
+        failing = (cmd > h.min_command) & (measured < h.ratio * cmd)
+        sup["below"] = np.where(failing, sup["below"] + 1, 0)
+        return (sup["below"] >= self.persist_steps).any(axis=1)
 
     def predict(self, obs: np.ndarray, state: Any = None, episode_start: Any = None,
                 deterministic: bool = True) -> tuple[np.ndarray, Any]:
@@ -204,7 +292,7 @@ class SupervisedPolicy:
         action, inner_state = self.policy.predict(obs, state=inner_state,
                                                   episode_start=episode_start,
                                                   deterministic=deterministic)
-        y = self._filter(batch[:, self.idx] * self.scale, sup["zi"])
+        y = filter_step(self.sos, batch[:, self.idx] * self.scale, sup["zi"])
         sup["ms"] += self.alpha * (y * y - sup["ms"])
         rms = np.sqrt(sup["ms"])
         trip = ~sup["fallback"] & (rms > self.trip).any(axis=1)
@@ -215,5 +303,23 @@ class SupervisedPolicy:
         inside = (rms < self.envelope.release * self.trip).all(axis=1)
         sup["fallback"] = (sup["fallback"] | trip) & ~((sup["left"] == 0) & inside)
         act = np.array(action, dtype=np.float32, copy=True).reshape(n, -1)
-        act[sup["fallback"]] = 0.0
+        off = sup["fallback"]
+        if self.health is not None:
+            sup["actuator_fault"] |= self._actuator_fault(batch, sup)
+            off = off | sup["actuator_fault"]
+        act[off] = 0.0
+        if self.health is not None:
+            sup["command"] = np.clip(act, -1.0, 1.0).astype(float)
         return (act[0] if single else act), (inner_state, sup)
+
+
+def force_slice(observation: str) -> slice:
+    """The ``damper_force`` entries (measured force / F_max per actuator) of the
+    observation set ``observation``; KeyError when it has none."""
+    from wagon_env.envs.layouts import observation_layout
+
+    layout = observation_layout(observation)
+    if "damper_force" not in {b.name for b in layout.blocks}:
+        raise KeyError(f"supervisor: actuator_health needs the damper_force block, not in "
+                       f"observation {observation!r}")
+    return layout.slice("damper_force")

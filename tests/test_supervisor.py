@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from agents.policy_specs import policy_env_overrides, policy_name
-from agents.supervisor import Envelope, Signal, SupervisedPolicy, load_envelope
+from agents.supervisor import ActuatorHealth, Envelope, Signal, SupervisedPolicy, load_envelope
 from wagon_env.envs.layouts import observation_layout
 
 DT = 0.01
@@ -105,3 +105,81 @@ def test_envelope_file_and_errors(tmp_path) -> None:
 def test_policy_spec_names_and_env_of_the_inner_policy() -> None:
     assert policy_name("supervised:reference") == "supervised-reference"
     assert policy_env_overrides("supervised:reference") == policy_env_overrides("reference")
+
+
+FORCE = LAYOUT.slice("damper_force")
+HEALTH = Envelope({"cb_acc_y": Signal(0.25, (10.0, 20.0))}, tau=0.5, hold=2.0, hold_growth=2.0,
+                  release=0.5, health=ActuatorHealth((1.0, 8.0), 0.05, 0.05, 0.03, 0.1))
+
+
+class Sine:
+    """A policy commanding ``amplitude`` sin(2 pi 3 Hz t) on every actuator (t from its step
+    count)."""
+
+    layout = None
+
+    def __init__(self, amplitude: float = 0.4) -> None:
+        self.k = 0
+        self.amplitude = amplitude
+
+    def predict(self, obs, state=None, episode_start=None, deterministic=True):
+        self.k += 1
+        u = self.amplitude * np.sin(2 * np.pi * 3.0 * self.k * DT)
+        return np.full(6, u, dtype=np.float32), state
+
+
+def _track(sup, steps, dead=None, dead_from=0, gain=1.0, state=None, start=True):
+    """Run ``sup``; the measured force follows the last command (x ``gain``), except the
+    actuator ``dead`` from step ``dead_from`` on (zero force). Actions of actuator 0."""
+    out, last = [], np.zeros(6)
+    for k in range(steps):
+        o = np.zeros(LAYOUT.size, dtype=np.float32)
+        force = gain * last
+        if dead is not None and k >= dead_from:
+            force[dead] = 0.0
+        o[FORCE] = force
+        act, state = sup.predict(o, state=state, episode_start=np.array([start and k == 0]))
+        last = np.asarray(act, dtype=float)
+        out.append(float(act[0]))
+    return np.array(out), state
+
+
+def test_actuator_health_latches_a_dead_actuator_and_spares_a_healthy_one() -> None:
+    healthy, _ = _track(SupervisedPolicy(Sine(), HEALTH, DT, observation="sensors"), 600)
+    assert np.count_nonzero(healthy) > 550  # never falls back (zeros: the sine's crossings)
+    slow, _ = _track(SupervisedPolicy(Sine(), HEALTH, DT, observation="sensors"), 600,
+                     gain=0.1)  # a weak but live actuator (10 % of its command) passes
+    assert np.count_nonzero(slow) > 550
+    sup = SupervisedPolicy(Sine(), HEALTH, DT, observation="sensors")
+    acts, state = _track(sup, 600, dead=2, dead_from=200)
+    first = int(np.argmax((acts == 0.0) & (np.arange(600) > 200)))
+    assert 200 < first < 300                     # within 1 s of the failure
+    assert np.all(acts[first:] == 0.0) and state[1]["actuator_fault"][0]  # latched
+    fresh, _ = _track(sup, 100, state=state, start=True)  # a new episode starts healthy
+    assert np.count_nonzero(fresh) > 90
+
+
+def test_actuator_health_needs_a_command_and_the_force_block(tmp_path) -> None:
+    # commanded below min_command (rms 0.028 x F_max), a dead actuator is not tested
+    sup = SupervisedPolicy(Sine(0.04), HEALTH, DT, observation="sensors")
+    acts, state = _track(sup, 300, dead=0)
+    assert np.count_nonzero(acts) > 280 and not state[1]["actuator_fault"][0]
+    # a step command the actuator does not follow is a dead actuator
+    acts, state = _track(SupervisedPolicy(Constant(), HEALTH, DT, observation="sensors"), 100,
+                         dead=0)
+    assert np.all(acts[30:] == 0.0) and state[1]["actuator_fault"][0]
+    with pytest.raises(KeyError, match="damper_force"):
+        SupervisedPolicy(Constant(), Envelope({"action": Signal(10.0)}, 0.5, 2.0, 2.0, 0.5,
+                                              HEALTH.health), DT, observation="full")
+    env = load_envelope()  # the committed envelope has the test
+    assert env.health is not None and 0 < env.health.ratio < 1
+    bad = tmp_path / "s.yml"
+    base = "tau: 0.5\nhold: 1\nhold_growth: 1\nrelease: 1\nsignals: {cb_acc_y: {trip: 1}}\n"
+    bad.write_text(base + "actuator_health: {band: [1, 8], tau: 0.05, min_command: 0.05, "
+                   "ratio: 1.5, persist: 0.1}\n")
+    with pytest.raises(ValueError, match=r"actuator_health.ratio = 1.5, allowed in \(0, 1\)"):
+        load_envelope(bad)
+    bad.write_text(base + "actuator_health: {band: [1, 8], tau: 0.05, min_command: 0.05, "
+                   "ratio: 0.03, persist: 0.1, level: 2}\n")
+    with pytest.raises(ValueError, match="actuator_health.level is not a field"):
+        load_envelope(bad)

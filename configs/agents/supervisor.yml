@@ -24,3 +24,25 @@ signals:
   cb_acc_y:       # carbody floor lateral acceleration above each wheelset [m/s^2]
     band: [10.0, 20.0]  # Hz
     trip: 0.25    # m/s^2, running rms in the band
+# Actuator health (force tracking, latched): per actuator the running rms (time constant
+# `tau`) of the command the supervisor gave one control period earlier and of the measured
+# damper force (the damper_force observation: load cell / F_max), both band-passed to
+# `band`; when the command's rms is above `min_command` (x F_max) and the measured force's
+# rms stays below `ratio` x the command's for `persist` s, an actuator is dead or jammed and
+# the wagon runs passive (zero action) for the rest of the episode.
+#
+# Why these values (diagnostic on the validation seeds 100000-100001, 2 episodes per row,
+# reference on empty 100 km/h, load_gated on laden 120 km/h; no held-out episode): the
+# measured/commanded rms ratio of a healthy actuator was >= 0.15 under nominal, x4 noise and
+# 20 ms latency, and 0.04-0.14 with the slowest actuator of the training range (5 Hz
+# bandwidth, 10 F_max/s rate limit, with 20 ms latency and x2 noise); a zero-force or stuck
+# actuator gives 0.00 (the load cell's noise, 100 N of F_max 10-15 kN, ~0.004 in the band).
+# The 1 Hz lower edge removes the load cell's bias and a stuck force and lets the force drop
+# of a fault pass in ~0.5 s (0.5 Hz took 1.7-2.5 s to 3 %); `ratio` lies between the two
+# groups, and `persist` rides out a healthy slow actuator's short dips.
+actuator_health:
+  band: [1.0, 8.0]   # Hz, both signals
+  tau: 0.05          # s, running-rms time constant
+  min_command: 0.05  # x F_max: an actuator commanded less is not tested
+  ratio: 0.03        # trip when measured rms < ratio x commanded rms ...
+  persist: 0.1       # s ... for this long
