@@ -44,7 +44,7 @@ from agents.controllers import best_viscous_setting
 from agents.evaluate import check_arguments, evaluate
 from agents.passive_sweep import sweep
 from agents.passive_sweep import write as write_sweep
-from agents.policies import LOAD_GATED, LOAD_GATED_PREFIX, gate_file
+from agents.policies import LOAD_GATED, LOAD_GATED_PREFIX, SUPERVISED_PREFIX, gate_file
 from agents.policy_specs import package_policies, policy_members
 from agents.scenarios import DEFAULT_SCENARIOS
 from agents.tasks import TaskStore, cpu_seconds
@@ -61,21 +61,24 @@ STAGES = ("sweep", "evaluation", "robustness", "zones", "tradeoff")
 
 #: the trained policies of the committed results, if shipped (``agents/<name>/model.zip``):
 #: the laden-only policy of issue 7, the reference (the recurrent generalist of issue 26),
-#: the memoryless generalist it replaced, the load-gated pair of the reference and the laden
-#: policy (``agents.load_gate``) and the gate whose laden head was trained on routes with
-#: the sim-to-real layer (``configs/agents/load_gate_routes.yml``)
-TRAINED = ("reference_laden", "reference", "reference_mlp", LOAD_GATED,
-           LOAD_GATED_PREFIX + "load_gate_routes")
+#: the same behind the safety supervisor (``agents.supervisor``: envelope and actuator
+#: health), the memoryless generalist it replaced, the load-gated pair of the reference and
+#: the laden policy (``agents.load_gate``) and the gate whose laden head was trained on
+#: routes with the sim-to-real layer (``configs/agents/load_gate_routes.yml``)
+TRAINED = ("reference_laden", "reference", SUPERVISED_PREFIX + "reference", "reference_mlp",
+           LOAD_GATED, LOAD_GATED_PREFIX + "load_gate_routes")
 
 
 def trained_policies() -> list[str]:
     """The policies of ``TRAINED`` that are shipped (``reference`` always is; a load-gated
-    pair when both of its policies are)."""
+    pair when both of its policies are; a supervised policy when its inner policy is)."""
     from agents.load_gate import load_gate
 
     shipped = set(package_policies())
 
     def is_shipped(name: str) -> bool:
+        if name.startswith(SUPERVISED_PREFIX):
+            return is_shipped(name[len(SUPERVISED_PREFIX):])
         gate = gate_file(name)
         if gate is None:
             return name in shipped

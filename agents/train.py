@@ -526,7 +526,8 @@ def save_interrupted(model: Any, out: Path) -> Path:
 
 
 def training_curve(run_dir: str | Path, png: str | Path | None = None) -> Path | None:
-    """PNG of a run's learning curve: training episode returns (``monitor.csv``, rolling
+    """PNG of a run's learning curve: training episode returns (``monitor.csv`` and, after
+    a ``--resume`` of checkpoint ``<n>``, ``resume_<n>.monitor.csv`` from step n on; rolling
     mean) and the deterministic evaluation returns (``eval/evaluations.npz``) against env
     steps. Written atomically to ``run_dir/training_curve.png`` unless ``png`` is given;
     None when the run has no monitor file."""
@@ -536,14 +537,21 @@ def training_curve(run_dir: str | Path, png: str | Path | None = None) -> Path |
     import matplotlib.pyplot as plt
 
     run_dir = Path(run_dir)
-    mon = run_dir / "monitor.csv"
-    if not mon.exists():
+    parts = []  # (first step, episodes: return, length)
+    for mon in sorted(run_dir.glob("*monitor.csv")):
+        if mon.name != "monitor.csv" and not re.fullmatch(r"resume_\d+\.monitor\.csv",
+                                                           mon.name):
+            continue
+        start = int(re.findall(r"\d+", mon.name)[0]) if mon.name != "monitor.csv" else 0
+        rows = [ln.split(",")[:2] for ln in mon.read_text().splitlines()[2:] if ln.strip()]
+        parts.append((start, np.array(rows, dtype=float).reshape(-1, 2)))
+    if not parts:
         return None
-    rows = [ln.split(",")[:2] for ln in mon.read_text().splitlines()[2:] if ln.strip()]
-    data = np.array(rows, dtype=float).reshape(-1, 2)
+    parts.sort(key=lambda part: part[0])
+    data = np.concatenate([d for _, d in parts])
+    steps = np.concatenate([s + np.cumsum(d[:, 1]) for s, d in parts])
     fig, ax = plt.subplots(figsize=(6.4, 3.6))
     if data.size:
-        steps = np.cumsum(data[:, 1])
         n = data.shape[0]
         # a rolling mean over 5 % of the episodes (2 to 100); none for fewer than 40
         k = min(100, n // 20)

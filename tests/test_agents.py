@@ -339,6 +339,27 @@ def test_training_curve_legend_names_what_it_shows(tmp_path, monkeypatch, episod
     assert any("rolling mean of 20 episodes" in t for t in seen["labels"]) == (episodes == 400)
 
 
+def test_training_curve_of_a_resumed_run_starts_at_its_checkpoint(tmp_path, monkeypatch) -> None:
+    import agents.train as T
+
+    seen = {}
+
+    def capture(fig, path, **kw):
+        seen["x"] = np.concatenate([ln.get_xdata() for ln in fig.axes[0].get_lines()[:1]])
+        return path
+
+    monkeypatch.setattr(T, "atomic_savefig", capture)
+    assert T.training_curve(tmp_path) is None  # no monitor file yet
+    rows = ["#{}", "r,l,t"] + [f"-1.0,100,{i}" for i in range(3)]
+    (tmp_path / "resume_5000.monitor.csv").write_text("\n".join(rows) + "\n")
+    (tmp_path / "other.monitor.csv").write_text("\n".join(rows) + "\n")  # not this run's
+    T.training_curve(tmp_path)
+    assert list(seen["x"]) == [5100, 5200, 5300]
+    (tmp_path / "monitor.csv").write_text("\n".join(rows) + "\n")  # the run before it
+    T.training_curve(tmp_path)
+    assert list(seen["x"]) == [100, 200, 300, 5100, 5200, 5300]
+
+
 def test_the_train_extra_brings_what_sb3s_progress_bar_needs() -> None:
     import tomllib
     from pathlib import Path

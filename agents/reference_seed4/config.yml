@@ -1,11 +1,11 @@
 algo: recurrentppo
-preset: train_general
+preset: train_general_laden_weighted
 n_envs: 64
-timesteps: 3000064
+timesteps: 1000000
 round_to_rollout: false
-seed: 4
+seed: 14
 env_kwargs: {}
-resume: null
+resume: /work/runs/recurrent/s4/checkpoints/rl_model_2999808_steps.zip
 config:
   policy: MlpLstmPolicy
   n_envs: 64
