@@ -51,6 +51,17 @@ COLUMNS = ("policy", "scenario",
            "critical_speed", "stable_to_top", "terminations")
 
 
+def series_colours(n: int) -> list[Any]:
+    """``n`` distinct colours: matplotlib's default cycle up to 10, tab20 up to 20, then
+    evenly spaced on the turbo map (no two series share a colour)."""
+    import matplotlib
+
+    if n <= 10:
+        return [f"C{k}" for k in range(n)]
+    cmap = matplotlib.colormaps["tab20" if n <= 20 else "turbo"]
+    return [cmap(k if n <= 20 else k / (n - 1)) for k in range(n)]
+
+
 def fmt_value(v: Any) -> str:
     if isinstance(v, bool):
         return str(v).lower()
@@ -122,7 +133,8 @@ def bar_chart(rows: Sequence[Mapping[str, Any]], metric: str, path: Path,
                        for r in sel])
         err = np.vstack([val - lo, hi - val])
         err = np.where(np.isfinite(err), err, 0.0)
-        bars = ax.bar(x, val, width, yerr=err, capsize=2, label=name, color=f"C{k % 10}",
+        bars = ax.bar(x, val, width, yerr=err, capsize=2, label=name,
+                      color=series_colours(len(names))[k],
                       error_kw={"lw": 0.8})
         if metric == "critical_speed":
             top = np.array([r is not None and bool(r.get("stable_to_top")) for r in sel])
@@ -316,7 +328,7 @@ def ramp_figure(scenario: str, parts: Sequence[Mapping[str, Any]], png: str | Pa
     import matplotlib.pyplot as plt
 
     policies = list(dict.fromkeys(p["policy"] for p in parts))
-    colour = {name: f"C{k % 10}" for k, name in enumerate(policies)}
+    colour = dict(zip(policies, series_colours(len(policies)), strict=True))
     top = max(p["start_kmh"] for p in parts)
     finite = np.concatenate([p["amplitude_m"][np.isfinite(p["amplitude_m"])] for p in parts])
     a_max = max(float(finite.max()) * 1e3 if finite.size else 1.0, 1.0)

@@ -186,3 +186,24 @@ def test_ramp_figures_redraw_from_the_committed_ramps_csv(tmp_path) -> None:
     assert any(s for p in stopped for s in p["stopped"])  # the stop reason is kept
     png = ramp_figure("empty_100_kx3ky3_low", ramps, tmp_path / "ramps.png")
     assert png.stat().st_size > 10_000
+
+
+def test_bar_chart_gives_every_policy_its_own_colour(tmp_path, monkeypatch) -> None:
+    import matplotlib.colors as mcolors
+
+    import agents.writers as W
+
+    seen = {}
+
+    def capture(fig, path, **kw):
+        handles, labels = fig.axes[0].get_legend_handles_labels()
+        seen["colours"] = {lab: mcolors.to_hex(h.patches[0].get_facecolor())
+                           for h, lab in zip(handles, labels) if hasattr(h, "patches")}
+        return path
+
+    monkeypatch.setattr(W, "atomic_savefig", capture)
+    rows = [{"policy": f"p{k}", "scenario": s, "rms_carbody_lat_acc": 0.1 * k + 0.05}
+            for k in range(13) for s in ("a", "b")]
+    W.bar_chart(rows, "rms_carbody_lat_acc", tmp_path / "x.png")
+    assert len(seen["colours"]) == 13 and len(set(seen["colours"].values())) == 13
+    assert len(set(map(str, W.series_colours(25)))) == 25
