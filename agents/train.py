@@ -537,17 +537,16 @@ def training_curve(run_dir: str | Path, png: str | Path | None = None) -> Path |
     import matplotlib.pyplot as plt
 
     run_dir = Path(run_dir)
-    parts = []  # (first step, episodes: return, length)
-    for mon in sorted(run_dir.glob("*monitor.csv")):
-        if mon.name != "monitor.csv" and not re.fullmatch(r"resume_\d+\.monitor\.csv",
-                                                           mon.name):
-            continue
-        start = int(re.findall(r"\d+", mon.name)[0]) if mon.name != "monitor.csv" else 0
+    files = {0: run_dir / "monitor.csv"} if (run_dir / "monitor.csv").exists() else {}
+    for mon in run_dir.glob("resume_*.monitor.csv"):
+        if (m := re.fullmatch(r"resume_(\d+)\.monitor\.csv", mon.name)):
+            files[int(m[1])] = mon
+    if not files:
+        return None
+    parts = []  # (first step, episodes: return, length), in step order
+    for start, mon in sorted(files.items()):
         rows = [ln.split(",")[:2] for ln in mon.read_text().splitlines()[2:] if ln.strip()]
         parts.append((start, np.array(rows, dtype=float).reshape(-1, 2)))
-    if not parts:
-        return None
-    parts.sort(key=lambda part: part[0])
     data = np.concatenate([d for _, d in parts])
     steps = np.concatenate([s + np.cumsum(d[:, 1]) for s, d in parts])
     fig, ax = plt.subplots(figsize=(6.4, 3.6))

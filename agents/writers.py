@@ -122,6 +122,7 @@ def bar_chart(rows: Sequence[Mapping[str, Any]], metric: str, path: Path,
     fig, ax = plt.subplots(figsize=(max(6.4, (0.55 if many else 1.2) * len(groups) + 2.0),
                                     5.2 if many else 4.4))
     stable_drawn = False
+    colours = series_colours(len(names))
     for k, name in enumerate(names):
         sel = [next((r for r in rows if r[series] == name and r[group] == g), None)
                for g in groups]
@@ -134,7 +135,7 @@ def bar_chart(rows: Sequence[Mapping[str, Any]], metric: str, path: Path,
         err = np.vstack([val - lo, hi - val])
         err = np.where(np.isfinite(err), err, 0.0)
         bars = ax.bar(x, val, width, yerr=err, capsize=2, label=name,
-                      color=series_colours(len(names))[k],
+                      color=colours[k],
                       error_kw={"lw": 0.8})
         if metric == "critical_speed":
             top = np.array([r is not None and bool(r.get("stable_to_top")) for r in sel])
