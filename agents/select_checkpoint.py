@@ -18,8 +18,10 @@ env observes what the run was trained on (the ``observation`` of its ``config.ym
 e.g. ``sensors_load``). A scenario ``<scenario>@<condition>`` runs under a sim-to-real
 condition of ``agents.robustness`` (``latency_20ms``, ``noise_x2``, a fault, ...), passive
 too: a policy's robustness can be part of its selection, on the validation seeds.
-``--copy-to`` copies the winner as ``model.zip`` + ``vecnormalize.pkl``. Prints one line per
-checkpoint and scenario.
+``--smooth-check`` also runs every checkpoint through ``agents.smooth_track`` (ideal tangent
+track, a 4 mm kick, three loads at 60-160 km/h) and prefers, among the rows ``--require-safe``
+keeps, those with no oscillation where passive has none. ``--copy-to`` copies the winner as
+``model.zip`` + ``vecnormalize.pkl``. Prints one line per checkpoint and scenario.
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ import argparse
 import logging
 import re
 import shutil
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -88,11 +90,12 @@ def is_safe(m: dict[str, float]) -> bool:
 
 
 def score_checkpoints(run_dir: str | Path, scenario: str | Sequence[str] = DEFAULT_SCENARIO,
-                      episodes: int = 4) -> list[dict[str, Any]]:
+                      episodes: int = 4, smooth_check: bool = False) -> list[dict[str, Any]]:
     """Rows (steps, path, score, safe, and per scenario ``<scenario>/<metric>``:
     rms_carbody_lat_acc, max_wheelset_lat_amp, max_Y_over_Q, min_wheel_load_ratio, score),
     by steps. ``score`` is the mean of the scenarios' scores, ``safe`` whether every
-    scenario passes :func:`is_safe`."""
+    scenario passes :func:`is_safe`; with ``smooth_check`` also ``smooth`` (the
+    ``agents.smooth_track`` verdict), ``smooth_excess`` [m] and ``smooth_worst``."""
     scenarios = [scenario] if isinstance(scenario, str) else list(scenario)
     if not scenarios:
         raise ValueError("score_checkpoints: give at least one scenario")
@@ -119,12 +122,28 @@ def score_checkpoints(run_dir: str | Path, scenario: str | Sequence[str] = DEFAU
                      "min Q/Q0 %.2f, score %.3f", row["steps"], name,
                      m["rms_carbody_lat_acc"], m["max_wheelset_lat_amp"] * 1e3,
                      m["max_Y_over_Q"], m["min_wheel_load_ratio"], score)
+    if smooth_check:
+        add_smooth_check(rows.values(), env_kwargs)
     out = list(rows.values())
     if len(scenarios) > 1:
         for row in out:
             log.info("%9d steps: mean score %.3f%s", row["steps"], row["score"],
                      "" if row["safe"] else " (outside the EN 14363 limits)")
     return out
+
+
+def add_smooth_check(rows: Iterable[dict[str, Any]], env_kwargs: dict[str, Any]) -> None:
+    """Add ``smooth``, ``smooth_excess`` and ``smooth_worst`` (``agents.smooth_track``) to
+    each row, the passive amplitudes computed once."""
+    from agents import smooth_track
+
+    passive = smooth_track.passive_amplitudes(env_kwargs)
+    for row in rows:
+        v = smooth_track.verdict(smooth_track.amplitudes(load_policy(row["path"]), env_kwargs),
+                                 passive)
+        row.update(smooth=v["passed"], smooth_excess=v["excess"], smooth_worst=v["worst"])
+        log.info("%9d steps smooth track: %s", row["steps"], "passed" if v["passed"] else
+                 f"{v['excess'] * 1e3:.2f} mm above the bound at {v['worst']} km/h")
 
 
 def write_scores(rows: Sequence[dict[str, Any]], path: str | Path,
@@ -134,7 +153,9 @@ def write_scores(rows: Sequence[dict[str, Any]], path: str | Path,
     import csv
     import io
 
-    keys = ["steps", "score", "safe", "chosen"] + sorted(
+    keys = ["steps", "score", "safe", "chosen"]
+    keys += [k for k in ("smooth", "smooth_excess", "smooth_worst") if any(k in r for r in rows)]
+    keys += sorted(
         {k for r in rows for k in r if "/" in k})
     buf = io.StringIO()
     writer = csv.DictWriter(buf, keys, extrasaction="ignore", lineterminator="\n")
@@ -146,13 +167,19 @@ def write_scores(rows: Sequence[dict[str, Any]], path: str | Path,
 
 def best_checkpoint(rows: Sequence[dict[str, Any]], require_safe: bool = False
                     ) -> dict[str, Any]:
-    """The lowest score; with ``require_safe`` among the safe rows when there are any."""
+    """The lowest score; with ``require_safe`` among the safe rows when there are any, then
+    (rows with a ``smooth`` verdict) among those that passed the smooth-track check when
+    any did."""
     pool = [r for r in rows if r["safe"]] if require_safe else list(rows)
     if require_safe and not pool:
         log.warning("no checkpoint stays inside the EN 14363 limits in every scenario: "
                     "choosing among all")
         pool = list(rows)
-    return min(pool, key=lambda r: r["score"])
+    smooth = [r for r in pool if r.get("smooth", True)]
+    if not smooth:
+        log.warning("no candidate passes the smooth-track check: choosing among them all")
+        smooth = pool
+    return min(smooth, key=lambda r: r["score"])
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -168,6 +195,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--require-safe", action="store_true",
                         help="prefer checkpoints inside max Y/Q < 0.8 and min Q/Q0 > 0.1 in "
                         "every scenario")
+    parser.add_argument("--smooth-check", action="store_true",
+                        help="run each checkpoint on ideal tangent track (agents.smooth_track) "
+                        "and prefer those without an oscillation where passive has none")
     parser.add_argument("--csv", default=None,
                         help="write every checkpoint's scores here (steps, score, safe, "
                         "per scenario metrics; default: none)")
@@ -185,7 +215,7 @@ def run(args: argparse.Namespace) -> int:
     import torch
 
     torch.set_num_threads(1)  # one episode at a time: more threads only contend
-    rows = score_checkpoints(args.run_dir, args.scenario, args.episodes)
+    rows = score_checkpoints(args.run_dir, args.scenario, args.episodes, args.smooth_check)
     best = best_checkpoint(rows, args.require_safe)
     print(f"best: {best['path']} (score {best['score']:.3f})")
     if args.csv:

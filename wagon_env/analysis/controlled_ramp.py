@@ -12,7 +12,7 @@ they are given; this module knows no policy.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import gymnasium
@@ -41,7 +41,9 @@ def controlled_ramp(policy: Any, preset: str, options: Mapping[str, Any] | None 
                    env_kwargs: Mapping[str, Any] | None = None, step_kmh: float = 10.0,
                    hold: float = 6.0, v_start_kmh: float = 220.0, v_stop_kmh: float = 50.0,
                    kick: float = 0.006, seed: int = 0,
-                   check: Callable[[Any, Any], None] | None = None) -> dict[str, Any]:
+                   check: Callable[[Any, Any], None] | None = None,
+                   speeds_kmh: Sequence[float] | None = None,
+                   restart: bool = False) -> dict[str, Any]:
     """Speed ramp with the controller in the loop (thesis ch. 5 method, coarse).
 
     Ideal tangent track with one lateral kick (``kick`` m) at the start, ``v_start`` first,
@@ -51,9 +53,17 @@ def controlled_ramp(policy: Any, preset: str, options: Mapping[str, Any] | None 
     (``SURVIVAL_AMPLITUDE``); NaN if none survives. A derailment stop counts as surviving
     and the ramp restarts from rest (with the kick) at the next speed. ``check(policy, env)``
     runs once the env is made (the caller's check that a trained policy can read it, e.g.
-    ``agents.model_layout.check_policy_env``).
+    ``agents.model_layout.check_policy_env``). ``speeds_kmh`` replaces the ramp's speeds by
+    these, in this order; ``restart`` runs every speed from rest with the kick (fixed-speed
+    runs, no state carried from the speed before).
     """
-    speeds = ramp_speeds(v_start_kmh, v_stop_kmh, step_kmh)
+    if speeds_kmh is None:
+        speeds = ramp_speeds(v_start_kmh, v_stop_kmh, step_kmh)
+    else:
+        speeds = np.asarray(speeds_kmh, dtype=float) / KMH_PER_M_S
+        if speeds.size == 0 or not np.all((speeds > 0.0) & np.isfinite(speeds)):
+            raise ValueError(f"speeds_kmh = {list(speeds_kmh)}: need one or more positive "
+                             "speeds")
     over = {"randomise": {"track": ["tangent"], "speed": float(speeds[0])},
             "episode": {"duration": 3600.0, "distance": None},
             "disturbance": {"kind": "kick", "amplitude": [kick, kick], "random_sign": False,
@@ -85,6 +95,7 @@ def controlled_ramp(policy: Any, preset: str, options: Mapping[str, Any] | None 
         tail = np.array(ys[-max(2, n_hold // 3):])
         amps.append(float("inf") if stop else 0.5 * float(tail.max() - tail.min()))
         stopped.append(stop)
+        fresh = fresh or restart
     env.close()
     amps_arr = np.array(amps)
     alive = amps_arr > SURVIVAL_AMPLITUDE
