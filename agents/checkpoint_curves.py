@@ -6,8 +6,8 @@
 Reads the ``--csv`` files of ``agents.select_checkpoint`` (one per seed) and draws, over env
 steps, the run score (mean over the validation scenarios of ``agents.metrics.target_score``:
 1 = the passive wagon, lower is better) of every seed, their mean and min-max band, the
-chosen checkpoints, and each scenario's score averaged over the seeds. It shows whether the
-score has settled.
+chosen checkpoints (an x where a checkpoint fails ``--smooth-check``), and each scenario's
+score averaged over the seeds. It shows whether the score has settled.
 """
 
 from __future__ import annotations
@@ -58,12 +58,17 @@ def plot(paths: Sequence[str | Path], png: str | Path, labels: Sequence[str] | N
             if r.get("chosen") == "True":
                 ax.plot(int(r["steps"]) / 1e6, float(r["score"]), "*", ms=11,
                         color=line.get_color())
+            if r.get("smooth") == "False":  # select_checkpoint --smooth-check
+                ax.plot(int(r["steps"]) / 1e6, float(r["score"]), "x", ms=7,
+                        color=line.get_color())
     xs = np.array(steps) / 1e6
     with np.errstate(all="ignore"):
         ax.fill_between(xs, np.nanmin(table, 0), np.nanmax(table, 0), color="0.6", alpha=0.25,
-                        label=f"min-max over {len(runs)} seeds")
-        ax.plot(xs, np.nanmean(table, 0), "k-", lw=2, label="mean over seeds")
+                        label=f"min-max over the {len(runs)} runs")
+        ax.plot(xs, np.nanmean(table, 0), "k-", lw=2, label="mean over the runs")
     ax.plot([], [], "k*", ms=11, label="chosen checkpoint")
+    if any(r.get("smooth") == "False" for rows in runs for r in rows):
+        ax.plot([], [], "kx", ms=7, label="fails the smooth-track check")
     ax.axhline(1.0, color="0.3", ls=":", lw=1, label="passive wagon (1)")
     ax.set(xlabel="training env steps [million] (10 ms each)",
            ylabel="validation score [-] (1 = passive, lower is better)", title=title)
@@ -95,10 +100,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--png", required=True, help="figure to write")
     parser.add_argument("--labels", nargs="+", default=None,
                         help="seed names (default: each file's folder name)")
+    parser.add_argument("--title", default="Checkpoint validation scores over training seeds",
+                        help="title of the score panel")
 
 
 def run(args: argparse.Namespace) -> int:
-    print(f"wrote {plot(args.csv, args.png, args.labels)}")
+    print(f"wrote {plot(args.csv, args.png, args.labels, args.title)}")
     return 0
 
 

@@ -65,3 +65,22 @@ def test_a_validation_scenario_can_run_under_a_robustness_condition(tmp_path) ->
     plain = row["empty_100_kx3ky3_low/rms_carbody_lat_acc"]
     late = row["empty_100_kx3ky3_low@latency_20ms/rms_carbody_lat_acc"]
     assert plain > 0.0 and late > 0.0 and plain != late
+
+
+def test_smooth_check_failures_are_marked_in_the_legend(tmp_path, monkeypatch) -> None:
+    import matplotlib.axes
+
+    path = tmp_path / "s0" / "scores.csv"
+    path.parent.mkdir()
+    path.write_text("steps,score,safe,chosen,smooth,laden/score\n"
+                    "250000,0.7,True,False,False,0.6\n500000,0.6,True,True,True,0.5\n")
+    labels: list[str] = []
+    original = matplotlib.axes.Axes.legend
+
+    def legend(self, *args, **kwargs):
+        labels.extend(h.get_label() for h in self.get_legend_handles_labels()[0])
+        return original(self, *args, **kwargs)
+
+    monkeypatch.setattr(matplotlib.axes.Axes, "legend", legend)
+    assert main([str(path), "--png", str(tmp_path / "c.png"), "--title", "stage 3"]) == 0
+    assert "fails the smooth-track check" in labels

@@ -77,7 +77,7 @@ def test_a_gate_file_of_its_own_is_named_in_the_spec(tmp_path) -> None:
     assert isinstance(policy, LoadGatedPolicy) and "reference_laden_routes" in policy.source
     assert policy_env_overrides(spec)["observation"] == "sensors_load"
     path = tmp_path / "gate.yml"
-    path.write_text("light: reference\nheavy: reference_seed2\nthreshold: 20000\n")
+    path.write_text("light: reference\nheavy: reference_seed0\nthreshold: 20000\n")
     assert make_policy(f"load_gated:{path}").policies[1].source != policy.policies[1].source
     with pytest.raises(ValueError, match="not found"):
         check_policy_spec("load_gated:no_such_gate")

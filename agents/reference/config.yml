@@ -1,11 +1,11 @@
 algo: recurrentppo
-preset: train_general_laden_weighted
+preset: train_general
 n_envs: 64
-timesteps: 1000000
+timesteps: 3000064
 round_to_rollout: false
-seed: 10
+seed: 2
 env_kwargs: {}
-resume: /work/runs/recurrent/s0/checkpoints/rl_model_2499840_steps.zip
+resume: null
 config:
   policy: MlpLstmPolicy
   n_envs: 64

@@ -1,11 +1,11 @@
 algo: recurrentppo
-preset: train_general_laden_weighted
+preset: train_general_smooth
 n_envs: 64
-timesteps: 1000000
+timesteps: 999936
 round_to_rollout: false
-seed: 14
+seed: 44
 env_kwargs: {}
-resume: /work/runs/recurrent/s4/checkpoints/rl_model_2999808_steps.zip
+resume: /work/runs/stage3/s4/checkpoints/rl_model_4249728_steps.zip
 config:
   policy: MlpLstmPolicy
   n_envs: 64

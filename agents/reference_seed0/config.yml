@@ -1,11 +1,11 @@
 algo: recurrentppo
-preset: train_general
+preset: train_general_smooth
 n_envs: 64
-timesteps: 3000064
+timesteps: 999936
 round_to_rollout: false
-seed: 2
+seed: 40
 env_kwargs: {}
-resume: null
+resume: /work/runs/stage4/s0/checkpoints/rl_model_3999744_steps.zip
 config:
   policy: MlpLstmPolicy
   n_envs: 64
