@@ -391,7 +391,8 @@ def train(algo: str = "ppo", *, preset: str | None = None, out: str | Path = "ru
           hyperparams: Mapping[str, Any] | None = None, round_to_rollout: bool = False,
           torch_threads: int | None = 1) -> Path:
     """Train and save ``out/model.zip`` + ``out/vecnormalize.pkl``; returns the model path.
-    ``hyperparams`` overrides entries of the config's hyperparameters, ``env_kwargs`` (deep)
+    ``hyperparams`` overrides entries of the config's hyperparameters (of the checkpoint's on
+    ``resume``, e.g. a lower ``learning_rate`` to fine-tune), ``env_kwargs`` (deep)
     those of its ``env_kwargs``; ``preset`` (default: the config's, else ``train_random``).
     ``timesteps``: see :func:`training_steps`. Writes ``layout.json`` (the env layout the
     model reads, ``agents.model_layout``) beside the model. ``torch_threads``: the learner's
@@ -445,7 +446,9 @@ def train(algo: str = "ppo", *, preset: str | None = None, out: str | Path = "ru
             venv.training = True
             if cfg["frame_stack"]:
                 venv = VecFrameStack(venv, cfg["frame_stack"])
-            model = cls.load(str(resume), env=venv, device=device, tensorboard_log=tensorboard)
+            # --hyperparams replace the checkpoint's (SB3 rebuilds the schedules from them)
+            model = cls.load(str(resume), env=venv, device=device, tensorboard_log=tensorboard,
+                             custom_objects=dict(hyperparams or {}))
         except Exception as exc:  # noqa: BLE001 - a broken zip or pickle: name the files
             raise ValueError(f"--resume {resume}: cannot load it or its "
                              f"{vecnormalize_path_for(resume).name} ({type(exc).__name__}: "

@@ -215,6 +215,15 @@ def test_ppo_smoke_train_save_load(tmp_path) -> None:
                  eval_freq=0, checkpoint_freq=0, progress=False)
     assert path.exists() and (tmp_path / "resumed" / "vecnormalize.pkl").exists()
     assert (tmp_path / "resumed" / "resume_512.monitor.csv").exists()  # not monitor.csv
+    # --hyperparams apply to a resumed run too: a fine-tune at a lower learning rate
+    from stable_baselines3 import PPO
+
+    train("ppo", preset="test_100", out=tmp_path / "tuned", timesteps=256, n_envs=2,
+          env_kwargs=SHORT, resume=out / "checkpoints/rl_model_512_steps.zip", eval_freq=0,
+          checkpoint_freq=0, progress=False, hyperparams={"learning_rate": 1.0e-5})
+    tuned = PPO.load(tmp_path / "tuned" / "model.zip")
+    # (SB3 sets the optimiser's rate from lr_schedule at every update)
+    assert tuned.learning_rate == 1.0e-5 and tuned.lr_schedule(1.0) == pytest.approx(1.0e-5)
 
 
 @pytest.mark.parametrize("algo", ["sac", "td3", "tqc"])
