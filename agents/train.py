@@ -473,7 +473,9 @@ def train(algo: str = "ppo", *, preset: str | None = None, out: str | Path = "ru
         print(note)
     resolved = {"algo": algo, "preset": preset, "n_envs": n_envs, "timesteps": timesteps,
                 "round_to_rollout": round_to_rollout, "seed": seed, "env_kwargs": env_kwargs,
-                "resume": str(resume) if resume else None, "config": cfg}
+                "resume": str(resume) if resume else None,
+                "hyperparams": dict(hyperparams or {}),  # --hyperparams, over the config's
+                "config": cfg}
 
     atomic_write_text(out / "config.yml", yaml.safe_dump(resolved, sort_keys=False))
     write_layout(out, env_layout(venv))

@@ -222,6 +222,10 @@ def test_ppo_smoke_train_save_load(tmp_path) -> None:
           env_kwargs=SHORT, resume=out / "checkpoints/rl_model_512_steps.zip", eval_freq=0,
           checkpoint_freq=0, progress=False, hyperparams={"learning_rate": 1.0e-5})
     tuned = PPO.load(tmp_path / "tuned" / "model.zip")
+    import yaml
+
+    resolved = yaml.safe_load((tmp_path / "tuned" / "config.yml").read_text())
+    assert resolved["hyperparams"] == {"learning_rate": 1.0e-5}  # the run's record says so
     # (SB3 sets the optimiser's rate from lr_schedule at every update)
     assert tuned.learning_rate == 1.0e-5 and tuned.lr_schedule(1.0) == pytest.approx(1.0e-5)
 

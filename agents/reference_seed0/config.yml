@@ -3,9 +3,11 @@ preset: train_general_smooth
 n_envs: 64
 timesteps: 999936
 round_to_rollout: false
-seed: 40
+seed: 60
 env_kwargs: {}
-resume: /work/runs/stage4/s0/checkpoints/rl_model_3999744_steps.zip
+resume: /work/runs/stage3/s0/checkpoints/rl_model_2999808_steps.zip
+hyperparams:
+  learning_rate: 5.0e-05
 config:
   policy: MlpLstmPolicy
   n_envs: 64
