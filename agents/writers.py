@@ -63,11 +63,16 @@ def series_colours(n: int) -> list[Any]:
 
 
 def fmt_value(v: Any) -> str:
+    """One CSV cell: bools lower case, floats to 6 significant digits, text quoted as RFC 4180
+    (and Python's ``csv`` module) reads it back when it holds a comma, quote or line break."""
     if isinstance(v, bool):
         return str(v).lower()
     if isinstance(v, float):
         return "nan" if math.isnan(v) else f"{v:.6g}"
-    return str(v)
+    text = str(v)
+    if any(ch in text for ch in ',"\n\r'):
+        return '"' + text.replace('"', '""') + '"'
+    return text
 
 
 def _cell(r: Mapping[str, Any], m: str) -> str:
