@@ -30,7 +30,7 @@ import argparse
 import logging
 import re
 import shutil
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -155,8 +155,7 @@ def write_scores(rows: Sequence[dict[str, Any]], path: str | Path,
 
     keys = ["steps", "score", "safe", "chosen"]
     keys += [k for k in ("smooth", "smooth_excess", "smooth_worst") if any(k in r for r in rows)]
-    keys += sorted(
-        {k for r in rows for k in r if "/" in k})
+    keys += sorted({k for r in rows for k in r if "/" in k})
     buf = io.StringIO()
     writer = csv.DictWriter(buf, keys, extrasaction="ignore", lineterminator="\n")
     writer.writeheader()
@@ -170,16 +169,21 @@ def best_checkpoint(rows: Sequence[dict[str, Any]], require_safe: bool = False
     """The lowest score; with ``require_safe`` among the safe rows when there are any, then
     (rows with a ``smooth`` verdict) among those that passed the smooth-track check when
     any did."""
-    pool = [r for r in rows if r["safe"]] if require_safe else list(rows)
-    if require_safe and not pool:
-        log.warning("no checkpoint stays inside the EN 14363 limits in every scenario: "
-                    "choosing among all")
-        pool = list(rows)
-    smooth = [r for r in pool if r.get("smooth", True)]
-    if not smooth:
-        log.warning("no candidate passes the smooth-track check: choosing among them all")
-        smooth = pool
-    return min(smooth, key=lambda r: r["score"])
+    pool = list(rows)
+    if require_safe:
+        pool = _prefer(pool, lambda r: r["safe"],
+                       "stays inside the EN 14363 limits in every scenario")
+    pool = _prefer(pool, lambda r: r.get("smooth", True), "passes the smooth-track check")
+    return min(pool, key=lambda r: r["score"])
+
+
+def _prefer(pool: list[dict[str, Any]], keep: Callable[[dict[str, Any]], bool], what: str
+            ) -> list[dict[str, Any]]:
+    """The rows of ``pool`` that ``keep`` accepts, or all of them (with a warning) if none."""
+    kept = [r for r in pool if keep(r)]
+    if not kept:
+        log.warning("no checkpoint %s: choosing among them all", what)
+    return kept or pool
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
