@@ -18,9 +18,13 @@ An optional ``actuator_health`` block watches each actuator's force tracking: th
 band-passed running rms of the command the supervisor gave (in units of F_max, one control
 period earlier) and of the measured damper force (the ``damper_force`` observation, a load
 cell's force / F_max); when an actuator is commanded (command rms above ``min_command``) but
-its measured force's rms stays below ``ratio`` x the command's for ``persist`` seconds (a
-dead or jammed actuator), the wagon falls back to zero action for the rest of the episode
-(a latched fault: a failed actuator does not heal).
+its measured force's rms stays below ``ratio`` x the command's for ``persist`` seconds, the
+actuator no longer follows its command. With ``dead_level`` set, that counts as a fault only
+while the running rms of the unfiltered measured force (time constant ``tau``) is below
+``dead_level`` (x F_max): a dead actuator (no force). An actuator stuck at a held force above
+it is left to the policy, since the fallback cannot remove a held force. A fault makes the
+wagon fall back to zero action for the rest of the episode (latched: a failed actuator does
+not heal).
 
 The signals are the policy's own observation (the same sensors, noise, bias and latency),
 in physical units through the observation layout's block scales (``wagon_env.envs.layouts``);
@@ -62,13 +66,16 @@ class ActuatorHealth:
     """Force-tracking test of the actuators: ``band`` [Hz] of both signals, running-rms
     time constant ``tau`` [s], ``min_command`` (command rms, x F_max) below which an actuator
     is not tested, ``ratio``: trip when the measured force's rms stays below it x the
-    command's for ``persist`` [s]."""
+    command's for ``persist`` [s]; ``dead_level`` (x F_max, None: no such condition): only
+    while the unfiltered measured force's running rms is below it (a dead actuator, not a
+    stuck one)."""
 
     band: tuple[float, float]
     tau: float
     min_command: float
     ratio: float
     persist: float
+    dead_level: float | None = None
 
 
 @dataclass(frozen=True)
@@ -145,11 +152,11 @@ def _health(where: str, spec: Any) -> ActuatorHealth | None:
         return None
     if not isinstance(spec, Mapping):
         raise ValueError(f"{where}: actuator_health = {spec!r}, allowed a mapping of band, "
-                         "tau, min_command, ratio and persist")
-    unknown = set(spec) - {"band", "tau", "min_command", "ratio", "persist"}
+                         "tau, min_command, ratio, persist and dead_level")
+    unknown = set(spec) - {"band", "tau", "min_command", "ratio", "persist", "dead_level"}
     if unknown:
         raise ValueError(f"{where}: actuator_health.{sorted(unknown)[0]} is not a field; "
-                         "allowed band, tau, min_command, ratio, persist")
+                         "allowed band, tau, min_command, ratio, persist, dead_level")
     band = _band(where, "actuator_health.band", spec.get("band"))
     num = {k: spec.get(k) for k in ("tau", "min_command", "ratio", "persist")}
     tau = _number(where, "actuator_health.tau", num["tau"],
@@ -161,7 +168,12 @@ def _health(where: str, spec: Any) -> ActuatorHealth | None:
                     isinstance(num["ratio"], int | float) and 0 < num["ratio"] < 1, "in (0, 1)")
     persist = _number(where, "actuator_health.persist", num["persist"],
                       isinstance(num["persist"], int | float) and num["persist"] >= 0, ">= 0 s")
-    return ActuatorHealth(band, tau, floor, ratio, persist)
+    dead = spec.get("dead_level")
+    if dead is not None:
+        dead = _number(where, "actuator_health.dead_level", dead,
+                       isinstance(dead, int | float) and 0 < dead <= 1,
+                       "in (0, 1] (x F_max) or null")
+    return ActuatorHealth(band, tau, floor, ratio, persist, dead)
 
 
 def entries(observation: str, envelope: Envelope) -> list[tuple[int, float, Signal]]:
@@ -249,8 +261,9 @@ class SupervisedPolicy:
     def initial_state(self, n: int) -> dict[str, np.ndarray]:
         """Per wagon: filter states, running mean squares, fallback flag, steps left on the
         fallback, trips so far; with the health test also its filter states and running
-        mean squares (commands, then measured forces), the last command, the steps each
-        actuator has failed the test in a row and the latched actuator fault."""
+        mean squares (commands, then measured forces), the unfiltered measured forces'
+        running mean squares, the last command, the steps each actuator has failed the test
+        in a row and the latched actuator fault."""
         state = {"zi": np.zeros((n, self.idx.size, self.n_sections, 2)),
                  "ms": np.zeros((n, self.idx.size)), "fallback": np.zeros(n, dtype=bool),
                  "left": np.zeros(n, dtype=int), "trips": np.zeros(n, dtype=int)}
@@ -258,22 +271,27 @@ class SupervisedPolicy:
             k = len(self.health_sos)
             state.update({"health_zi": np.zeros((n, k, len(self.health_sos[0]), 2)),
                           "health_ms": np.zeros((n, k)),
+                          "force_ms": np.zeros((n, k // 2)),
                           "command": np.zeros((n, k // 2)),
                           "below": np.zeros((n, k // 2), dtype=int),
                           "actuator_fault": np.zeros(n, dtype=bool)})
         return state
 
     def _actuator_fault(self, batch: np.ndarray, sup: dict[str, np.ndarray]) -> np.ndarray:
-        """Per wagon: whether an actuator has been commanded but not followed for the last
-        ``persist`` seconds."""
+        """Per wagon: whether an actuator has been commanded but not followed (and, with
+        ``dead_level``, gives no force) for the last ``persist`` seconds."""
         h = self.health
-        x = np.concatenate([sup["command"], batch[:, self.force]], axis=1)
+        force = batch[:, self.force].astype(float)
+        sup["force_ms"] += self.health_alpha * (force * force - sup["force_ms"])
+        x = np.concatenate([sup["command"], force], axis=1)
         y = filter_step(self.health_sos, x, sup["health_zi"])
         sup["health_ms"] += self.health_alpha * (y * y - sup["health_ms"])
         rms = np.sqrt(sup["health_ms"])
         k = rms.shape[1] // 2
         cmd, measured = rms[:, :k], rms[:, k:]
         failing = (cmd > h.min_command) & (measured < h.ratio * cmd)
+        if h.dead_level is not None:
+            failing &= np.sqrt(sup["force_ms"]) < h.dead_level
         sup["below"] = np.where(failing, sup["below"] + 1, 0)
         return (sup["below"] >= self.persist_steps).any(axis=1)
 

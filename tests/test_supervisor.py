@@ -128,15 +128,17 @@ class Sine:
         return np.full(6, u, dtype=np.float32), state
 
 
-def _track(sup, steps, dead=None, dead_from=0, gain=1.0, state=None, start=True):
+def _track(sup, steps, dead=None, dead_from=0, gain=1.0, state=None, start=True,
+           held=0.0):
     """Run ``sup``; the measured force follows the last command (x ``gain``), except the
-    actuator ``dead`` from step ``dead_from`` on (zero force). Actions of actuator 0."""
+    actuator ``dead`` from step ``dead_from`` on (force ``held``: 0 a dead actuator, else a
+    stuck one). Actions of actuator 0."""
     out, last = [], np.zeros(6)
     for k in range(steps):
         o = np.zeros(LAYOUT.size, dtype=np.float32)
         force = gain * last
         if dead is not None and k >= dead_from:
-            force[dead] = 0.0
+            force[dead] = held
         o[FORCE] = force
         act, state = sup.predict(o, state=state, episode_start=np.array([start and k == 0]))
         last = np.asarray(act, dtype=float)
@@ -182,4 +184,33 @@ def test_actuator_health_needs_a_command_and_the_force_block(tmp_path) -> None:
     bad.write_text(base + "actuator_health: {band: [1, 8], tau: 0.05, min_command: 0.05, "
                    "ratio: 0.03, persist: 0.1, level: 2}\n")
     with pytest.raises(ValueError, match="actuator_health.level is not a field"):
+        load_envelope(bad)
+
+
+def test_dead_level_tells_a_dead_actuator_from_a_stuck_one() -> None:
+    h = HEALTH.health
+    guard = Envelope(HEALTH.signals, 0.5, 2.0, 2.0, 0.5,
+                     ActuatorHealth(h.band, h.tau, h.min_command, h.ratio, h.persist, 0.15))
+    # stuck at 0.4 F_max: the band-passed force is flat (the old test latches) ...
+    acts, state = _track(SupervisedPolicy(Sine(), HEALTH, DT, observation="sensors"), 400,
+                         dead=2, dead_from=100, held=0.4)
+    assert state[1]["actuator_fault"][0] and np.all(acts[250:] == 0.0)
+    # ... but the held force is above dead_level: the policy keeps acting
+    acts, state = _track(SupervisedPolicy(Sine(), guard, DT, observation="sensors"), 400,
+                         dead=2, dead_from=100, held=0.4)
+    assert not state[1]["actuator_fault"][0] and np.count_nonzero(acts[100:]) > 280
+    # a dead one (0.05 F_max of load-cell offset, below dead_level) still latches
+    acts, state = _track(SupervisedPolicy(Sine(), guard, DT, observation="sensors"), 400,
+                         dead=2, dead_from=100, held=0.05)
+    first = int(np.argmax((acts == 0.0) & (np.arange(400) > 100)))
+    assert 100 < first < 200 and np.all(acts[first:] == 0.0) and state[1]["actuator_fault"][0]
+    assert load_envelope().health.dead_level == 0.15  # the committed envelope has it
+
+
+def test_dead_level_is_checked(tmp_path) -> None:
+    bad = tmp_path / "s.yml"
+    bad.write_text("tau: 0.5\nhold: 1\nhold_growth: 1\nrelease: 1\nsignals: {cb_acc_y: {trip: 1}}\n"
+                   "actuator_health: {band: [1, 8], tau: 0.05, min_command: 0.05, "
+                   "ratio: 0.03, persist: 0.1, dead_level: 0}\n")
+    with pytest.raises(ValueError, match=r"actuator_health.dead_level = 0, allowed in \(0, 1\]"):
         load_envelope(bad)
