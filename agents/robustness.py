@@ -13,6 +13,11 @@ noise and bias x1 / x2 / x4 of the defaults (``wagon_env.envs.realism.NOISE_STD`
 metric over episodes). The EN 14363 safety quantities: max Y/Q against 0.8, p99 sum Y against
 the Prud'homme limit (ratio against 1) and wheel lift (Q below 10 % of Q0, the env's
 criterion); ``safety_exceedances`` counts the episodes that exceed any of them (target 0).
+
+``--versus-passive`` (the committed table) also runs the passive wagon (zero action, no
+realism layer: nothing of it is sensed or actuated) on the same scenarios and episode seeds
+and marks each row's quantities of ``NO_WORSE`` that are worse than passive: the row's 95 %
+CI wholly above passive's (overlapping intervals count as not worse), column ``worse``.
 """
 
 from __future__ import annotations
@@ -45,6 +50,15 @@ LIFT_RATIO = 0.1  # Q / Q0 below this: wheel lift (the env's termination criteri
 TABLE_METRICS = ("rms_carbody_lat_acc", "max_wheelset_lat_amp_settled", "p99_sumY",
                  "p99_sumY_over_limit", "max_Y_over_Q", "min_wheel_load_ratio",
                  "rms_actuator_force")
+#: the quantities a row must be no worse than passive on (issue 26 item 3)
+NO_WORSE = ("rms_carbody_lat_acc", "p99_sumY", "max_Y_over_Q")
+#: the baseline policy of ``--versus-passive``
+PASSIVE = "passive"
+#: the condition label of the passive rows (no realism layer; the group of the charts that
+#: shows the baseline)
+PASSIVE_CONDITION = "passive_wagon"
+#: the ``worse`` entry of a row no worse than passive in every ``NO_WORSE`` quantity
+NOT_WORSE = "-"
 #: the charts ``robustness_<metric>.png``: the EN 14363 safety quantities (limit lines) and
 #: the comfort figure
 CHART_METRICS = ("max_Y_over_Q", "p99_sumY_over_limit", "min_wheel_load_ratio",
@@ -77,10 +91,13 @@ def exceeds(m: Mapping[str, Any]) -> bool:
 def robustness(policy_spec: str, scenarios: Sequence[str], names: Sequence[str], *,
                episodes: int, seed: int = 0, env_kwargs: Mapping[str, Any] | None = None,
                progress: bool = False, executor: Any = None, store: Any = None,
-               log: Any = None, keep_episodes: bool = False) -> list[dict[str, Any]]:
+               log: Any = None, keep_episodes: bool = False,
+               versus_passive: bool = False) -> list[dict[str, Any]]:
     """One row per (scenario, condition); the episodes run as ``agents.tasks`` on
     ``executor`` (this process without one). ``keep_episodes``: each row also carries its
-    episodes' metrics (``"episode_metrics"``, in seed order: rows of two policies pair)."""
+    episodes' metrics (``"episode_metrics"``, in seed order: rows of two policies pair).
+    ``versus_passive``: first a ``passive`` row per scenario (condition ``PASSIVE_CONDITION``,
+    the same episode seeds), then every row with its ``worse`` entry (:func:`compare`)."""
     from agents.evaluate import episode_tasks
     from agents.policy_specs import policy_name
 
@@ -88,27 +105,58 @@ def robustness(policy_spec: str, scenarios: Sequence[str], names: Sequence[str],
     plan, tasks = [], []
     for scenario in scenarios:
         preset, options = parse_scenario(scenario)
+        if versus_passive:
+            eps = episode_tasks(PASSIVE, preset, options, dict(env_kwargs or {}), episodes,
+                                seed)
+            plan.append((PASSIVE, scenario, PASSIVE_CONDITION, len(tasks), len(eps)))
+            tasks += eps
         for name in names:
             kw = deep_merge(dict(env_kwargs or {}), {"realism": table[name]})
             eps = episode_tasks(policy_spec, preset, options, kw, episodes, seed)
-            plan.append((scenario, name, len(tasks), len(eps)))
+            plan.append((policy_spec, scenario, name, len(tasks), len(eps)))
             tasks += eps
     results = run_tasks(tasks, executor, desc="robustness", progress=progress, store=store,
                         log=log)
     rows = []
-    for scenario, name, at, n in plan:
+    for spec, scenario, name, at, n in plan:
         eps = results[at:at + n]
-        rows.append({"policy": policy_name(policy_spec), "scenario": scenario,
+        rows.append({"policy": policy_name(spec), "scenario": scenario,
                      "condition": name, **summarise_metrics(eps),
                      "safety_exceedances": int(sum(exceeds(e) for e in eps)),
                      "episodes": len(eps),
                      "terminations": ";".join(e["termination_reason"] or "-" for e in eps),
                      **({"episode_metrics": list(eps)} if keep_episodes else {})})
-    return rows
+    return compare(rows) if versus_passive else rows
+
+
+def compare(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """``rows`` with ``worse``: per row of a policy other than passive, the ``NO_WORSE``
+    quantities whose 95 % CI lies wholly above the CI of the passive row of its scenario
+    (joined by ``;``; ``NOT_WORSE`` when none is), ``NOT_WORSE`` on the passive rows;
+    KeyError naming the scenario without a passive row."""
+    passive = {r["scenario"]: r for r in rows if r["policy"] == PASSIVE}
+    out = []
+    for r in rows:
+        if r["policy"] == PASSIVE:
+            out.append({**r, "worse": NOT_WORSE})
+            continue
+        if r["scenario"] not in passive:
+            raise KeyError(f"robustness: no passive row for scenario {r['scenario']!r}")
+        p = passive[r["scenario"]]
+        bad = [m for m in NO_WORSE if r[f"{m}_ci_low"] > p[f"{m}_ci_high"]]
+        out.append({**r, "worse": ";".join(bad) or NOT_WORSE})
+    return out
+
+
+def worse_rows(rows: Sequence[Mapping[str, Any]]) -> list[Mapping[str, Any]]:
+    """The rows of :func:`compare` worse than passive in at least one quantity."""
+    return [r for r in rows if r.get("worse", NOT_WORSE) != NOT_WORSE]
 
 
 def worst_row(rows: Sequence[Mapping[str, Any]]) -> Mapping[str, Any]:
-    """The row with the most safety exceedances, then the highest max Y/Q."""
+    """The policy row (not the passive baseline) with the most safety exceedances, then the
+    highest max Y/Q."""
+    rows = [r for r in rows if r["policy"] != PASSIVE] or list(rows)
     return max(rows, key=lambda r: (r["safety_exceedances"],
                                     np.nan_to_num(r["max_Y_over_Q"], nan=np.inf)))
 
@@ -120,15 +168,25 @@ def write(rows: Sequence[Mapping[str, Any]], out: str | Path) -> list[Path]:
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     rows = [{**r, "exceed": f"{r['safety_exceedances']}/{r['episodes']}"} for r in rows]
-    note = (f"Policy `{rows[0]['policy']}` under the sim-to-real conditions of the env "
+    policy = next((r["policy"] for r in rows if r["policy"] != PASSIVE), rows[0]["policy"])
+    compared = "worse" in rows[0]
+    verdict = ""
+    if compared:
+        own = [r for r in rows if r["policy"] != PASSIVE]
+        verdict = (f" Against the passive wagon on the same episode seeds (the `passive` rows; "
+                   f"'worse': the quantities of {', '.join(NO_WORSE)} whose 95 % CI lies "
+                   f"wholly above passive's, overlapping intervals count as not worse): "
+                   f"{len(own) - len(worse_rows(own))} of {len(own)} rows no worse than "
+                   "passive.")
+    note = (f"Policy `{policy}` under the sim-to-real conditions of the env "
             "(`python -m agents.robustness`; `docs/model/env.md`, Sim-to-real options): sensor "
             "noise and bias x1/x2/x4 of the defaults, latency 10/20 ms, each single actuator "
             f"failed at {FAULT_TIME:g} s (zero force / stuck / passive damper). Mean over "
             "episodes and 95 % bootstrap CI. EN 14363 safety: max Y/Q < 0.8, p99 ΣY / "
             "Prud'homme limit < 1, no wheel lift (Q/Q0 >= 0.1); 'exceed': episodes over any "
-            "of them (target 0).")
-    paths = write_table(rows, out, "robustness", "Robustness and safety", note,
-                        keys=("policy", "scenario", "condition", "exceed"),
+            "of them (target 0)." + verdict)
+    keys = ("policy", "scenario", "condition", "exceed", *(("worse",) if compared else ()))
+    paths = write_table(rows, out, "robustness", "Robustness and safety", note, keys=keys,
                         metrics=TABLE_METRICS)
     import matplotlib
 
@@ -136,7 +194,7 @@ def write(rows: Sequence[Mapping[str, Any]], out: str | Path) -> list[Path]:
     for metric in CHART_METRICS:
         paths.append(bar_chart(rows, metric, out / f"robustness_{metric}.png",
                                group="condition", series="scenario",
-                               title=f"policy {rows[0]['policy']}"))
+                               title=f"policy {policy}"))
     return paths
 
 
@@ -152,6 +210,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--duration", type=float, default=None,
                         help="episode length override [s]")
     parser.add_argument("--out", default="docs/results")
+    parser.add_argument("--versus-passive", action="store_true",
+                        help="also run passive on the same episodes and mark every row "
+                             "worse than it (column worse)")
     parser.add_argument("--no-progress", action="store_true")
     add_executor_arguments(parser)
 
@@ -174,13 +235,18 @@ def run(args: argparse.Namespace) -> int:
     with executor_from_args(args) as executor:
         rows = robustness(args.policy, args.scenarios, names, episodes=args.episodes,
                           seed=args.seed, env_kwargs=kw, progress=not args.no_progress,
-                          executor=executor)
+                          executor=executor, versus_passive=args.versus_passive)
     for p in write(rows, args.out):
         print(f"wrote {p}")
     worst = worst_row(rows)
     print(f"worst row: {worst['scenario']} {worst['condition']}: max Y/Q "
           f"{worst['max_Y_over_Q']:.3g}, exceedances {worst['safety_exceedances']}/"
           f"{worst['episodes']}")
+    if args.versus_passive:
+        own = [r for r in rows if r["policy"] != PASSIVE]
+        print(f"{len(own) - len(worse_rows(own))} of {len(own)} rows no worse than passive")
+        for r in worse_rows(own):
+            print(f"  worse: {r['scenario']} {r['condition']}: {r['worse']}")
     return 0
 
 
