@@ -58,6 +58,7 @@ from typing import Any
 
 import numpy as np
 
+from agents import targets as tg
 from agents.controllers import CONTROLLERS
 from agents.episodes import TWIN_START_KMH, combine_twin
 from agents.metrics import summarise_metrics
@@ -196,6 +197,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="episode length override [s]")
     parser.add_argument("--out", default="docs/results")
     parser.add_argument("--no-progress", action="store_true")
+    parser.add_argument("--targets", action="store_true",
+                        help="also write targets.csv / targets.md (every policy against "
+                             "passive, which must be among --policies; agents.targets)")
     parser.add_argument("--no-ramp", action="store_true",
                         help="skip the critical-speed ramps (critical_speed = NaN)")
     parser.add_argument("--ramp-step", type=float, default=10.0, help="ramp step [km/h]")
@@ -213,6 +217,9 @@ def check_arguments(args: argparse.Namespace) -> None:
         check_policy_spec(spec, normalize=not args.no_normalize)
     for name in args.scenarios:
         parse_scenario(name)
+    if getattr(args, "targets", False) and tg.REFERENCE not in args.policies:
+        raise SystemExit(f"--targets: the targets are judged against {tg.REFERENCE!r}; "
+                         f"add it to --policies (given: {' '.join(args.policies)})")
     extra = set(getattr(args, "ramp_scenarios", None) or ()) - set(args.scenarios)
     if extra:
         raise SystemExit(f"--ramp-scenarios: {sorted(extra)} are not in --scenarios")
@@ -246,6 +253,9 @@ def run(args: argparse.Namespace) -> int:
                         executor=executor, ramp_scenarios=args.ramp_scenarios)
     for p in write_results(rows, args.out)[:2]:
         print(f"wrote {p}")
+    if args.targets:
+        for p in tg.write(tg.targets(rows), args.out):
+            print(f"wrote {p}")
     return 0
 
 

@@ -151,8 +151,13 @@ def test_parse_scenario() -> None:
 
 def test_evaluation_writes_csv(tmp_path) -> None:
     rc = ev.main(["--policies", "passive", "skyhook", "--scenarios", "test_100_kx3ky3_low",
-                  "--episodes", "1", "--duration", "0.5", "--out", str(tmp_path), "--no-ramp"])
+                  "--episodes", "1", "--duration", "0.5", "--out", str(tmp_path), "--no-ramp",
+                  "--targets"])
     assert rc == 0
+    with open(tmp_path / "targets.csv", newline="") as f:  # skyhook against passive
+        assert [r["policy"] for r in csv.DictReader(f)] == ["skyhook"]
+    with pytest.raises(SystemExit, match="--targets: the targets are judged against"):
+        ev.main(["--policies", "skyhook", "--targets", "--no-ramp", "--out", str(tmp_path)])
     with open(tmp_path / "evaluation.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     assert tuple(rows[0]) == writers.COLUMNS
