@@ -28,8 +28,11 @@ signals:
 # `tau`) of the command the supervisor gave one control period earlier and of the measured
 # damper force (the damper_force observation: load cell / F_max), both band-passed to
 # `band`; when the command's rms is above `min_command` (x F_max) and the measured force's
-# rms stays below `ratio` x the command's for `persist` s, an actuator is dead or jammed and
-# the wagon runs passive (zero action) for the rest of the episode.
+# rms stays below `ratio` x the command's for `persist` s, the actuator no longer follows its
+# command; it is a fault while the running rms (time constant `tau`) of the unfiltered measured
+# force is also below `dead_level` (x F_max): a dead actuator, and the wagon runs passive (zero
+# action) for the rest of the episode. An actuator stuck at a held force above `dead_level` is
+# left to the policy: the fallback cannot remove a held force.
 #
 # Why these values (diagnostic on the validation seeds 100000-100001, 2 episodes per row,
 # reference on empty 100 km/h, load_gated on laden 120 km/h; no held-out episode): the
@@ -46,3 +49,14 @@ actuator_health:
   min_command: 0.05  # x F_max: an actuator commanded less is not tested
   ratio: 0.03        # trip when measured rms < ratio x commanded rms ...
   persist: 0.1       # s ... for this long
+  dead_level: 0.15   # x F_max: ... while the unfiltered measured force's rms is below this
+# Why dead_level 0.15 (declared 24 Dec 2026 before any run with it; from the sensor model, not
+# fitted): a dead actuator's load cell reads its noise and bias, 100 N and 50 N std
+# (wagon_env/envs/layouts.py), x4 in the worst robustness condition: 400 N noise and a 3-sigma
+# bias of 600 N, i.e. 0.04 and 0.06 of the lateral F_max 10 kN (less of the yaw 15 kN), a running
+# rms of ~0.072 with a ~0.01 spread over tau; 0.15 is twice that. A stuck actuator holding less
+# than 0.15 F_max (1.5 kN lateral, 2.25 kN yaw) is treated as dead. Why: with the session-13
+# reference the health test mended the zero-force row (empty, lateral damper 2: p99 sumY +6 %
+# against +52 % without it) but latched passive on stuck actuators as well, leaving their held
+# force on the passive wagon (empty, lateral dampers 0/1/3 stuck: +29 % to +226 %), while the
+# policy alone was below passive in every stuck row.
