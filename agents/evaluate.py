@@ -18,7 +18,8 @@ dampers), ``viscous`` / ``viscous-best`` (viscous damping through the actuators,
 / best of ``python -m agents.passive_sweep``), ``viscous_cl<kN s/m>_cy<kN s/m>`` (any
 viscous setting), ``skyhook``, ``lqr`` (full-state LQR on the linearised model,
 ``agents/lqr.py``), ``reference`` (the committed trained policy
-``agents/reference/model.zip``), any other policy shipped as ``agents/<name>/model.zip``
+``agents/reference/model.zip``), ``load_gated:load_gate_generalist`` (the shipped
+generalist, ``agents.policies.GENERALIST``), any other policy shipped as ``agents/<name>/model.zip``
 (e.g. ``reference_laden``), a path to a model zip, or a seed group ``NAME=SPEC,SPEC,...``
 (several training seeds of one configuration: its row pools seeds x episodes, the mean and
 the 95 % bootstrap CI over all of them, and ``seeds.csv`` / ``seeds.md`` give each seed's
@@ -62,6 +63,7 @@ from agents import targets as tg
 from agents.controllers import CONTROLLERS
 from agents.episodes import TWIN_START_KMH, combine_twin
 from agents.metrics import summarise_metrics
+from agents.policies import GENERALIST
 from agents.policy_specs import (  # noqa: F401  (also the names callers of this command used)
     REFERENCE_MODEL,
     VISCOUS_GRID,
@@ -84,7 +86,7 @@ from wagon_env.executor import add_executor_arguments, executor_from_args
 from wagon_env.units import KMH_PER_M_S
 
 DEFAULT_POLICIES = ("passive", "kbps", "viscous", "viscous-best", "skyhook", "lqr",
-                    "reference")
+                    "reference", GENERALIST)
 
 
 def episode_tasks(spec: str, preset: str, options: Mapping[str, Any],

@@ -31,6 +31,10 @@ LOAD_GATED = "load_gated"
 #: a load-gated policy with its own gate file: ``load_gated:NAME`` (configs/agents/NAME.yml)
 #: or ``load_gated:path/to/gate.yml``
 LOAD_GATED_PREFIX = LOAD_GATED + ":"
+#: the shipped generalist: the laden specialist at or above 20.25 t of measured axle load,
+#: the recurrent generalist behind the safety supervisor below it
+#: (``configs/agents/load_gate_generalist.yml``; docs/model/agents.md, "Product stage")
+GENERALIST = LOAD_GATED_PREFIX + "load_gate_generalist"
 
 
 def gate_file(spec: str) -> str | None:

@@ -44,7 +44,13 @@ from agents.controllers import best_viscous_setting
 from agents.evaluate import check_arguments, evaluate
 from agents.passive_sweep import sweep
 from agents.passive_sweep import write as write_sweep
-from agents.policies import LOAD_GATED, LOAD_GATED_PREFIX, SUPERVISED_PREFIX, gate_file
+from agents.policies import (
+    GENERALIST,
+    LOAD_GATED,
+    LOAD_GATED_PREFIX,
+    SUPERVISED_PREFIX,
+    gate_file,
+)
 from agents.policy_specs import package_policies, policy_members
 from agents.scenarios import DEFAULT_SCENARIOS
 from agents.tasks import TaskStore, cpu_seconds
@@ -64,9 +70,10 @@ STAGES = ("sweep", "evaluation", "robustness", "zones", "tradeoff")
 #: the same behind the safety supervisor (``agents.supervisor``: envelope and actuator
 #: health), the memoryless generalist it replaced, the load-gated pair of the reference and
 #: the laden policy (``agents.load_gate``) and the gate whose laden head was trained on
-#: routes with the sim-to-real layer (``configs/agents/load_gate_routes.yml``)
-TRAINED = ("reference_laden", "reference", SUPERVISED_PREFIX + "reference", "reference_mlp",
-           LOAD_GATED, LOAD_GATED_PREFIX + "load_gate_routes")
+#: routes with the sim-to-real layer (``configs/agents/load_gate_routes.yml``); first the
+#: shipped generalist (``GENERALIST``: the laden policy and the supervised reference, gated)
+TRAINED = (GENERALIST, "reference_laden", "reference", SUPERVISED_PREFIX + "reference",
+           "reference_mlp", LOAD_GATED, LOAD_GATED_PREFIX + "load_gate_routes")
 
 
 def trained_policies() -> list[str]:
@@ -83,7 +90,7 @@ def trained_policies() -> list[str]:
         if gate is None:
             return name in shipped
         g = load_gate(gate or None)
-        return {g.light, g.heavy} <= shipped
+        return is_shipped(g.light) and is_shipped(g.heavy)
 
     return [name for name in TRAINED if is_shipped(name)]
 
@@ -109,8 +116,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--ramp-scenarios", nargs="+", default=None,
                         help="scenarios with critical-speed ramps (default: all; scenarios "
                              "that differ only in speed share one ramp)")
-    parser.add_argument("--robustness-policy", default="reference",
-                        help="the policy of the robustness stage")
+    parser.add_argument("--robustness-policy", default=GENERALIST,
+                        help="the policy of the robustness stage (against passive on the "
+                             "same episodes)")
     parser.add_argument("--robustness-episodes", type=int, default=8,
                         help="held-out episodes per robustness condition")
     parser.add_argument("--conditions", nargs="+", default=None,
@@ -207,7 +215,7 @@ def run(args: argparse.Namespace) -> int:
                 rows = rb.robustness(args.robustness_policy, rb.DEFAULT_SCENARIOS,
                                      p["conditions"], episodes=args.robustness_episodes,
                                      env_kwargs=kw, progress=progress, executor=executor,
-                                     store=store, log=log)
+                                     store=store, log=log, versus_passive=True)
                 rb.write(rows, out)
                 done["robustness"] = rows
             if "zones" in args.stages:
@@ -297,12 +305,18 @@ def summary_md(done: Mapping[str, Any]) -> str:
     rbs = done.get("robustness")
     if rbs:
         w = rb.worst_row(rbs)
+        own = [r for r in rbs if r["policy"] != rb.PASSIVE]
+        worse = rb.worse_rows(own)
         md += ["## Robustness: worst row", "",
                f"{w['policy']} on {w['scenario']} under {w['condition']}: max Y/Q "
                f"{_mci(w, 'max_Y_over_Q')}, p99 ΣY / limit {_mci(w, 'p99_sumY_over_limit')}, "
                f"min Q/Q0 {_mci(w, 'min_wheel_load_ratio')}, exceedances "
                f"{w['safety_exceedances']}/{w['episodes']}; rows with exceedances: "
-               f"{sum(1 for r in rbs if r['safety_exceedances'])}/{len(rbs)}.", ""]
+               f"{sum(1 for r in own if r['safety_exceedances'])}/{len(own)}; rows no worse "
+               f"than passive on the same episodes (CI wholly above passive's: worse): "
+               f"{len(own) - len(worse)}/{len(own)}"
+               + "".join(f"; worse: {r['scenario']} {r['condition']} ({r['worse']})"
+                         for r in worse) + ".", ""]
     tr = done.get("tradeoff")
     if tr:
         md += ["## Trade-off", "", to.table_md(tr)]

@@ -1,7 +1,7 @@
 """Robustness and safety table: a policy under the sim-to-real conditions of the env.
 
     wagon-env robustness                       # docs/results/robustness.csv / .md
-    python -m agents.robustness --policy reference --episodes 10 --out docs/results
+    python -m agents.robustness --policy reference --episodes 10 --versus-passive --out /tmp/r
     python -m agents.robustness --conditions nominal noise_x4 --episodes 2 --duration 5
 
 Each row runs the policy on one target scenario (``--scenarios``, default the laden 120 km/h
@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 
 from agents.metrics import summarise_metrics
+from agents.policies import GENERALIST
 from agents.scenarios import parse_scenario
 from agents.tasks import run_tasks
 from wagon_env.cli import run_module
@@ -200,8 +201,8 @@ def write(rows: Sequence[Mapping[str, Any]], out: str | Path) -> list[Path]:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Arguments of ``wagon-env robustness``."""
-    parser.add_argument("--policy", default="reference",
-                        help="controller name, reference or a model zip")
+    parser.add_argument("--policy", default=GENERALIST,
+                        help="a policy spec (default: the shipped generalist)")
     parser.add_argument("--scenarios", nargs="+", default=list(DEFAULT_SCENARIOS))
     parser.add_argument("--conditions", nargs="+", default=None,
                         help="subset of: " + " ".join(conditions()))
