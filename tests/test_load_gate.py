@@ -95,3 +95,23 @@ def test_a_bad_gate_file_names_the_field(tmp_path, text: str, message: str) -> N
     with pytest.raises(ValueError, match=message):
         load_gate(path)
     assert (CONFIG_ROOT / "agents" / "load_gate.yml").is_file()
+
+
+def test_the_shipped_generalist_gates_the_supervised_reference_and_the_laden_policy() -> None:
+    from agents.policies import GENERALIST
+    from agents.policy_specs import policy_files, policy_name
+    from agents.results import trained_policies
+    from agents.supervisor import SupervisedPolicy
+
+    assert policy_name(GENERALIST) == "load_gated-generalist"
+    assert trained_policies()[0] == GENERALIST  # first in the committed results
+    policy = make_policy(GENERALIST)
+    light, heavy = policy.policies
+    assert isinstance(light, SupervisedPolicy) and light.health.dead_level is not None
+    assert not isinstance(heavy, SupervisedPolicy)
+    names = {p.name for p in policy_files(GENERALIST)}
+    assert {"load_gate_generalist.yml", "supervisor.yml"} <= names  # both key the results
+    masses = np.array([6500.0, 22500.0])
+    action, _ = policy.predict(_obs(masses), episode_start=np.ones(2, bool))
+    want_heavy, _ = make_policy("reference_laden").predict(_obs(masses)[:, :30])
+    assert np.array_equal(action[1], want_heavy[1])
