@@ -22,7 +22,11 @@ its measured force's rms stays below ``ratio`` x the command's for ``persist`` s
 actuator no longer follows its command. With ``dead_level`` set, that counts as a fault only
 while the running rms of the unfiltered measured force (time constant ``tau``) is below
 ``dead_level`` (x F_max): a dead actuator (no force). An actuator stuck at a held force above
-it is left to the policy, since the fallback cannot remove a held force. A fault makes the
+it is left to the policy, since the fallback cannot remove a held force. With
+``dead_command`` set as well, a second, faster test needs no band-pass: an actuator whose
+unfiltered command's running rms is above ``dead_command`` while its unfiltered measured
+force's stays below ``dead_level`` for ``persist`` seconds is dead too (the band-passed test
+takes about a second to see a force drop). A fault makes the
 wagon fall back to zero action for the rest of the episode (latched: a failed actuator does
 not heal).
 
@@ -68,7 +72,9 @@ class ActuatorHealth:
     is not tested, ``ratio``: trip when the measured force's rms stays below it x the
     command's for ``persist`` [s]; ``dead_level`` (x F_max, None: no such condition): only
     while the unfiltered measured force's running rms is below it (a dead actuator, not a
-    stuck one)."""
+    stuck one); ``dead_command`` (x F_max, None: no such test, needs ``dead_level``): the
+    fast test, an unfiltered command rms above it with the measured force's below
+    ``dead_level``."""
 
     band: tuple[float, float]
     tau: float
@@ -76,6 +82,7 @@ class ActuatorHealth:
     ratio: float
     persist: float
     dead_level: float | None = None
+    dead_command: float | None = None
 
 
 @dataclass(frozen=True)
@@ -152,11 +159,12 @@ def _health(where: str, spec: Any) -> ActuatorHealth | None:
         return None
     if not isinstance(spec, Mapping):
         raise ValueError(f"{where}: actuator_health = {spec!r}, allowed a mapping of band, "
-                         "tau, min_command, ratio, persist and dead_level")
-    unknown = set(spec) - {"band", "tau", "min_command", "ratio", "persist", "dead_level"}
+                         "tau, min_command, ratio, persist, dead_level and dead_command")
+    fields = {"band", "tau", "min_command", "ratio", "persist", "dead_level", "dead_command"}
+    unknown = set(spec) - fields
     if unknown:
         raise ValueError(f"{where}: actuator_health.{sorted(unknown)[0]} is not a field; "
-                         "allowed band, tau, min_command, ratio, persist, dead_level")
+                         f"allowed {', '.join(sorted(fields))}")
     band = _band(where, "actuator_health.band", spec.get("band"))
     num = {k: spec.get(k) for k in ("tau", "min_command", "ratio", "persist")}
     tau = _number(where, "actuator_health.tau", num["tau"],
@@ -173,7 +181,13 @@ def _health(where: str, spec: Any) -> ActuatorHealth | None:
         dead = _number(where, "actuator_health.dead_level", dead,
                        isinstance(dead, int | float) and 0 < dead <= 1,
                        "in (0, 1] (x F_max) or null")
-    return ActuatorHealth(band, tau, floor, ratio, persist, dead)
+    fast = spec.get("dead_command")
+    if fast is not None:
+        fast = _number(where, "actuator_health.dead_command", fast,
+                       isinstance(fast, int | float) and dead is not None
+                       and dead < fast <= 1, "in (dead_level, 1] (x F_max) with dead_level set, "
+                       "or null")
+    return ActuatorHealth(band, tau, floor, ratio, persist, dead, fast)
 
 
 def entries(observation: str, envelope: Envelope) -> list[tuple[int, float, Signal]]:
@@ -272,6 +286,7 @@ class SupervisedPolicy:
             state.update({"health_zi": np.zeros((n, k, len(self.health_sos[0]), 2)),
                           "health_ms": np.zeros((n, k)),
                           "force_ms": np.zeros((n, k // 2)),
+                          "command_ms": np.zeros((n, k // 2)),
                           "command": np.zeros((n, k // 2)),
                           "below": np.zeros((n, k // 2), dtype=int),
                           "actuator_fault": np.zeros(n, dtype=bool)})
@@ -283,6 +298,7 @@ class SupervisedPolicy:
         h = self.health
         force = batch[:, self.force].astype(float)
         sup["force_ms"] += self.health_alpha * (force * force - sup["force_ms"])
+        sup["command_ms"] += self.health_alpha * (sup["command"] ** 2 - sup["command_ms"])
         x = np.concatenate([sup["command"], force], axis=1)
         y = filter_step(self.health_sos, x, sup["health_zi"])
         sup["health_ms"] += self.health_alpha * (y * y - sup["health_ms"])
@@ -291,7 +307,10 @@ class SupervisedPolicy:
         cmd, measured = rms[:, :k], rms[:, k:]
         failing = (cmd > h.min_command) & (measured < h.ratio * cmd)
         if h.dead_level is not None:
-            failing &= np.sqrt(sup["force_ms"]) < h.dead_level
+            silent = np.sqrt(sup["force_ms"]) < h.dead_level
+            failing &= silent
+            if h.dead_command is not None:
+                failing |= silent & (np.sqrt(sup["command_ms"]) > h.dead_command)
         sup["below"] = np.where(failing, sup["below"] + 1, 0)
         return (sup["below"] >= self.persist_steps).any(axis=1)
 

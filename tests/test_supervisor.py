@@ -214,3 +214,32 @@ def test_dead_level_is_checked(tmp_path) -> None:
                    "ratio: 0.03, persist: 0.1, dead_level: 0}\n")
     with pytest.raises(ValueError, match=r"actuator_health.dead_level = 0, allowed in \(0, 1\]"):
         load_envelope(bad)
+
+
+def test_dead_command_latches_a_dead_actuator_within_a_fraction_of_a_second() -> None:
+    h = HEALTH.health
+    slow = Envelope(HEALTH.signals, 0.5, 2.0, 2.0, 0.5,
+                    ActuatorHealth(h.band, h.tau, h.min_command, h.ratio, h.persist, 0.15))
+    fast = Envelope(HEALTH.signals, 0.5, 2.0, 2.0, 0.5,
+                    ActuatorHealth(h.band, h.tau, h.min_command, h.ratio, h.persist, 0.15, 0.4))
+
+    def first_zero(env):
+        acts, state = _track(SupervisedPolicy(Sine(0.8), env, DT, observation="sensors"), 400,
+                             dead=2, dead_from=100)
+        assert state[1]["actuator_fault"][0]
+        return int(np.argmax((acts == 0.0) & (np.arange(400) > 100)))
+    assert first_zero(fast) < first_zero(slow) and first_zero(fast) <= 100 + 40  # 0.4 s
+    # a healthy actuator and a stuck one holding 0.4 F_max never trip the fast test
+    for held, dead in ((0.0, None), (0.4, 2)):
+        acts, state = _track(SupervisedPolicy(Sine(0.8), fast, DT, observation="sensors"), 400,
+                             dead=dead, dead_from=100, held=held)
+        assert not state[1]["actuator_fault"][0]
+    assert load_envelope().health.dead_command == 0.4
+    with pytest.raises(ValueError, match="dead_command"):
+        load_envelope_text = ("tau: 0.5\nhold: 1\nhold_growth: 1\nrelease: 1\nsignals: "
+                              "{cb_acc_y: {trip: 1}}\nactuator_health: {band: [1, 8], tau: 0.05, "
+                              "min_command: 0.05, ratio: 0.03, persist: 0.1, dead_command: 0.4}\n")
+        import tempfile
+        with tempfile.NamedTemporaryFile("w", suffix=".yml", delete=False) as f:
+            f.write(load_envelope_text)
+        load_envelope(f.name)
