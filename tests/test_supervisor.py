@@ -234,7 +234,7 @@ def test_dead_command_latches_a_dead_actuator_within_a_fraction_of_a_second() ->
         acts, state = _track(SupervisedPolicy(Sine(0.8), fast, DT, observation="sensors"), 400,
                              dead=dead, dead_from=100, held=held)
         assert not state[1]["actuator_fault"][0]
-    assert load_envelope().health.dead_command == 0.4
+    assert load_envelope().health.dead_command is None  # tried at 0.4, off (supervisor.yml)
     with pytest.raises(ValueError, match="dead_command"):
         load_envelope_text = ("tau: 0.5\nhold: 1\nhold_growth: 1\nrelease: 1\nsignals: "
                               "{cb_acc_y: {trip: 1}}\nactuator_health: {band: [1, 8], tau: 0.05, "

@@ -50,7 +50,6 @@ actuator_health:
   ratio: 0.03        # trip when measured rms < ratio x commanded rms ...
   persist: 0.1       # s ... for this long
   dead_level: 0.15   # x F_max: ... while the unfiltered measured force's rms is below this
-  dead_command: 0.4  # x F_max: fast test: unfiltered command rms above this with the measured force's below dead_level for `persist` s
 # Why dead_level 0.15 (declared 24 Dec 2026 before any run with it; from the sensor model, not
 # fitted): a dead actuator's load cell reads its noise and bias, 100 N and 50 N std
 # (wagon_env/envs/layouts.py), x4 in the worst robustness condition: 400 N noise and a 3-sigma
@@ -61,17 +60,3 @@ actuator_health:
 # against +52 % without it) but latched passive on stuck actuators as well, leaving their held
 # force on the passive wagon (empty, lateral dampers 0/1/3 stuck: +29 % to +226 %), while the
 # policy alone was below passive in every stuck row.
-# Why dead_command 0.4 (declared 24 Dec 2026 before any held-out run with it; a calibration on
-# the validation seeds 100000-100001, two episodes per condition, reference on empty 100 and test
-# 100 km/h; runs/tools diagnostic): the band-passed test latched a dead lateral damper 2 only
-# 1.1-2.6 s after the failure, and on fresh held-out seeds 1 100 000+ 50-75 % of each episode's
-# top-1 % sum Y samples fell between failure (2 s) and latch, against 0-15 % for passive in
-# the same 2-4 s, so that row was worse than passive (p99 sum Y +13 %). The unfiltered test
-# needs no band-pass. Among 0.2, 0.25, 0.3 and 0.4 F_max, 0.4 is the one that never tripped
-# on a healthy actuator under nominal, x4 noise and 20 ms latency, while 0.2-0.3 tripped under
-# x4 noise or on the slowest actuator of the training range (5 Hz, 10 F_max/s, 20 ms, x2
-# noise) at the episode start. With 0.4 it still trips on that slowest actuator in 2 of 4
-# episodes (test wagon, at 0.9 s and 14.8 s); the fallback is then passive, which loses
-# comfort but cannot be worse than passive. It latched every zero-force lateral damper 0.14-
-# 0.43 s after the failure (8 of 8 episodes), and 5 of 8 yaw dampers (the others are left to
-# the band-passed test).
