@@ -19,9 +19,11 @@ e.g. ``sensors_load``). A scenario ``<scenario>@<condition>`` runs under a sim-t
 condition of ``agents.robustness`` (``latency_20ms``, ``noise_x2``, a fault, ...), passive
 too: a policy's robustness can be part of its selection, on the validation seeds.
 ``--smooth-check`` also runs every checkpoint through ``agents.smooth_track`` (ideal tangent
-track, a 4 mm kick, three loads at 60-160 km/h) and prefers, among the rows ``--require-safe``
-keeps, those with no oscillation where passive has none. ``--copy-to`` copies the winner as
-``model.zip`` + ``vecnormalize.pkl``. Prints one line per checkpoint and scenario.
+track, a 4 mm kick, three loads at 60-160 km/h; ``--smooth-loads`` names other kx2/ky2
+scenarios, e.g. a policy for one load on both conicities) and prefers, among the rows
+``--require-safe`` keeps, those with no oscillation where passive has none. ``--copy-to``
+copies the winner as ``model.zip`` + ``vecnormalize.pkl``. Prints one line per checkpoint
+and scenario.
 """
 
 from __future__ import annotations
@@ -90,12 +92,14 @@ def is_safe(m: dict[str, float]) -> bool:
 
 
 def score_checkpoints(run_dir: str | Path, scenario: str | Sequence[str] = DEFAULT_SCENARIO,
-                      episodes: int = 4, smooth_check: bool = False) -> list[dict[str, Any]]:
+                      episodes: int = 4, smooth_check: bool = False,
+                      smooth_loads: Sequence[str] | None = None) -> list[dict[str, Any]]:
     """Rows (steps, path, score, safe, and per scenario ``<scenario>/<metric>``:
     rms_carbody_lat_acc, max_wheelset_lat_amp, max_Y_over_Q, min_wheel_load_ratio, score),
     by steps. ``score`` is the mean of the scenarios' scores, ``safe`` whether every
     scenario passes :func:`is_safe`; with ``smooth_check`` also ``smooth`` (the
-    ``agents.smooth_track`` verdict), ``smooth_excess`` [m] and ``smooth_worst``."""
+    ``agents.smooth_track`` verdict on ``smooth_loads``, default its ``LOADS``),
+    ``smooth_excess`` [m] and ``smooth_worst``."""
     scenarios = [scenario] if isinstance(scenario, str) else list(scenario)
     if not scenarios:
         raise ValueError("score_checkpoints: give at least one scenario")
@@ -123,7 +127,7 @@ def score_checkpoints(run_dir: str | Path, scenario: str | Sequence[str] = DEFAU
                      m["rms_carbody_lat_acc"], m["max_wheelset_lat_amp"] * 1e3,
                      m["max_Y_over_Q"], m["min_wheel_load_ratio"], score)
     if smooth_check:
-        add_smooth_check(rows.values(), env_kwargs)
+        add_smooth_check(rows.values(), env_kwargs, smooth_loads)
     out = list(rows.values())
     if len(scenarios) > 1:
         for row in out:
@@ -132,15 +136,17 @@ def score_checkpoints(run_dir: str | Path, scenario: str | Sequence[str] = DEFAU
     return out
 
 
-def add_smooth_check(rows: Iterable[dict[str, Any]], env_kwargs: dict[str, Any]) -> None:
-    """Add ``smooth``, ``smooth_excess`` and ``smooth_worst`` (``agents.smooth_track``) to
-    each row, the passive amplitudes computed once."""
+def add_smooth_check(rows: Iterable[dict[str, Any]], env_kwargs: dict[str, Any],
+                     loads: Sequence[str] | None = None) -> None:
+    """Add ``smooth``, ``smooth_excess`` and ``smooth_worst`` (``agents.smooth_track`` on
+    ``loads``, default its ``LOADS``) to each row, the passive amplitudes computed once."""
     from agents import smooth_track
 
-    passive = smooth_track.passive_amplitudes(env_kwargs)
+    loads = tuple(loads or smooth_track.LOADS)
+    passive = smooth_track.passive_amplitudes(env_kwargs, loads)
     for row in rows:
-        v = smooth_track.verdict(smooth_track.amplitudes(load_policy(row["path"]), env_kwargs),
-                                 passive)
+        amp = smooth_track.amplitudes(load_policy(row["path"]), env_kwargs, loads)
+        v = smooth_track.verdict(amp, passive)
         row.update(smooth=v["passed"], smooth_excess=v["excess"], smooth_worst=v["worst"])
         log.info("%9d steps smooth track: %s", row["steps"], "passed" if v["passed"] else
                  f"{v['excess'] * 1e3:.2f} mm above the bound at {v['worst']} km/h")
@@ -202,6 +208,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--smooth-check", action="store_true",
                         help="run each checkpoint on ideal tangent track (agents.smooth_track) "
                         "and prefer those without an oscillation where passive has none")
+    parser.add_argument("--smooth-loads", nargs="+", default=None,
+                        help="scenarios of the smooth-track check (default: "
+                             "agents.smooth_track.LOADS, the three loads at kx2/ky2, low "
+                             "conicity)")
     parser.add_argument("--csv", default=None,
                         help="write every checkpoint's scores here (steps, score, safe, "
                         "per scenario metrics; default: none)")
@@ -214,12 +224,19 @@ def run(args: argparse.Namespace) -> int:
     """``wagon-env select-checkpoint``."""
     if args.episodes < 1:
         raise SystemExit(f"--episodes = {args.episodes}: must be >= 1")
+    if args.smooth_loads and not args.smooth_check:
+        raise SystemExit("--smooth-loads needs --smooth-check")
+    from agents.scenarios import parse_scenario
+
+    for name in args.smooth_loads or ():  # a bad name fails before minutes of scoring
+        parse_scenario(name)
     if args.csv:  # a bad output path fails before minutes of scoring
         check_output(args.csv, folder=False, field="--csv")
     import torch
 
     torch.set_num_threads(1)  # one episode at a time: more threads only contend
-    rows = score_checkpoints(args.run_dir, args.scenario, args.episodes, args.smooth_check)
+    rows = score_checkpoints(args.run_dir, args.scenario, args.episodes, args.smooth_check,
+                             args.smooth_loads)
     best = best_checkpoint(rows, args.require_safe)
     print(f"best: {best['path']} (score {best['score']:.3f})")
     if args.csv:

@@ -50,3 +50,29 @@ def test_selection_prefers_safe_rows_that_pass_the_smooth_check() -> None:
     assert best_checkpoint(rows, require_safe=True)["steps"] == 2
     assert best_checkpoint(rows)["steps"] == 3
     assert best_checkpoint(rows[:1], require_safe=True)["steps"] == 1  # none passes: all
+
+
+def test_smooth_loads_reach_the_check_and_are_checked(monkeypatch, tmp_path) -> None:
+    from agents import select_checkpoint as sc
+    from agents import smooth_track
+
+    seen = []
+
+    def fake(policy, env_kwargs=None, loads=smooth_track.LOADS, speeds_kmh=None):
+        seen.append(tuple(loads))
+        return {name: np.zeros(3) for name in loads}
+
+    monkeypatch.setattr(smooth_track, "amplitudes", fake)
+    monkeypatch.setattr(smooth_track, "passive_amplitudes",
+                        lambda env_kwargs=None, loads=smooth_track.LOADS, speeds_kmh=None:
+                        {name: np.zeros(3) for name in loads})
+    monkeypatch.setattr(sc, "load_policy", lambda path: None)
+    rows = [{"steps": 1, "path": "a"}]
+    laden = ("laden_120_kx2ky2_low", "laden_120_kx2ky2_high")
+    sc.add_smooth_check(rows, {}, laden)
+    assert seen == [laden] and rows[0]["smooth"]
+    with pytest.raises(SystemExit, match="--smooth-loads needs --smooth-check"):
+        sc.main([str(tmp_path), "--smooth-loads", *laden])
+    # the CLI's error naming the scenario, before any run
+    assert sc.main([str(tmp_path), "--smooth-check", "--smooth-loads",
+                    "heavy_120_kx2ky2_low"]) == 2
