@@ -3,9 +3,9 @@ preset: train_laden
 n_envs: 64
 timesteps: 1998848
 round_to_rollout: false
-seed: 11
+seed: 0
 env_kwargs: {}
-resume: /work/runs/laden14/s1/checkpoints/rl_model_1998848_steps.zip
+resume: null
 hyperparams: {}
 config:
   policy: MlpPolicy
