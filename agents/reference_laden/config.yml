@@ -1,33 +1,22 @@
 algo: ppo
 preset: train_laden
-n_envs: 64
-timesteps: 1998848
-round_to_rollout: false
+n_envs: 16
+timesteps: 9000000
 seed: 0
 env_kwargs: {}
 resume: null
-hyperparams: {}
 config:
   policy: MlpPolicy
-  n_envs: 64
-  n_timesteps: 10000000
+  n_envs: 16
+  total_timesteps: 9000000
   normalize:
     norm_obs: true
     norm_reward: true
     clip_obs: 10.0
     gamma: 0.99
-  env_kwargs:
-    preset: train_random
-  action_noise: null
-  policy_kwargs:
-    net_arch:
-    - 128
-    - 128
-    log_std_init: -1.0
-  frame_stack: null
   hyperparams:
-    n_steps: 128
-    batch_size: 2048
+    n_steps: 256
+    batch_size: 512
     n_epochs: 5
     gamma: 0.99
     gae_lambda: 0.95
@@ -37,3 +26,8 @@ config:
     vf_coef: 0.5
     max_grad_norm: 0.5
     use_sde: false
+  policy_kwargs:
+    net_arch:
+    - 64
+    - 64
+    log_std_init: -1.0
