@@ -305,8 +305,8 @@ def summary_md(done: Mapping[str, Any]) -> str:
     rbs = done.get("robustness")
     if rbs:
         w = rb.worst_row(rbs)
-        own = [r for r in rbs if r["policy"] != rb.PASSIVE]
-        worse = rb.worse_rows(own)
+        own = rb.policy_rows(rbs)
+        worse = rb.worse_rows(rbs)
         md += ["## Robustness: worst row", "",
                f"{w['policy']} on {w['scenario']} under {w['condition']}: max Y/Q "
                f"{_mci(w, 'max_Y_over_Q')}, p99 ΣY / limit {_mci(w, 'p99_sumY_over_limit')}, "

@@ -149,15 +149,20 @@ def compare(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
     return out
 
 
+def policy_rows(rows: Sequence[Mapping[str, Any]]) -> list[Mapping[str, Any]]:
+    """The rows of the evaluated policy, without the passive baseline's."""
+    return [r for r in rows if r["policy"] != PASSIVE]
+
+
 def worse_rows(rows: Sequence[Mapping[str, Any]]) -> list[Mapping[str, Any]]:
-    """The rows of :func:`compare` worse than passive in at least one quantity."""
-    return [r for r in rows if r.get("worse", NOT_WORSE) != NOT_WORSE]
+    """The policy rows of :func:`compare` worse than passive in at least one quantity."""
+    return [r for r in policy_rows(rows) if r.get("worse", NOT_WORSE) != NOT_WORSE]
 
 
 def worst_row(rows: Sequence[Mapping[str, Any]]) -> Mapping[str, Any]:
     """The policy row (not the passive baseline) with the most safety exceedances, then the
     highest max Y/Q."""
-    rows = [r for r in rows if r["policy"] != PASSIVE] or list(rows)
+    rows = policy_rows(rows) or list(rows)
     return max(rows, key=lambda r: (r["safety_exceedances"],
                                     np.nan_to_num(r["max_Y_over_Q"], nan=np.inf)))
 
@@ -169,15 +174,15 @@ def write(rows: Sequence[Mapping[str, Any]], out: str | Path) -> list[Path]:
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     rows = [{**r, "exceed": f"{r['safety_exceedances']}/{r['episodes']}"} for r in rows]
-    policy = next((r["policy"] for r in rows if r["policy"] != PASSIVE), rows[0]["policy"])
+    policy = (policy_rows(rows) or rows)[0]["policy"]
     compared = "worse" in rows[0]
     verdict = ""
     if compared:
-        own = [r for r in rows if r["policy"] != PASSIVE]
+        own = policy_rows(rows)
         verdict = (f" Against the passive wagon on the same episode seeds (the `passive` rows; "
                    f"'worse': the quantities of {', '.join(NO_WORSE)} whose 95 % CI lies "
                    f"wholly above passive's, overlapping intervals count as not worse): "
-                   f"{len(own) - len(worse_rows(own))} of {len(own)} rows no worse than "
+                   f"{len(own) - len(worse_rows(rows))} of {len(own)} rows no worse than "
                    "passive.")
     note = (f"Policy `{policy}` under the sim-to-real conditions of the env "
             "(`python -m agents.robustness`; `docs/model/env.md`, Sim-to-real options): sensor "
@@ -244,9 +249,9 @@ def run(args: argparse.Namespace) -> int:
           f"{worst['max_Y_over_Q']:.3g}, exceedances {worst['safety_exceedances']}/"
           f"{worst['episodes']}")
     if args.versus_passive:
-        own = [r for r in rows if r["policy"] != PASSIVE]
-        print(f"{len(own) - len(worse_rows(own))} of {len(own)} rows no worse than passive")
-        for r in worse_rows(own):
+        own = policy_rows(rows)
+        print(f"{len(own) - len(worse_rows(rows))} of {len(own)} rows no worse than passive")
+        for r in worse_rows(rows):
             print(f"  worse: {r['scenario']} {r['condition']}: {r['worse']}")
     return 0
 

@@ -275,9 +275,9 @@ class SupervisedPolicy:
     def initial_state(self, n: int) -> dict[str, np.ndarray]:
         """Per wagon: filter states, running mean squares, fallback flag, steps left on the
         fallback, trips so far; with the health test also its filter states and running
-        mean squares (commands, then measured forces), the unfiltered measured forces'
-        running mean squares, the last command, the steps each actuator has failed the test
-        in a row and the latched actuator fault."""
+        mean squares (commands, then measured forces), the same signals' unfiltered running
+        mean squares, the last command, the steps each actuator has failed the test in a row
+        and the latched actuator fault."""
         state = {"zi": np.zeros((n, self.idx.size, self.n_sections, 2)),
                  "ms": np.zeros((n, self.idx.size)), "fallback": np.zeros(n, dtype=bool),
                  "left": np.zeros(n, dtype=int), "trips": np.zeros(n, dtype=int)}
@@ -285,8 +285,7 @@ class SupervisedPolicy:
             k = len(self.health_sos)
             state.update({"health_zi": np.zeros((n, k, len(self.health_sos[0]), 2)),
                           "health_ms": np.zeros((n, k)),
-                          "force_ms": np.zeros((n, k // 2)),
-                          "command_ms": np.zeros((n, k // 2)),
+                          "raw_ms": np.zeros((n, k)),
                           "command": np.zeros((n, k // 2)),
                           "below": np.zeros((n, k // 2), dtype=int),
                           "actuator_fault": np.zeros(n, dtype=bool)})
@@ -296,21 +295,19 @@ class SupervisedPolicy:
         """Per wagon: whether an actuator has been commanded but not followed (and, with
         ``dead_level``, gives no force) for the last ``persist`` seconds."""
         h = self.health
-        force = batch[:, self.force].astype(float)
-        sup["force_ms"] += self.health_alpha * (force * force - sup["force_ms"])
-        sup["command_ms"] += self.health_alpha * (sup["command"] ** 2 - sup["command_ms"])
-        x = np.concatenate([sup["command"], force], axis=1)
+        x = np.concatenate([sup["command"], batch[:, self.force]], axis=1)
+        sup["raw_ms"] += self.health_alpha * (x * x - sup["raw_ms"])
         y = filter_step(self.health_sos, x, sup["health_zi"])
         sup["health_ms"] += self.health_alpha * (y * y - sup["health_ms"])
-        rms = np.sqrt(sup["health_ms"])
-        k = rms.shape[1] // 2
+        k = x.shape[1] // 2
+        rms, raw = np.sqrt(sup["health_ms"]), np.sqrt(sup["raw_ms"])
         cmd, measured = rms[:, :k], rms[:, k:]
         failing = (cmd > h.min_command) & (measured < h.ratio * cmd)
         if h.dead_level is not None:
-            silent = np.sqrt(sup["force_ms"]) < h.dead_level
+            silent = raw[:, k:] < h.dead_level
             failing &= silent
             if h.dead_command is not None:
-                failing |= silent & (np.sqrt(sup["command_ms"]) > h.dead_command)
+                failing |= silent & (raw[:, :k] > h.dead_command)
         sup["below"] = np.where(failing, sup["below"] + 1, 0)
         return (sup["below"] >= self.persist_steps).any(axis=1)
 
