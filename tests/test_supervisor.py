@@ -216,7 +216,7 @@ def test_dead_level_is_checked(tmp_path) -> None:
         load_envelope(bad)
 
 
-def test_dead_command_latches_a_dead_actuator_within_a_fraction_of_a_second() -> None:
+def test_dead_command_latches_a_dead_actuator_within_a_fraction_of_a_second(tmp_path) -> None:
     h = HEALTH.health
     slow = Envelope(HEALTH.signals, 0.5, 2.0, 2.0, 0.5,
                     ActuatorHealth(h.band, h.tau, h.min_command, h.ratio, h.persist, 0.15))
@@ -235,11 +235,9 @@ def test_dead_command_latches_a_dead_actuator_within_a_fraction_of_a_second() ->
                              dead=dead, dead_from=100, held=held)
         assert not state[1]["actuator_fault"][0]
     assert load_envelope().health.dead_command is None  # tried at 0.4, off (supervisor.yml)
+    bad = tmp_path / "s.yml"  # the fast test needs dead_level
+    bad.write_text("tau: 0.5\nhold: 1\nhold_growth: 1\nrelease: 1\nsignals: {cb_acc_y: {trip: 1}}\n"
+                   "actuator_health: {band: [1, 8], tau: 0.05, min_command: 0.05, ratio: 0.03, "
+                   "persist: 0.1, dead_command: 0.4}\n")
     with pytest.raises(ValueError, match="dead_command"):
-        load_envelope_text = ("tau: 0.5\nhold: 1\nhold_growth: 1\nrelease: 1\nsignals: "
-                              "{cb_acc_y: {trip: 1}}\nactuator_health: {band: [1, 8], tau: 0.05, "
-                              "min_command: 0.05, ratio: 0.03, persist: 0.1, dead_command: 0.4}\n")
-        import tempfile
-        with tempfile.NamedTemporaryFile("w", suffix=".yml", delete=False) as f:
-            f.write(load_envelope_text)
-        load_envelope(f.name)
+        load_envelope(bad)
